@@ -1,0 +1,51 @@
+cmake_minimum_required(VERSION 3.25)
+project(sbrm VERSION 0.1.0 LANGUAGES CXX)
+
+# Surface-based reservoir models: NURBS curves -> Coons patches -> PLC -> tets -> CVFEM.
+# Layout and dependency direction (enforced by target_link_libraries):
+#   core <- meshing, core <- solver, apps <- all. meshing and solver never see each other.
+
+string(COMPARE EQUAL "${CMAKE_SOURCE_DIR}" "${PROJECT_SOURCE_DIR}" SBRM_TOPLEVEL)
+option(SBRM_BUILD_TESTS "Build the unit and end-to-end tests" ${SBRM_TOPLEVEL})
+option(SBRM_BUILD_APPS "Build the sbrm command line program" ON)
+option(SBRM_BUILD_BENCH "Build the Google Benchmark programs under test/bench" ${SBRM_TOPLEVEL})
+option(SBRM_WERROR "Treat warnings as errors" OFF)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+# -O2 and no debug info: CI time matters more than the last few percent.
+set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG" CACHE STRING "" FORCE)
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(fmt REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+add_library(sbrm_warnings INTERFACE)
+target_compile_options(sbrm_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow)
+if(SBRM_WERROR)
+  target_compile_options(sbrm_warnings INTERFACE -Werror)
+endif()
+
+add_subdirectory(core)
+add_subdirectory(meshing)
+add_subdirectory(solver)
+if(SBRM_BUILD_APPS)
+  find_package(CLI11 REQUIRED)
+  add_subdirectory(apps)
+endif()
+if(SBRM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(test)
+endif()

@@ -1,0 +1,37 @@
+# sbrm top-level driver. The two commands of the README:
+#   make demo   install what is missing, build, run the main job on the paper's model
+#   make test   install what is missing, build, run every test (ctest)
+# Both are idempotent. Variables: BUILD (build folder), JOBS (parallel jobs), OUT (demo output).
+
+BUILD ?= build
+JOBS  ?= $(shell nproc 2>/dev/null || echo 2)
+OUT   ?= out/paper
+CMAKE_FLAGS ?=
+
+.PHONY: all deps configure build demo test bench clean
+
+all: build
+
+deps:
+	@bash scripts/install-deps.sh
+
+$(BUILD)/CMakeCache.txt: | deps
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS)
+
+configure: deps $(BUILD)/CMakeCache.txt
+
+build: configure
+	cmake --build $(BUILD) -j $(JOBS)
+
+demo: build
+	$(BUILD)/apps/sbrm build data/paper/model.yaml -o $(OUT)
+
+test: build
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+
+bench: configure
+	cmake --build $(BUILD) -j $(JOBS) --target sbrm_bench
+	$(BUILD)/test/bench/sbrm_bench
+
+clean:
+	rm -rf $(BUILD) out

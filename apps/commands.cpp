@@ -1,0 +1,163 @@
+#include "apps/commands.hpp"
+
+#include <chrono>
+#include <fmt/format.h>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "core/io/output_dir.hpp"
+#include "core/io/vtu_writer.hpp"
+#include "core/model.hpp"
+#include "meshing/curve_sampling.hpp"
+
+namespace sbrm::app {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+int report_invalid(const InvalidInput& e, const std::string& path, const char* command) {
+  for (const auto& d : e.diagnostics()) std::cerr << "error: " << d.str() << "\n";
+  const size_t n = e.diagnostics().size();
+  std::cerr << fmt::format("sbrm {}: {} problem{} in {}{}\n", command, n, n == 1 ? "" : "s", path,
+                           std::string_view(command) == "check" ? "" : "; nothing was written");
+  return 1;
+}
+
+std::string box_text(const BBox3& b) {
+  return fmt::format("x [{:g}, {:g}] y [{:g}, {:g}] z [{:g}, {:g}] m", b.min.x, b.max.x, b.min.y, b.max.y,
+                     b.min.z, b.max.z);
+}
+
+void print_model_line(const Model& m) {
+  std::cout << fmt::format("  model     {}: {} curves, {} patches, {} regions, {} wells; box {}\n",
+                           m.name.empty() ? "(unnamed)" : m.name, m.curves.size(), m.patches.size(),
+                           m.regions.size(), m.wells.size(), box_text(m.box));
+}
+
+}  // namespace
+
+int check(const std::string& path) {
+  try {
+    const Model m = read_model(path);
+    const CurveSampling s = sample_curves(m);  // counts must agree across shared curves
+    std::cout << "sbrm check " << path << ": ok\n";
+    print_model_line(m);
+    std::cout << fmt::format("  sampling  {} points on {} curves (target edge length {:g} m)\n", s.num_points(),
+                             m.curves.size(), m.edge_length());
+    return 0;
+  } catch (const InvalidInput& e) {
+    return report_invalid(e, path, "check");
+  }
+}
+
+int build(const std::string& path, const std::string& out_dir) {
+  const auto t_start = Clock::now();
+  nlohmann::ordered_json timings;
+  try {
+    auto t0 = Clock::now();
+    const Model m = read_model(path);
+    timings["parse_s"] = seconds_since(t0);
+
+    t0 = Clock::now();
+    const CurveSampling s = sample_curves(m);
+    timings["sampling_s"] = seconds_since(t0);
+
+    t0 = Clock::now();
+    std::vector<StructuredGrid> grids;
+    for (size_t p = 0; p < m.patches.size(); ++p) grids.push_back(patch_grid(m, s, static_cast<Index>(p)));
+    timings["patch_grids_s"] = seconds_since(t0);
+
+    t0 = Clock::now();
+    OutputDir out(out_dir);
+    VtuMesh cv;
+    std::vector<std::int32_t> curve_id;
+    for (size_t c = 0; c < m.curves.size(); ++c) {
+      const auto base = static_cast<std::int64_t>(cv.points.size());
+      const auto& pts = s.curves[c].points;
+      cv.points.insert(cv.points.end(), pts.begin(), pts.end());
+      for (size_t i = 0; i + 1 < pts.size(); ++i) {
+        cv.add_cell(kVtkLine, {base + static_cast<std::int64_t>(i), base + static_cast<std::int64_t>(i) + 1});
+        curve_id.push_back(static_cast<std::int32_t>(c));
+      }
+    }
+    cv.cell_fields.push_back(int_field("curve_id", std::move(curve_id)));
+    write_vtu(out.file("curves.vtu"), cv);
+
+    VtuMesh pv;
+    std::vector<std::int32_t> patch_id;
+    size_t quads = 0;
+    for (size_t p = 0; p < grids.size(); ++p) {
+      const StructuredGrid& g = grids[p];
+      const auto base = static_cast<std::int64_t>(pv.points.size());
+      pv.points.insert(pv.points.end(), g.points.begin(), g.points.end());
+      auto id = [&](int i, int j) { return base + i + static_cast<std::int64_t>(g.nu) * j; };
+      for (int j = 0; j + 1 < g.nv; ++j)
+        for (int i = 0; i + 1 < g.nu; ++i) {
+          pv.add_cell(kVtkQuad, {id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)});
+          patch_id.push_back(static_cast<std::int32_t>(p));
+        }
+      quads += g.num_quads();
+    }
+    pv.cell_fields.push_back(int_field("patch_id", std::move(patch_id)));
+    write_vtu(out.file("patches.vtu"), pv);
+    timings["write_s"] = seconds_since(t0);
+    timings["total_s"] = seconds_since(t_start);
+
+    nlohmann::ordered_json r;
+    r["sbrm_version"] = SBRM_VERSION;
+    r["command"] = "build";
+    r["model"] = {{"file", path}, {"name", m.name}};
+    r["box"] = {{"x", {m.box.min.x, m.box.max.x}}, {"y", {m.box.min.y, m.box.max.y}}, {"z", {m.box.min.z, m.box.max.z}}};
+    r["counts"] = {{"curves", m.curves.size()},         {"patches", m.patches.size()},
+                   {"regions", m.regions.size()},       {"wells", m.wells.size()},
+                   {"curve_points", cv.points.size()},  {"curve_segments", cv.num_cells()},
+                   {"patch_points", pv.points.size()},  {"patch_quads", quads}};
+    r["mesh_options"] = {{"target_edge_length_m", m.edge_length()},
+                         {"tolerance_m", m.mesh.tolerance},
+                         {"curve_sampling", m.mesh.sampling == CurveSamplingRule::ArcLength ? "arc_length" : "parameter"}};
+    auto& jc = r["curves"] = nlohmann::ordered_json::array();
+    for (size_t c = 0; c < m.curves.size(); ++c) {
+      const auto& cd = m.curves[c];
+      jc.push_back({{"id", c}, {"name", cd.name}, {"degree", cd.curve.degree()},
+                    {"control_points", cd.curve.num_control_points()}, {"rational", cd.curve.is_rational()},
+                    {"source", cd.source}, {"length_m", cd.curve.length()}, {"samples", s.curves[c].points.size()}});
+    }
+    auto& jp = r["patches"] = nlohmann::ordered_json::array();
+    for (size_t p = 0; p < m.patches.size(); ++p) {
+      const auto& pd = m.patches[p];
+      nlohmann::ordered_json names = nlohmann::ordered_json::array(), rev = nlohmann::ordered_json::array();
+      for (int e = 0; e < 4; ++e) {
+        names.push_back(m.curves[pd.curves[e]].name);
+        rev.push_back(pd.patch.reversed(e));
+      }
+      jp.push_back({{"id", p}, {"name", pd.name}, {"role", pd.role}, {"curves", names}, {"reversed", rev},
+                    {"grid", {grids[p].nu, grids[p].nv}}, {"quads", grids[p].num_quads()},
+                    {"max_corner_gap_m", pd.patch.orientation().max_gap()}});
+    }
+    r["timings"] = timings;
+    r["files"] = {"curves.vtu", "patches.vtu", "report.json"};
+    write_text_file(out.file("report.json"), r.dump(2) + "\n");
+    out.commit();
+
+    std::cout << "sbrm build " << path << " -> " << out_dir << "\n";
+    print_model_line(m);
+    std::cout << fmt::format("  curves    {} sample points, {} segments (target edge length {:g} m, {})\n",
+                             cv.points.size(), cv.num_cells(), m.edge_length(),
+                             m.mesh.sampling == CurveSamplingRule::ArcLength ? "along arc length" : "uniform in parameter");
+    std::string grid_list;
+    for (size_t p = 0; p < grids.size(); ++p)
+      grid_list += fmt::format("{}{} {}x{}", p ? ", " : "", m.patches[p].name, grids[p].nu, grids[p].nv);
+    std::cout << fmt::format("  patches   {} quads on {} grid points: {}\n", quads, pv.points.size(), grid_list);
+    std::cout << fmt::format("  wrote     {}/curves.vtu, patches.vtu, report.json\n", out_dir);
+    std::cout << fmt::format("  time      {:.3f} s\n", seconds_since(t_start));
+    return 0;
+  } catch (const InvalidInput& e) {
+    return report_invalid(e, path, "build");
+  }
+}
+
+}  // namespace sbrm::app

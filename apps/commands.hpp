@@ -1,0 +1,15 @@
+#pragma once
+/// \file commands.hpp
+/// The sbrm subcommands. Each returns the process exit code (0 only on success) and writes its
+/// human summary to stdout and its problems to stderr.
+
+#include <string>
+
+namespace sbrm::app {
+
+/// sbrm check MODEL: read and validate the model, report every problem.
+int check(const std::string& model_path);
+/// sbrm build MODEL -o OUT: curves.vtu, patches.vtu, report.json.
+int build(const std::string& model_path, const std::string& out_dir);
+
+}  // namespace sbrm::app

@@ -1,0 +1,49 @@
+// sbrm: surface-based reservoir models from NURBS curves and Coons patches.
+//
+// Sample runs (from the repository root):
+//   sbrm check data/paper/model.yaml            validate the paper's model
+//   sbrm build data/paper/model.yaml -o out/p   curves.vtu, patches.vtu, report.json
+//   sbrm check data/broken/unknown_key.yaml     a typo, reported with its line and a suggestion
+//
+// Exit codes: 0 success, 1 invalid input (every problem on stderr), 2 any other failure.
+
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <exception>
+#include <iostream>
+
+#include "apps/commands.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"sbrm " SBRM_VERSION
+               ": surface-based reservoir models from NURBS curves, Coons patches and tetrahedral meshes"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", SBRM_VERSION);
+  std::string model, out;
+
+  auto* check = app.add_subcommand("check", "Read and validate a model file (YAML or JSON); report every problem");
+  check->add_option("MODEL", model, "model file")->required();
+
+  auto* build = app.add_subcommand("build", "Validate, sample the curves once, build the Coons patch grids; "
+                                            "write OUT/curves.vtu, OUT/patches.vtu, OUT/report.json");
+  build->add_option("MODEL", model, "model file")->required();
+  build->add_option("-o,--output", out, "output folder (created if missing)")->required();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  try {
+    if (*check) return sbrm::app::check(model);
+    if (*build) return sbrm::app::build(model, out);
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  } catch (...) {
+    std::cerr << "error: unknown failure\n";
+    return 2;
+  }
+  return 2;
+}

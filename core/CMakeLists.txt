@@ -1,0 +1,16 @@
+add_library(sbrm_core
+  error.cpp
+  nurbs_curve.cpp
+  nurbs_fit.cpp
+  coons_patch.cpp
+  model.cpp
+  model_parser.cpp
+  io/output_dir.cpp
+  io/vtu_writer.cpp
+)
+add_library(sbrm::core ALIAS sbrm_core)
+target_include_directories(sbrm_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_features(sbrm_core PUBLIC cxx_std_20)
+target_link_libraries(sbrm_core
+  PUBLIC fmt::fmt
+  PRIVATE Eigen3::Eigen yaml-cpp sbrm_warnings)

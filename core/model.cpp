@@ -1,0 +1,19 @@
+#include "core/model.hpp"
+
+#include <algorithm>
+
+namespace sbrm {
+
+Index Model::find_curve(const std::string& n) const {
+  for (size_t i = 0; i < curves.size(); ++i)
+    if (curves[i].name == n) return static_cast<Index>(i);
+  return kNone;
+}
+
+double Model::edge_length() const {
+  if (mesh.target_edge_length > 0) return mesh.target_edge_length;
+  const Vec3 e = box.extent();
+  return std::max(e.x, e.y) / 20.0;
+}
+
+}  // namespace sbrm

@@ -1,0 +1,94 @@
+#pragma once
+/// \file model.hpp
+/// The reservoir model as read from a model file (schema: data/README.md): the box, named NURBS
+/// curves, Coons patches on them, regions, wells, mesh options and simulation options.
+
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/coons_patch.hpp"
+#include "core/error.hpp"
+#include "core/nurbs_curve.hpp"
+
+namespace sbrm {
+
+struct CurveDef {
+  std::string name;
+  NurbsCurve curve;
+  std::string source;      ///< "control_points", "fit:interpolate" or "fit:least_squares"
+  SourceLocation where;
+};
+
+struct PatchDef {
+  std::string name;
+  std::array<Index, 4> curves{};      ///< curve indices in the order (v=0, v=1, u=0, u=1)
+  std::string role;                   ///< top | bottom | horizon | fault | other
+  std::optional<std::array<int, 2>> grid;  ///< points along u and v, if the file fixes them
+  CoonsPatch patch;                   ///< built and corner-checked by the parser
+  SourceLocation where;
+};
+
+struct RegionDef {
+  std::string name;
+  Vec3 seed;              ///< a point strictly inside the region [m]
+  double porosity = 0.2;  ///< [-]
+  double kh_md = 100;     ///< horizontal permeability [mD]
+  double kv_kh = 0.1;     ///< vertical over horizontal permeability [-]
+  SourceLocation where;
+};
+
+enum class WellKind { Injector, Producer };
+
+struct WellDef {
+  std::string name;
+  WellKind kind = WellKind::Producer;
+  std::vector<Vec3> polyline;         ///< trajectory as a polyline, or
+  std::optional<NurbsCurve> curve;    ///< trajectory as a NURBS curve
+  double pressure_bar = 0;            ///< Dirichlet bottom-hole pressure [bar]
+  SourceLocation where;
+};
+
+enum class CurveSamplingRule { ArcLength, Parameter };
+
+struct MeshOptions {
+  double target_edge_length = 0;  ///< [m]; 0 = automatic (1/20 of the longest box side)
+  double tolerance = 1e-3;        ///< points closer than this are the same point [m]
+  CurveSamplingRule sampling = CurveSamplingRule::ArcLength;  ///< where curve samples go
+};
+
+struct SimulationOptions {
+  double end_time_s = 0;            ///< simulated time [s]; 0 = not set
+  double viscosity_water_cp = 1.0;  ///< [cP]
+  double viscosity_oil_cp = 1.0;    ///< [cP]
+  double swi = 0.2;                 ///< irreducible water saturation S_iw [-]
+  double brooks_corey_lambda = 2.0; ///< pore-size index; 2 gives the paper's eqs. (8)-(9) [-]
+  double initial_sw = 0.2;          ///< initial water saturation [-] (default: swi)
+  bool fixed_pressure = false;      ///< solve pressure once and keep it (the paper's model run)
+};
+
+struct Model {
+  std::string file;         ///< the file it was read from
+  std::string name;
+  std::string description;
+  BBox3 box;                ///< the vertical sides are x = min.x, max.x, y = min.y, max.y [m]
+  std::vector<CurveDef> curves;
+  std::vector<PatchDef> patches;
+  std::vector<RegionDef> regions;
+  std::vector<WellDef> wells;
+  MeshOptions mesh;
+  SimulationOptions simulation;
+
+  Index find_curve(const std::string& name) const;  ///< kNone if there is none
+  /// Target edge length in effect [m].
+  double edge_length() const;
+};
+
+/// Reads and validates a model file (YAML, or JSON). Throws InvalidInput carrying every problem
+/// found, each with the file, line and column, the object and what was expected.
+Model read_model(const std::string& path);
+/// Same, from text in memory; `file` is the name used in messages.
+Model parse_model(const std::string& text, const std::string& file);
+
+}  // namespace sbrm

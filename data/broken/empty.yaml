@@ -1,0 +1,2 @@
+# Broken model: nothing but comments.
+# expect: the file is empty

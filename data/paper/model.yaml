@@ -1,0 +1,184 @@
+# The model of the paper (Zhang et al., 'A workflow for building surface-based reservoir models
+# using NURBS curves, Coons patches, unstructured tetrahedral meshes and open-source libraries'),
+# read off the model-builder script that accompanies it. Units: metres; x east, y north, z up.
+# 24 quadratic, non-rational NURBS curves with clamped knot vectors, 7 bilinearly blended Coons
+# patches, 4 vertical box sides (x = 0, x = 1000, y = 0, y = 500) and 4 region seeds.
+# Curves c12 (x = 300) and c15 (x = 700) bound three patches each: the horizon splits there into
+# two branches and two wedge-shaped regions pinch out along them (Y-junctions).
+# Schema: data/README.md.
+name: paper
+description: Surface-based reservoir model of the paper, four regions, Y-junctions along c12 and c15
+
+box:            # the vertical sides are the planes x = 0, 1000 and y = 0, 500
+  x: [0, 1000]
+  y: [0, 500]
+  z: [0, 600]   # vertical extent; the top (s2) and bottom (s1) are patches inside it
+
+mesh:
+  target_edge_length: 50   # m; the patch grids below fix the counts on their curves
+  tolerance: 1.0e-3        # m; curve ends closer than this meet
+  curve_sampling: parameter  # uniform in the curve parameter, as the paper's script (linspace)
+
+curves:
+  - name: c1
+    degree: 2
+    knots: [0, 0, 0, 1/3, 1/2, 2/3, 1, 1, 1]
+    control_points: [[0, 0, 10], [200, 0, 20], [400, 0, 50], [600, 0, 40], [800, 0, 70], [1000, 0, 0]]
+  - name: c2
+    degree: 2
+    knots: [0, 0, 0, 1/3, 2/3, 1, 1, 1]
+    control_points: [[0, 500, 0], [250, 500, 50], [500, 500, 80], [750, 500, 60], [1000, 500, 0]]
+  - name: c3
+    degree: 2
+    knots: [0, 0, 0, 1/2, 1, 1, 1]
+    control_points: [[0, 0, 10], [0, 200, 0], [0, 400, 50], [0, 500, 0]]
+  - name: c4
+    degree: 2
+    knots: [0, 0, 0, 1/4, 3/4, 1, 1, 1]
+    control_points: [[1000, 0, 0], [1000, 150, 30], [1000, 250, 30], [1000, 400, 50], [1000, 500, 0]]
+  - name: c5
+    degree: 2
+    knots: [0, 0, 0, 1/3, 1/2, 2/3, 1, 1, 1]
+    control_points: [[0, 0, 500], [200, 0, 500], [400, 0, 500], [600, 0, 450], [800, 0, 550], [1000, 0, 500]]
+  - name: c6
+    degree: 2
+    knots: [0, 0, 0, 1/3, 2/3, 1, 1, 1]
+    control_points: [[0, 500, 500], [250, 500, 500], [500, 500, 600], [750, 500, 600], [1000, 500, 500]]
+  - name: c7
+    degree: 2
+    knots: [0, 0, 0, 1/2, 1, 1, 1]
+    control_points: [[0, 0, 500], [0, 200, 550], [0, 400, 500], [0, 500, 500]]
+  - name: c8
+    degree: 2
+    knots: [0, 0, 0, 1/4, 3/4, 1, 1, 1]
+    control_points: [[1000, 0, 500], [1000, 150, 450], [1000, 250, 550], [1000, 400, 450], [1000, 500, 500]]
+  - name: c9
+    degree: 2
+    knots: [0, 0, 0, 1/2, 1, 1, 1]
+    control_points: [[0, 0, 300], [100, 0, 350], [200, 0, 330], [300, 0, 300]]
+  - name: c10
+    degree: 2
+    knots: [0, 0, 0, 1/2, 1, 1, 1]
+    control_points: [[0, 500, 350], [100, 500, 330], [200, 500, 350], [300, 500, 300]]
+  - name: c11
+    degree: 2
+    knots: [0, 0, 0, 1/4, 3/4, 1, 1, 1]
+    control_points: [[0, 0, 300], [0, 150, 350], [0, 250, 400], [0, 400, 350], [0, 500, 350]]
+  - name: c12
+    degree: 2
+    knots: [0, 0, 0, 1/2, 1, 1, 1]
+    control_points: [[300, 0, 300], [300, 200, 350], [300, 400, 300], [300, 500, 300]]
+  - name: c13
+    degree: 2
+    knots: [0, 0, 0, 1/2, 1, 1, 1]
+    control_points: [[300, 0, 300], [450, 0, 250], [600, 0, 250], [700, 0, 300]]
+  - name: c14
+    degree: 2
+    knots: [0, 0, 0, 1/2, 1, 1, 1]
+    control_points: [[300, 500, 300], [450, 500, 300], [600, 500, 320], [700, 500, 300]]
+  - name: c15
+    degree: 2
+    knots: [0, 0, 0, 1/2, 1, 1, 1]
+    control_points: [[700, 0, 300], [700, 250, 320], [700, 350, 320], [700, 500, 300]]
+  - name: c16
+    degree: 2
+    knots: [0, 0, 0, 1/2, 1, 1, 1]
+    control_points: [[700, 0, 300], [800, 0, 290], [900, 0, 310], [1000, 0, 300]]
+  - name: c17
+    degree: 2
+    knots: [0, 0, 0, 1/2, 1, 1, 1]
+    control_points: [[700, 500, 300], [800, 500, 290], [900, 500, 280], [1000, 500, 300]]
+  - name: c18
+    degree: 2
+    knots: [0, 0, 0, 1/3, 1/2, 2/3, 1, 1, 1]
+    control_points: [[1000, 0, 300], [1000, 100, 350], [1000, 200, 250], [1000, 300, 350], [1000, 400, 250], [1000, 500, 300]]
+  - name: c19
+    degree: 2
+    knots: [0, 0, 0, 1/2, 1, 1, 1]
+    control_points: [[700, 0, 300], [800, 0, 280], [900, 0, 210], [1000, 0, 200]]
+  - name: c20
+    degree: 2
+    knots: [0, 0, 0, 1/2, 1, 1, 1]
+    control_points: [[700, 500, 300], [800, 500, 230], [900, 500, 220], [1000, 500, 200]]
+  - name: c21
+    degree: 2
+    knots: [0, 0, 0, 1/2, 1, 1, 1]
+    control_points: [[1000, 0, 200], [1000, 200, 220], [1000, 350, 180], [1000, 500, 200]]
+  - name: c22
+    degree: 2
+    knots: [0, 0, 0, 1/2, 1, 1, 1]
+    control_points: [[300, 0, 300], [500, 0, 150], [800, 0, 125], [1000, 0, 100]]
+  - name: c23
+    degree: 2
+    knots: [0, 0, 0, 1/2, 1, 1, 1]
+    control_points: [[300, 500, 300], [500, 500, 290], [800, 500, 230], [1000, 500, 100]]
+  - name: c24
+    degree: 2
+    knots: [0, 0, 0, 1/2, 1, 1, 1]
+    control_points: [[1000, 0, 100], [1000, 200, 90], [1000, 400, 120], [1000, 500, 100]]
+
+# coons(v=0, v=1, u=0, u=1), the NURBS Toolbox order; grid = points along u and along v,
+# as sampled by the paper's script.
+patches:
+  - name: s1
+    description: bottom
+    role: bottom
+    curves: [c1, c2, c3, c4]
+    grid: [20, 20]
+  - name: s2
+    description: top
+    role: top
+    curves: [c5, c6, c7, c8]
+    grid: [20, 20]
+  - name: s3
+    description: horizon west (x 0..300)
+    role: horizon
+    curves: [c9, c10, c11, c12]
+    grid: [10, 20]
+  - name: s4
+    description: upper branch (x 300..700)
+    role: horizon
+    curves: [c13, c14, c12, c15]
+    grid: [10, 20]
+  - name: s5
+    description: upper branch east (x 700..1000)
+    role: horizon
+    curves: [c16, c17, c15, c18]
+    grid: [10, 20]
+  - name: s6
+    description: lower branch (x 300..1000)
+    role: horizon
+    curves: [c22, c23, c12, c24]
+    grid: [20, 20]
+  - name: s7
+    description: middle branch (x 700..1000)
+    role: horizon
+    curves: [c19, c20, c15, c21]
+    grid: [10, 20]
+
+# Region seeds of the script. Properties: kh differs between regions, kv/kh = 0.1, porosity 0.2.
+regions:
+  - name: R0
+    description: below s3 and s6
+    seed: [100, 100, 100]
+    porosity: 0.2
+    kh: 50        # mD
+    kv_kh: 0.1
+  - name: R1
+    description: above s3, s4, s5
+    seed: [100, 100, 400]
+    porosity: 0.2
+    kh: 200        # mD
+    kv_kh: 0.1
+  - name: R2
+    description: wedge between s6 and s4 + s7
+    seed: [950, 100, 150]
+    porosity: 0.2
+    kh: 500        # mD
+    kv_kh: 0.1
+  - name: R3
+    description: wedge between s7 and s5
+    seed: [950, 100, 250]
+    porosity: 0.2
+    kh: 1000        # mD
+    kv_kh: 0.1

@@ -1,0 +1,119 @@
+#include "meshing/curve_sampling.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+#include <numeric>
+
+namespace sbrm {
+
+size_t CurveSampling::num_points() const {
+  size_t n = 0;
+  for (const auto& c : curves) n += c.points.size();
+  return n;
+}
+
+namespace {
+
+struct UnionFind {
+  std::vector<Index> parent;
+  explicit UnionFind(size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
+  Index find(Index i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  }
+  void unite(Index a, Index b) { parent[find(a)] = find(b); }
+};
+
+}  // namespace
+
+CurveSampling sample_curves(const Model& m) {
+  const size_t nc = m.curves.size();
+  UnionFind uf(nc);
+  for (const auto& p : m.patches) {
+    uf.unite(p.curves[kEdgeV0], p.curves[kEdgeV1]);
+    uf.unite(p.curves[kEdgeU0], p.curves[kEdgeU1]);
+  }
+  // Counts fixed by patch grids, with who fixed them for the error message.
+  struct Fixed { int count = 0; Index patch = kNone; Index curve = kNone; const char* axis = ""; };
+  std::vector<Fixed> fixed(nc);
+  std::vector<Diagnostic> diags;
+  for (size_t pi = 0; pi < m.patches.size(); ++pi) {
+    const auto& p = m.patches[pi];
+    if (!p.grid) continue;
+    for (int e = 0; e < 4; ++e) {
+      const int count = e < 2 ? (*p.grid)[0] : (*p.grid)[1];
+      const Index root = uf.find(p.curves[e]);
+      Fixed& f = fixed[root];
+      if (f.count == 0) {
+        f = {count, static_cast<Index>(pi), p.curves[e], e < 2 ? "nu" : "nv"};
+      } else if (f.count != count) {
+        const auto& q = m.patches[f.patch];
+        diags.push_back({p.where, fmt::format("patch '{}'", p.name),
+                         fmt::format("grid puts {} points ({}) on curve '{}', but patch '{}' puts {} points ({}) "
+                                     "on curve '{}'; these curves must carry the same number of points (opposite "
+                                     "edges of a patch and curves shared by patches are sampled alike): make the "
+                                     "two grids agree",
+                                     count, e < 2 ? "nu" : "nv", m.curves[p.curves[e]].name, q.name, f.count,
+                                     f.axis, m.curves[f.curve].name)});
+      }
+    }
+  }
+  if (!diags.empty()) throw InvalidInput(std::move(diags));
+  const double h = m.edge_length();
+  std::vector<int> count(nc, 2);
+  for (size_t c = 0; c < nc; ++c) {
+    const int by_length = static_cast<int>(std::ceil(m.curves[c].curve.length() / h * (1 - 1e-12))) + 1;
+    Index r = uf.find(static_cast<Index>(c));
+    count[r] = std::max({count[r], by_length, 2});
+  }
+  CurveSampling s;
+  s.curves.resize(nc);
+  s.count_class.resize(nc);
+  for (size_t c = 0; c < nc; ++c) {
+    const Index r = uf.find(static_cast<Index>(c));
+    s.count_class[c] = r;
+    const int n = fixed[r].count > 0 ? fixed[r].count : count[r];
+    const NurbsCurve& curve = m.curves[c].curve;
+    CurveSamples& cs = s.curves[c];
+    if (m.mesh.sampling == CurveSamplingRule::ArcLength) {
+      cs.u = curve.params_by_count(n);
+    } else {
+      cs.u.resize(n);
+      for (int i = 0; i < n; ++i)
+        cs.u[i] = i == 0 ? curve.u_min()
+                         : (i == n - 1 ? curve.u_max()
+                                       : curve.u_min() + (curve.u_max() - curve.u_min()) * i / (n - 1));
+    }
+    cs.points.resize(n);
+    for (int i = 0; i < n; ++i) cs.points[i] = curve.point(cs.u[i]);
+    cs.points.front() = curve.start();
+    cs.points.back() = curve.end();
+  }
+  return s;
+}
+
+std::array<EdgeSamples, 4> patch_edge_samples(const Model& m, const CurveSampling& s, Index patch) {
+  const PatchDef& p = m.patches[patch];
+  std::array<EdgeSamples, 4> e;
+  for (int k = 0; k < 4; ++k) {
+    const CurveSamples& cs = s.curves[p.curves[k]];
+    const size_t n = cs.u.size();
+    e[k].t.resize(n);
+    e[k].points.resize(n);
+    for (size_t i = 0; i < n; ++i) {
+      const size_t src = p.patch.reversed(k) ? n - 1 - i : i;
+      e[k].points[i] = cs.points[src];
+      e[k].t[i] = p.patch.patch_param(k, cs.u[src]);
+    }
+    e[k].t.front() = 0.0;
+    e[k].t.back() = 1.0;
+  }
+  return e;
+}
+
+StructuredGrid patch_grid(const Model& m, const CurveSampling& s, Index patch) {
+  return m.patches[patch].patch.grid(patch_edge_samples(m, s, patch));
+}
+
+}  // namespace sbrm

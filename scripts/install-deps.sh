@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages sbrm needs, only those that are missing (idempotent).
+# Each package and why it is here is listed in the README ("Dependencies").
+set -euo pipefail
+pkgs=(
+  cmake make g++ ccache pkg-config      # build
+  libeigen3-dev                          # linear algebra (NURBS fitting, later the solver)
+  libyaml-cpp-dev                        # model file parser (YAML 1.2, reads JSON too), with line/column marks
+  libfmt-dev                             # message formatting
+  nlohmann-json3-dev                     # report.json
+  libcli11-dev                           # command line
+  libgtest-dev libgmock-dev              # unit tests
+  libbenchmark-dev                       # test/bench (Google Benchmark)
+  python3 python3-meshio python3-numpy python3-yaml  # independent readers in tests
+)
+missing=()
+for p in "${pkgs[@]}"; do
+  [[ "$p" == \#* ]] && continue
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+if ((${#missing[@]})); then
+  echo "install-deps: installing ${missing[*]}"
+  if [[ $(id -u) -ne 0 ]]; then SUDO=sudo; else SUDO=; fi
+  export DEBIAN_FRONTEND=noninteractive
+  $SUDO apt-get update -qq
+  $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi

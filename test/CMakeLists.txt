@@ -1,0 +1,21 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_executable(sbrm_unit_tests
+  core/nurbs_curve_test.cpp
+  core/nurbs_fit_test.cpp
+  core/coons_patch_test.cpp
+  core/model_test.cpp
+  meshing/curve_sampling_test.cpp
+  solver/buckley_leverett_test.cpp
+)
+target_link_libraries(sbrm_unit_tests PRIVATE sbrm::core sbrm::meshing sbrm::solver GTest::gmock GTest::gtest_main sbrm_warnings)
+target_compile_definitions(sbrm_unit_tests PRIVATE SBRM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(sbrm_unit_tests DISCOVERY_TIMEOUT 60)
+
+if(SBRM_BUILD_APPS)
+  add_subdirectory(apps)
+endif()
+if(SBRM_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

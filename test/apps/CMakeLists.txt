@@ -1,0 +1,44 @@
+# End-to-end tests of the sbrm program.
+find_program(SBRM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT SBRM_PYTHON)
+  find_program(SBRM_PYTHON python3 REQUIRED)
+endif()
+execute_process(COMMAND ${SBRM_PYTHON} -c "import meshio, numpy, yaml" RESULT_VARIABLE py_ok OUTPUT_QUIET ERROR_QUIET)
+if(NOT py_ok EQUAL 0)
+  message(FATAL_ERROR "${SBRM_PYTHON} cannot import meshio, numpy and yaml: install python3-meshio python3-numpy python3-yaml")
+endif()
+
+# One test per broken model: `sbrm check` must fail with the message the model's header expects.
+file(GLOB broken_models CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/data/broken/*)
+foreach(model IN LISTS broken_models)
+  get_filename_component(stem ${model} NAME_WE)
+  set(extra "")
+  if(stem STREQUAL "not_json")
+    set(extra "-DEXPECT=not valid YAML or JSON")
+  elseif(stem STREQUAL "zero_bytes")
+    set(extra "-DEXPECT=the file is empty")
+  endif()
+  add_test(NAME broken.${stem}
+           COMMAND ${CMAKE_COMMAND} -DSBRM=$<TARGET_FILE:sbrm> -DMODEL=${model} ${extra}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_error.cmake)
+endforeach()
+
+# Every example model passes the check.
+file(GLOB_RECURSE example_models CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/data/paper/*.yaml
+     ${PROJECT_SOURCE_DIR}/data/examples/*.yaml)
+foreach(model IN LISTS example_models)
+  get_filename_component(stem ${model} NAME_WE)
+  get_filename_component(dir ${model} DIRECTORY)
+  get_filename_component(dir ${dir} NAME)
+  add_test(NAME check.${dir}.${stem} COMMAND sbrm check ${model})
+  set_tests_properties(check.${dir}.${stem} PROPERTIES PASS_REGULAR_EXPRESSION ": ok")
+endforeach()
+
+add_test(NAME build.paper.meshio_readback
+         COMMAND ${SBRM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/build_readback_test.py $<TARGET_FILE:sbrm>
+                 ${PROJECT_SOURCE_DIR}/data/paper/model.yaml ${CMAKE_CURRENT_BINARY_DIR}/readback_paper)
+foreach(case json failed_build_leaves_nothing rebuild_replaces_outputs)
+  add_test(NAME cli.${case}
+           COMMAND ${SBRM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.py $<TARGET_FILE:sbrm>
+                   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_${case} ${case})
+endforeach()

@@ -1,0 +1,53 @@
+#!/usr/bin/python3
+"""End-to-end checks of the command line: JSON input, and failed runs leave nothing behind.
+Usage: cli_test.py SBRM SOURCE_DIR WORKDIR CASE
+"""
+import json
+import os
+import shutil
+import subprocess
+import sys
+
+import yaml
+
+sbrm, src, work, case = sys.argv[1:5]
+shutil.rmtree(work, ignore_errors=True)
+os.makedirs(work)
+
+
+def run(*args):
+    return subprocess.run([sbrm, *args], capture_output=True, text=True, timeout=120)
+
+
+if case == "json":
+    # The paper's model converted to JSON by PyYAML + json: the same model, read from JSON.
+    model = yaml.safe_load(open(os.path.join(src, "data/paper/model.yaml")))
+    path = os.path.join(work, "paper.json")
+    json.dump(model, open(path, "w"), indent=1)
+    r = run("check", path)
+    assert r.returncode == 0, r.stderr
+    assert "24 curves, 7 patches, 4 regions" in r.stdout, r.stdout
+    ry = run("check", os.path.join(src, "data/paper/model.yaml"))
+    assert ry.stdout.split("\n")[1:] == r.stdout.split("\n")[1:], (ry.stdout, r.stdout)
+elif case == "failed_build_leaves_nothing":
+    out = os.path.join(work, "out")
+    r = run("build", os.path.join(src, "data/broken/corners_do_not_meet.yaml"), "-o", out)
+    assert r.returncode == 1, (r.returncode, r.stderr)
+    assert "corner (u=1,v=0)" in r.stderr and "nothing was written" in r.stderr, r.stderr
+    assert not os.path.exists(out) or os.listdir(out) == [], os.listdir(out)
+    # An output folder that cannot be created is an error with a message, not a crash.
+    blocker = os.path.join(work, "file")
+    open(blocker, "w").write("x")
+    r = run("build", os.path.join(src, "data/paper/model.yaml"), "-o", os.path.join(blocker, "sub"))
+    assert r.returncode == 2 and "cannot create the output folder" in r.stderr, (r.returncode, r.stderr)
+elif case == "rebuild_replaces_outputs":
+    out = os.path.join(work, "out")
+    for model in ("data/examples/layered_box.yaml", "data/paper/model.yaml"):
+        r = run("build", os.path.join(src, model), "-o", out)
+        assert r.returncode == 0, r.stderr
+    rep = json.load(open(os.path.join(out, "report.json")))
+    assert rep["counts"]["curves"] == 24, rep["counts"]
+    assert not [f for f in os.listdir(out) if f.startswith(".sbrm-staging")], os.listdir(out)
+else:
+    sys.exit(f"unknown case {case}")
+print("ok:", case)
