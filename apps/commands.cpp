@@ -9,6 +9,10 @@
 #include "core/io/vtu_writer.hpp"
 #include "core/model.hpp"
 #include "meshing/curve_sampling.hpp"
+#include "meshing/plc.hpp"
+#include "meshing/plc_check.hpp"
+#include "meshing/plc_writers.hpp"
+#include "meshing/surface_assembly.hpp"
 
 namespace sbrm::app {
 
@@ -38,16 +42,114 @@ void print_model_line(const Model& m) {
                            m.regions.size(), m.wells.size(), box_text(m.box));
 }
 
+// Everything from the model to the checked PLC, timed.
+struct SurfaceStages {
+  CurveSampling sampling;
+  SurfaceMesh surface;
+  Plc plc;
+  PlcCheckResult check;
+};
+
+SurfaceStages surface_stages(const Model& m, nlohmann::ordered_json& timings) {
+  SurfaceStages st;
+  auto t0 = Clock::now();
+  st.sampling = sample_curves(m);
+  timings["sampling_s"] = seconds_since(t0);
+  t0 = Clock::now();
+  st.surface = build_surface_mesh(m, st.sampling);
+  timings["surface_mesh_s"] = seconds_since(t0);
+  t0 = Clock::now();
+  st.plc = build_plc(m, st.surface);
+  timings["plc_s"] = seconds_since(t0);
+  t0 = Clock::now();
+  st.check = check_plc(st.plc, m.mesh.tolerance);
+  timings["plc_check_s"] = seconds_since(t0);
+  return st;
+}
+
+// PLC problems as errors, located at the first patch involved (its line in the model file).
+int report_plc_problems(const Model& m, const SurfaceStages& st, const char* command) {
+  for (const auto& p : st.check.problems) {
+    SourceLocation where{m.file, 0, 0};
+    for (int s : p.surfaces)
+      if (st.plc.surfaces[s].kind == SurfaceKind::Patch) {
+        where = m.patches[st.plc.surfaces[s].source].where;
+        break;
+      }
+    std::cerr << "error: " << Diagnostic{where, "PLC check (" + p.kind + ")", p.message}.str() << "\n";
+  }
+  std::cerr << fmt::format("sbrm {}: the PLC of {} fails its check: {} problem{}{}\n", command, m.file,
+                           st.check.num_problems_found + st.plc.problems.size(),
+                           st.check.num_problems_found + st.plc.problems.size() == 1 ? "" : "s",
+                           std::string_view(command) == "check" ? "" : "; nothing was written");
+  return 1;
+}
+
+nlohmann::ordered_json plc_json(const SurfaceStages& st) {
+  const Plc& plc = st.plc;
+  nlohmann::ordered_json j;
+  j["points"] = plc.points.size();
+  j["triangles"] = plc.triangles.size();
+  j["surface_quads"] = st.surface.quads.size();
+  j["surface_triangles"] = st.surface.tris.size();
+  j["side_steiner_points"] = st.surface.num_steiner_side_points;
+  j["nonmanifold_edges"] = plc.num_nonmanifold_edges;
+  j["open_edges"] = plc.num_open_edges;
+  j["quad_nonplanarity"] = {{"max", plc.max_quad_nonplanarity}, {"mean", plc.mean_quad_nonplanarity}};
+  j["quad_split_rule"] = "shorter diagonal (ties: corners 0-2)";
+  auto& surf = j["surfaces"] = nlohmann::ordered_json::array();
+  std::vector<size_t> count(plc.surfaces.size(), 0);
+  for (int s : plc.triangle_surface) ++count[s];
+  for (size_t s = 0; s < plc.surfaces.size(); ++s)
+    surf.push_back({{"id", s}, {"name", plc.surfaces[s].name},
+                    {"kind", plc.surfaces[s].kind == SurfaceKind::Patch ? "patch" : "side"},
+                    {"marker", s + 1}, {"triangles", count[s]}});
+  auto& reg = j["regions"] = nlohmann::ordered_json::array();
+  double sum = 0;
+  for (size_t r = 0; r < plc.seeds.size(); ++r) {
+    reg.push_back({{"id", r}, {"name", plc.region_names[r]}, {"attribute", r + 1},
+                   {"seed", {plc.seeds[r].x, plc.seeds[r].y, plc.seeds[r].z}}, {"volume_m3", plc.region_volume[r]}});
+    sum += plc.region_volume[r];
+  }
+  j["enclosed_volume_m3"] = plc.enclosed_volume;
+  j["region_volume_sum_m3"] = sum;
+  j["cells"] = plc.num_cells;
+  auto probs = nlohmann::ordered_json::array();
+  for (const auto& p : st.check.problems)
+    probs.push_back({{"kind", p.kind}, {"message", p.message}, {"where", {p.where.x, p.where.y, p.where.z}},
+                     {"surfaces", p.surfaces}});
+  j["check"] = {{"ok", st.check.ok()}, {"pairs_tested", st.check.pairs_tested}, {"problems", probs}};
+  return j;
+}
+
+void print_plc_lines(const SurfaceStages& st) {
+  const Plc& plc = st.plc;
+  std::cout << fmt::format("  surface   {} quads on patches, {} triangles on the 4 sides ({} Steiner points inside the sides)\n",
+                           st.surface.quads.size(), st.surface.tris.size(), st.surface.num_steiner_side_points);
+  std::cout << fmt::format("  PLC       {} points, {} triangles, {} junction edges (3+ facets), quad non-planarity max {:.3g}\n",
+                           plc.points.size(), plc.triangles.size(), plc.num_nonmanifold_edges, plc.max_quad_nonplanarity);
+  std::string regions;
+  for (size_t r = 0; r < plc.seeds.size(); ++r)
+    regions += fmt::format("{}{} {:.6g} m^3", r ? ", " : "", plc.region_names[r], plc.region_volume[r]);
+  std::cout << fmt::format("  regions   {}; enclosed {:.9g} m^3\n", regions, plc.enclosed_volume);
+  std::cout << fmt::format("  check     {} ({} candidate facet pairs tested exactly)\n",
+                           st.check.ok() ? "ok: no open edges, no self-intersections, one seed per cell" : "FAILED",
+                           st.check.pairs_tested);
+}
+
 }  // namespace
 
 int check(const std::string& path) {
   try {
     const Model m = read_model(path);
-    const CurveSampling s = sample_curves(m);  // counts must agree across shared curves
+    nlohmann::ordered_json timings;
+    const SurfaceStages st = surface_stages(m, timings);
+    if (!st.check.ok()) return report_plc_problems(m, st, "check");
     std::cout << "sbrm check " << path << ": ok\n";
     print_model_line(m);
-    std::cout << fmt::format("  sampling  {} points on {} curves (target edge length {:g} m)\n", s.num_points(),
-                             m.curves.size(), m.edge_length());
+    std::cout << fmt::format("  sampling  {} points on {} curves (target edge length {:g} m)\n",
+                             st.sampling.num_points(), m.curves.size(), m.edge_length());
+    print_plc_lines(st);
     return 0;
   } catch (const InvalidInput& e) {
     return report_invalid(e, path, "check");
@@ -62,9 +164,9 @@ int build(const std::string& path, const std::string& out_dir) {
     const Model m = read_model(path);
     timings["parse_s"] = seconds_since(t0);
 
-    t0 = Clock::now();
-    const CurveSampling s = sample_curves(m);
-    timings["sampling_s"] = seconds_since(t0);
+    const SurfaceStages st = surface_stages(m, timings);
+    if (!st.check.ok()) return report_plc_problems(m, st, "build");
+    const CurveSampling& s = st.sampling;
 
     t0 = Clock::now();
     std::vector<StructuredGrid> grids;
@@ -104,6 +206,8 @@ int build(const std::string& path, const std::string& out_dir) {
     }
     pv.cell_fields.push_back(int_field("patch_id", std::move(patch_id)));
     write_vtu(out.file("patches.vtu"), pv);
+    write_surface_vtu(out.file("surface.vtu"), st.surface, st.plc);
+    write_poly(out.file("model.poly"), st.plc);
     timings["write_s"] = seconds_since(t0);
     timings["total_s"] = seconds_since(t_start);
 
@@ -138,8 +242,9 @@ int build(const std::string& path, const std::string& out_dir) {
                     {"grid", {grids[p].nu, grids[p].nv}}, {"quads", grids[p].num_quads()},
                     {"max_corner_gap_m", pd.patch.orientation().max_gap()}});
     }
+    r["plc"] = plc_json(st);
     r["timings"] = timings;
-    r["files"] = {"curves.vtu", "patches.vtu", "report.json"};
+    r["files"] = {"curves.vtu", "patches.vtu", "surface.vtu", "model.poly", "report.json"};
     write_text_file(out.file("report.json"), r.dump(2) + "\n");
     out.commit();
 
@@ -152,7 +257,8 @@ int build(const std::string& path, const std::string& out_dir) {
     for (size_t p = 0; p < grids.size(); ++p)
       grid_list += fmt::format("{}{} {}x{}", p ? ", " : "", m.patches[p].name, grids[p].nu, grids[p].nv);
     std::cout << fmt::format("  patches   {} quads on {} grid points: {}\n", quads, pv.points.size(), grid_list);
-    std::cout << fmt::format("  wrote     {}/curves.vtu, patches.vtu, report.json\n", out_dir);
+    print_plc_lines(st);
+    std::cout << fmt::format("  wrote     {}/curves.vtu, patches.vtu, surface.vtu, model.poly, report.json\n", out_dir);
     std::cout << fmt::format("  time      {:.3f} s\n", seconds_since(t_start));
     return 0;
   } catch (const InvalidInput& e) {

@@ -67,6 +67,15 @@ CurveSampling sample_curves(const Model& m) {
     Index r = uf.find(static_cast<Index>(c));
     count[r] = std::max({count[r], by_length, 2});
   }
+  // Curve ends that meet (within the tolerance) become one point, bit for bit: the first end
+  // seen is the representative of every end within the tolerance of it.
+  std::vector<Vec3> ends;
+  auto snap = [&](const Vec3& p) {
+    for (const Vec3& e : ends)
+      if (distance(e, p) <= m.mesh.tolerance) return e;
+    ends.push_back(p);
+    return p;
+  };
   CurveSampling s;
   s.curves.resize(nc);
   s.count_class.resize(nc);
@@ -87,8 +96,8 @@ CurveSampling sample_curves(const Model& m) {
     }
     cs.points.resize(n);
     for (int i = 0; i < n; ++i) cs.points[i] = curve.point(cs.u[i]);
-    cs.points.front() = curve.start();
-    cs.points.back() = curve.end();
+    cs.points.front() = snap(curve.start());
+    cs.points.back() = snap(curve.end());
   }
   return s;
 }

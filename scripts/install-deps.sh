@@ -9,6 +9,8 @@ pkgs=(
   libfmt-dev                             # message formatting
   nlohmann-json3-dev                     # report.json
   libcli11-dev                           # command line
+  libcgal-dev libgmp-dev libmpfr-dev libboost-dev  # CGAL 5.5: constrained Delaunay (sides), exact PLC checks
+  tetgen                                 # the tetgen program: reads our .poly back, `tetgen -d` in tests and benchmarks
   libgtest-dev libgmock-dev              # unit tests
   libbenchmark-dev                       # test/bench (Google Benchmark)
   python3 python3-meshio python3-numpy python3-yaml  # independent readers in tests

@@ -1,0 +1,60 @@
+#pragma once
+/// \file plc.hpp
+/// The piecewise linear complex (PLC) handed to the volume meshers: every surface-mesh facet as
+/// triangles (a quad splits along its shorter diagonal, the fixed rule), a surface marker per
+/// triangle, the region seeds, and, computed from the geometry, the region on each side of every
+/// triangle and the exact volume of every region (divergence theorem).
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "core/model.hpp"
+#include "core/surface_mesh.hpp"
+
+namespace sbrm {
+
+inline constexpr int kOutside = -1;   ///< outside the model's outer boundary
+inline constexpr int kNoRegion = -2;  ///< a closed cell of space that no seed marks
+
+/// One problem found in a PLC: its class, a message in the model's words, where, which surfaces.
+struct PlcProblem {
+  std::string kind;  ///< open_edge, duplicate_points, degenerate_facet, t_junction, intersection,
+                     ///< seed_on_surface, seed_outside, two_seeds, no_seed
+  std::string message;
+  Vec3 where;
+  std::vector<int> surfaces;
+};
+
+struct Plc {
+  std::vector<Vec3> points;
+  std::vector<std::array<Index, 3>> triangles;
+  std::vector<int> triangle_surface;           ///< size num_triangles: surface id (SurfaceMesh::surfaces)
+  std::vector<Index> triangle_facet;           ///< surface-mesh facet: quads 0..Q-1, then triangles
+  std::vector<SurfaceInfo> surfaces;
+  std::vector<Vec3> seeds;                     ///< one per model region
+  std::vector<std::string> region_names;
+  /// Region on the side the triangle's normal points to ([0]) and on the other side ([1]):
+  /// a region index, kOutside or kNoRegion.
+  std::vector<std::array<int, 2>> triangle_regions;
+  std::vector<double> region_volume;           ///< [m^3] per region
+  double enclosed_volume = 0;                  ///< [m^3] inside the outer boundary
+  int num_cells = 0;                           ///< closed cells of space inside the outer boundary
+  size_t num_open_edges = 0;
+  size_t num_nonmanifold_edges = 0;            ///< edges with more than two facets (junctions)
+  double max_quad_nonplanarity = 0;            ///< max over quads of d / diagonal (see plc.cpp)
+  double mean_quad_nonplanarity = 0;
+  std::vector<PlcProblem> problems;            ///< topology problems found while building
+
+  /// Surfaces (names) on either side: "lower|upper".
+  std::string surface_name(int s) const { return surfaces[s].name; }
+};
+
+/// Relative non-planarity of a quad: the distance d of its corners from the plane through their
+/// centroid parallel to both diagonals (all four corners lie at the same distance d from it),
+/// divided by the longer diagonal.
+double quad_nonplanarity(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
+
+Plc build_plc(const Model& model, const SurfaceMesh& surface);
+
+}  // namespace sbrm

@@ -1,0 +1,187 @@
+// Exact PLC self-intersection check. CGAL stays inside this file.
+
+#include "meshing/plc_check.hpp"
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/box_intersection_d.h>
+#include <CGAL/intersections.h>
+
+#include <cmath>
+#include <fmt/format.h>
+#include <map>
+#include <unordered_map>
+
+namespace sbrm {
+namespace {
+
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+using P3 = K::Point_3;
+using Box = CGAL::Box_intersection_d::Box_with_info_d<double, 3, Index>;
+
+P3 cg(const Vec3& p) { return {p.x, p.y, p.z}; }
+std::string fmt_point(const Vec3& p) { return fmt::format("({:.6g}, {:.6g}, {:.6g})", p.x, p.y, p.z); }
+
+// Does the ray from v towards a (a coplanar with triangle (v, c, d)) start into the closed
+// sector of that triangle at v? Exact.
+bool ray_in_sector(const P3& v, const P3& a, const P3& c, const P3& d) {
+  if (CGAL::orientation(v, c, d, a) != CGAL::COPLANAR) return false;
+  // a on the same side of line vc as d (or on it), and on the same side of line vd as c.
+  const auto s1 = CGAL::coplanar_orientation(v, c, d, a);
+  const auto s2 = CGAL::coplanar_orientation(v, d, c, a);
+  if (s1 == CGAL::NEGATIVE || s2 == CGAL::NEGATIVE) return false;
+  if (s1 == CGAL::COLLINEAR && s2 == CGAL::COLLINEAR) return false;  // degenerate
+  if (s1 == CGAL::COLLINEAR) return CGAL::angle(c, v, a) == CGAL::ACUTE;  // along ray v->c, not away
+  if (s2 == CGAL::COLLINEAR) return CGAL::angle(d, v, a) == CGAL::ACUTE;
+  return true;
+}
+
+}  // namespace
+
+PlcCheckResult check_plc(const Plc& plc, double tol, size_t max_reported) {
+  PlcCheckResult res;
+  res.problems = plc.problems;
+  const auto& P = plc.points;
+  const auto& T = plc.triangles;
+  std::map<std::string, size_t> per_kind;
+  auto report = [&](PlcProblem p) {
+    ++res.num_problems_found;
+    if (per_kind[p.kind]++ < max_reported) res.problems.push_back(std::move(p));
+  };
+  auto sname = [&](int s) { return plc.surfaces[s].name; };
+
+  // Duplicate points: distinct points closer than the tolerance (hash grid of cell = tolerance).
+  {
+    struct Cell { long long i, j, k; bool operator==(const Cell& o) const { return i == o.i && j == o.j && k == o.k; } };
+    struct H { size_t operator()(const Cell& c) const { return std::hash<long long>()(c.i * 73856093LL ^ c.j * 19349663LL ^ c.k * 83492791LL); } };
+    std::unordered_multimap<Cell, Index, H> grid;
+    auto cell = [&](const Vec3& p) { return Cell{(long long)std::floor(p.x / tol), (long long)std::floor(p.y / tol), (long long)std::floor(p.z / tol)}; };
+    for (size_t i = 0; i < P.size(); ++i) {
+      const Cell c = cell(P[i]);
+      for (long long di = -1; di <= 1; ++di)
+        for (long long dj = -1; dj <= 1; ++dj)
+          for (long long dk = -1; dk <= 1; ++dk) {
+            auto range = grid.equal_range({c.i + di, c.j + dj, c.k + dk});
+            for (auto it = range.first; it != range.second; ++it)
+              if (distance(P[it->second], P[i]) <= tol)
+                report({"duplicate_points",
+                        fmt::format("points {} and {} are {:.3g} m apart, closer than the tolerance {:g} m but not the "
+                                    "same point (curves that should meet do not share their end points?)",
+                                    fmt_point(P[it->second]), fmt_point(P[i]), distance(P[it->second], P[i]), tol),
+                        P[i], {}});
+          }
+      grid.emplace(c, static_cast<Index>(i));
+    }
+  }
+
+  // Degenerate facets.
+  std::vector<bool> degenerate(T.size(), false);
+  for (size_t t = 0; t < T.size(); ++t) {
+    const auto& v = T[t];
+    if (v[0] == v[1] || v[1] == v[2] || v[0] == v[2] || CGAL::collinear(cg(P[v[0]]), cg(P[v[1]]), cg(P[v[2]]))) {
+      degenerate[t] = true;
+      report({"degenerate_facet",
+              fmt::format("a facet of surface '{}' at {} has collinear corners (zero area)", sname(plc.triangle_surface[t]),
+                          fmt_point(P[v[0]])),
+              P[v[0]], {plc.triangle_surface[t]}});
+    }
+  }
+
+  // Broad phase.
+  std::vector<Box> boxes;
+  boxes.reserve(T.size());
+  for (size_t t = 0; t < T.size(); ++t) {
+    if (degenerate[t]) continue;
+    const auto& v = T[t];
+    CGAL::Bbox_3 bb = cg(P[v[0]]).bbox() + cg(P[v[1]]).bbox() + cg(P[v[2]]).bbox();
+    boxes.emplace_back(bb, static_cast<Index>(t));
+  }
+  std::vector<std::pair<Index, Index>> candidates;
+  CGAL::box_self_intersection_d(boxes.begin(), boxes.end(),
+                                [&](const Box& a, const Box& b) { candidates.emplace_back(a.info(), b.info()); });
+  res.pairs_tested = candidates.size();
+
+  // Narrow phase, exact.
+  for (auto [ta, tb] : candidates) {
+    const auto& a = T[ta];
+    const auto& b = T[tb];
+    int shared = 0;
+    int ia[3] = {-1, -1, -1};  // for each vertex of a: index in b, or -1
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        if (a[i] == b[j]) {
+          ia[i] = j;
+          ++shared;
+        }
+    const P3 A[3] = {cg(P[a[0]]), cg(P[a[1]]), cg(P[a[2]])};
+    const P3 B[3] = {cg(P[b[0]]), cg(P[b[1]]), cg(P[b[2]])};
+    bool bad = false;
+    Vec3 where;
+    const char* kind = "intersection";
+    if (shared == 3) {
+      bad = true;
+      where = P[a[0]];
+      kind = "duplicate_facet";
+    } else if (shared == 2) {
+      // Shared edge: they overlap only if coplanar with both third vertices on one side of it.
+      int ka = 0, kb = 0;
+      for (int i = 0; i < 3; ++i) if (ia[i] < 0) ka = i;
+      bool in_b[3] = {false, false, false};
+      for (int i = 0; i < 3; ++i) if (ia[i] >= 0) in_b[ia[i]] = true;
+      for (int j = 0; j < 3; ++j) if (!in_b[j]) kb = j;
+      const P3& e0 = A[(ka + 1) % 3];
+      const P3& e1 = A[(ka + 2) % 3];
+      if (CGAL::orientation(e0, e1, A[ka], B[kb]) == CGAL::COPLANAR &&
+          CGAL::coplanar_orientation(e0, e1, A[ka], B[kb]) == CGAL::POSITIVE) {
+        bad = true;
+        where = P[b[kb]];
+        kind = "overlap";
+      }
+    } else if (shared == 1) {
+      int va = 0, vb = 0;
+      for (int i = 0; i < 3; ++i) if (ia[i] >= 0) { va = i; vb = ia[i]; }
+      const P3& v = A[va];
+      const P3 &a1 = A[(va + 1) % 3], &a2 = A[(va + 2) % 3];
+      const P3 &b1 = B[(vb + 1) % 3], &b2 = B[(vb + 2) % 3];
+      const K::Triangle_3 ta3(A[0], A[1], A[2]), tb3(B[0], B[1], B[2]);
+      if (CGAL::do_intersect(K::Segment_3(a1, a2), tb3)) { bad = true; where = 0.5 * (P[a[(va + 1) % 3]] + P[a[(va + 2) % 3]]); }
+      else if (CGAL::do_intersect(K::Segment_3(b1, b2), ta3)) { bad = true; where = 0.5 * (P[b[(vb + 1) % 3]] + P[b[(vb + 2) % 3]]); }
+      else if (ray_in_sector(v, a1, b1, b2) || ray_in_sector(v, a2, b1, b2) || ray_in_sector(v, b1, a1, a2) ||
+               ray_in_sector(v, b2, a1, a2)) {
+        bad = true;
+        where = P[a[va]];
+        kind = "overlap";
+      }
+    } else {
+      if (CGAL::do_intersect(K::Triangle_3(A[0], A[1], A[2]), K::Triangle_3(B[0], B[1], B[2]))) {
+        bad = true;
+        // A vertex of one lying on the other is a T-junction; otherwise a crossing.
+        where = P[a[0]];
+        for (int i = 0; i < 3 && kind[0] == 'i'; ++i) {
+          if (K::Triangle_3(B[0], B[1], B[2]).has_on(A[i])) { kind = "t_junction"; where = P[a[i]]; }
+          else if (K::Triangle_3(A[0], A[1], A[2]).has_on(B[i])) { kind = "t_junction"; where = P[b[i]]; }
+        }
+        if (kind[0] == 'i') {
+          const auto r = CGAL::intersection(K::Triangle_3(A[0], A[1], A[2]), K::Triangle_3(B[0], B[1], B[2]));
+          if (r) {
+            if (const P3* p = boost::get<P3>(&*r)) where = {p->x(), p->y(), p->z()};
+            else if (const K::Segment_3* s = boost::get<K::Segment_3>(&*r)) where = {s->source().x(), s->source().y(), s->source().z()};
+          }
+        }
+      }
+    }
+    if (!bad) continue;
+    const int sa = plc.triangle_surface[ta], sb = plc.triangle_surface[tb];
+    const std::string what = std::string(kind) == "t_junction"
+                                 ? "meet in a T-junction (a vertex of one lies on the other but is not its vertex)"
+                                 : std::string(kind) == "overlap" ? "overlap" : std::string(kind) == "duplicate_facet" ? "repeat a facet" : "intersect";
+    const std::string surf = sa == sb ? fmt::format("two facets of surface '{}'", sname(sa))
+                                      : fmt::format("surfaces '{}' and '{}'", sname(sa), sname(sb));
+    report({kind, fmt::format("{} {} near {}; expected facets to meet only in shared vertices and edges "
+                              "(define the intersection curve and split the surfaces along it, paper figure 2)",
+                              surf, what, fmt_point(where)),
+            where, sa == sb ? std::vector<int>{sa} : std::vector<int>{sa, sb}});
+  }
+  return res;
+}
+
+}  // namespace sbrm

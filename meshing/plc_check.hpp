@@ -1,0 +1,25 @@
+#pragma once
+/// \file plc_check.hpp
+/// Exact self-intersection checks of a PLC: broad phase CGAL box_intersection_d, narrow phase
+/// exact predicates (Epick), with shared vertices and edges handled explicitly (a PLC with
+/// internal surfaces is non-manifold, so mesh-based self-intersection helpers do not apply).
+
+#include <vector>
+
+#include "meshing/plc.hpp"
+
+namespace sbrm {
+
+struct PlcCheckResult {
+  std::vector<PlcProblem> problems;  ///< the PLC's topology problems, then the geometric ones
+  size_t pairs_tested = 0;           ///< candidate pairs from the broad phase
+  size_t num_problems_found = 0;     ///< before truncation of the list (max_reported)
+  bool ok() const { return problems.empty(); }
+};
+
+/// Duplicate points (distinct points within `tolerance`), degenerate (collinear) facets, and
+/// triangles meeting other than in shared vertices and edges: T-junctions (a vertex on another
+/// triangle's edge or face) and intersections. Reports at most max_reported problems per class.
+PlcCheckResult check_plc(const Plc& plc, double tolerance, size_t max_reported = 20);
+
+}  // namespace sbrm
