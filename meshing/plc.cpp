@@ -185,8 +185,8 @@ Plc build_plc(const Model& m, const SurfaceMesh& sm) {
     if (best <= tol) {
       const int surf = plc.triangle_surface[best_t];
       plc.problems.push_back({"seed_on_surface",
-                              fmt::format("{}: seed {} lies on surface '{}' (within {:g} m); expected a point strictly "
-                                          "inside the region", obj, fmt_point(s), sm.surfaces[surf].name, best),
+                              fmt::format("{}: seed {} lies on surface '{}' (at a distance of {:.3g} m, within the tolerance); "
+                                          "expected a point strictly inside the region", obj, fmt_point(s), sm.surfaces[surf].name, best),
                               s, {surf}});
       continue;
     }

@@ -6,6 +6,7 @@
 #include <CGAL/box_intersection_d.h>
 #include <CGAL/intersections.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
 #include <map>
@@ -42,10 +43,23 @@ PlcCheckResult check_plc(const Plc& plc, double tol, size_t max_reported) {
   res.problems = plc.problems;
   const auto& P = plc.points;
   const auto& T = plc.triangles;
-  std::map<std::string, size_t> per_kind;
+  // At most 3 problems per class and pair of surfaces (and max_reported in all) are listed;
+  // the rest are counted and summarised per class and pair at the end.
+  std::map<std::string, size_t> per_key;
+  std::map<std::string, PlcProblem> first_of_key;
+  size_t listed = 0;
   auto report = [&](PlcProblem p) {
     ++res.num_problems_found;
-    if (per_kind[p.kind]++ < max_reported) res.problems.push_back(std::move(p));
+    std::string key = p.kind;
+    for (int s : p.surfaces) key += "|" + std::to_string(s);
+    first_of_key.emplace(key, p);
+    const bool repeat = std::any_of(res.problems.begin(), res.problems.end(),
+                                    [&](const PlcProblem& q) { return q.message == p.message; });
+    if (repeat) return;  // the same message from another pair of facets at the same point
+    if (per_key[key]++ < 3 && listed < max_reported) {
+      ++listed;
+      res.problems.push_back(std::move(p));
+    }
   };
   auto sname = [&](int s) { return plc.surfaces[s].name; };
 
@@ -180,6 +194,15 @@ PlcCheckResult check_plc(const Plc& plc, double tol, size_t max_reported) {
                               "(define the intersection curve and split the surfaces along it, paper figure 2)",
                               surf, what, fmt_point(where)),
             where, sa == sb ? std::vector<int>{sa} : std::vector<int>{sa, sb}});
+  }
+  for (const auto& [key, n] : per_key) {
+    if (n <= 3) continue;
+    const PlcProblem& f = first_of_key[key];
+    std::string where;
+    for (int s : f.surfaces) where += (where.empty() ? "'" : " and '") + sname(s) + "'";
+    res.problems.push_back({f.kind, fmt::format("... {} {} problems in all{}{}", n, f.kind,
+                                                where.empty() ? "" : " between ", where),
+                            f.where, f.surfaces});
   }
   return res;
 }

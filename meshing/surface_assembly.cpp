@@ -92,9 +92,9 @@ SurfaceMesh build_surface_mesh(const Model& m, const CurveSampling& s, const Sur
     std::sort(ends.begin(), ends.end(), [&](Index a, Index c) { return sm.points[a].z < sm.points[c].z; });
     ends.erase(std::unique(ends.begin(), ends.end()), ends.end());
     if (ends.size() < 2)
-      throw InvalidInput(fmt::format(
+      throw InvalidInput({{{m.file, 0, 0}, "box", fmt::format(
           "no two curves end on the vertical box edge at x = {:g}, y = {:g}; expected the bottom and the top "
-          "curves of the two sides meeting there (at least) to end on it", cx[k], cy[k]));
+          "curves of the two sides meeting there (at least) to end on it", cx[k], cy[k])}});
     std::vector<Index>& line = corner_line[k];
     line.push_back(ends[0]);
     for (size_t e = 1; e < ends.size(); ++e) {
@@ -152,20 +152,25 @@ SurfaceMesh build_surface_mesh(const Model& m, const CurveSampling& s, const Sur
       p[axis] = value;
       p[u_axis] = cr->point[0];
       p.z = cr->point[1];
+      // Located at the first curve involved (its line in the model file).
+      const int tag = cr->tag_a >= 0 ? cr->tag_a : cr->tag_b;
+      const SourceLocation where = tag >= 0 ? m.curves[tag].where : SourceLocation{m.file, 0, 0};
       if (cr->tag_a == cr->tag_b)
-        throw InvalidInput(fmt::format("{} crosses itself on {} near {}; expected a simple curve",
-                                       tag_name(cr->tag_a), side_name(side), fmt_point(p)));
-      throw InvalidInput(fmt::format(
-          "{} and {} cross on {} near {}; expected them to meet only at shared end points (split both at the "
-          "crossing, or end one on the other, as in the paper's figure 2)",
-          tag_name(cr->tag_a), tag_name(cr->tag_b), side_name(side), fmt_point(p)));
+        throw InvalidInput({{where, side_name(side),
+                             fmt::format("{} crosses itself near {}; expected a simple curve",
+                                         tag_name(cr->tag_a), fmt_point(p))}});
+      throw InvalidInput({{where, side_name(side),
+                           fmt::format("{} and {} cross near {}; expected them to meet only at shared end points "
+                                       "(split both at the crossing, or end one on the other, as in the paper's "
+                                       "figure 2)",
+                                       tag_name(cr->tag_a), tag_name(cr->tag_b), fmt_point(p))}});
     }
     const TriMesh2 t = constrained_delaunay(g, cdt);
     if (t.triangles.empty())
-      throw InvalidInput(fmt::format(
-          "{} is not closed: the {} curve(s) lying on it and its two vertical box edges enclose no area; expected "
-          "a bottom and a top curve on every side, ending on the vertical box edges",
-          side_name(side), curves_on_side));
+      throw InvalidInput({{{m.file, 0, 0}, side_name(side), fmt::format(
+          "the side is not closed: the {} curve(s) lying on it and its two vertical box edges enclose no area; "
+          "expected a bottom and a top curve on every side, ending on the vertical box edges",
+          curves_on_side)}});
     for (size_t i = g.points.size(); i < t.points.size(); ++i) {
       Vec3 p;
       p[axis] = value;

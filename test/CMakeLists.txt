@@ -7,6 +7,8 @@ add_executable(sbrm_unit_tests
   core/coons_patch_test.cpp
   core/model_test.cpp
   meshing/curve_sampling_test.cpp
+  meshing/plc_test.cpp
+  meshing/cdt2_test.cpp
   solver/buckley_leverett_test.cpp
 )
 target_link_libraries(sbrm_unit_tests PRIVATE sbrm::core sbrm::meshing sbrm::solver GTest::gmock GTest::gtest_main sbrm_warnings)

@@ -8,6 +8,8 @@ if(NOT py_ok EQUAL 0)
   message(FATAL_ERROR "${SBRM_PYTHON} cannot import meshio, numpy and yaml: install python3-meshio python3-numpy python3-yaml")
 endif()
 
+find_program(SBRM_TETGEN tetgen REQUIRED)
+
 # One test per broken model: `sbrm check` must fail with the message the model's header expects.
 file(GLOB broken_models CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/data/broken/*)
 foreach(model IN LISTS broken_models)
@@ -32,6 +34,9 @@ foreach(model IN LISTS example_models)
   get_filename_component(dir ${dir} NAME)
   add_test(NAME check.${dir}.${stem} COMMAND sbrm check ${model})
   set_tests_properties(check.${dir}.${stem} PROPERTIES PASS_REGULAR_EXPRESSION ": ok")
+  add_test(NAME tetgen_reads_poly.${dir}.${stem}
+           COMMAND ${CMAKE_COMMAND} -DSBRM=$<TARGET_FILE:sbrm> -DMODEL=${model} -DTETGEN=${SBRM_TETGEN}
+                   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/tetgen_${dir}_${stem} -P ${CMAKE_CURRENT_SOURCE_DIR}/tetgen_reads_poly.cmake)
 endforeach()
 
 add_test(NAME build.paper.meshio_readback

@@ -26,7 +26,7 @@ os.makedirs(work)
 r = subprocess.run([sbrm, "build", model_path, "-o", out], capture_output=True, text=True, timeout=120)
 assert r.returncode == 0, f"sbrm build failed ({r.returncode}):\n{r.stderr}"
 assert r.stderr == "", r.stderr
-assert sorted(os.listdir(out)) == ["curves.vtu", "patches.vtu", "report.json"], os.listdir(out)
+assert sorted(os.listdir(out)) == ["curves.vtu", "model.poly", "patches.vtu", "report.json", "surface.vtu"], os.listdir(out)
 
 model = yaml.safe_load(open(model_path))
 report = json.load(open(os.path.join(out, "report.json")))
@@ -119,6 +119,25 @@ for k, p in enumerate(model["patches"]):
                 exact = ((1 - u) * L(v) + u * R(v) + (1 - v) * B(u) + v * T(u)
                          - ((1 - u) * (1 - v) * P00 + u * (1 - v) * P10 + (1 - u) * v * P01 + u * v * P11))
                 assert np.abs(pts[node] - exact).max() < 1e-8, (p["name"], i, j, pts[node], exact)
+
+# surface.vtu: the hybrid mesh, quads on the patches (the same grids) and triangles on the sides.
+sm = meshio.read(os.path.join(out, "surface.vtu"))
+sq, st = sm.cells_dict["quad"], sm.cells_dict["triangle"]
+plc = report["plc"]
+assert len(sq) == len(quads) == plc["surface_quads"], (len(sq), len(quads))
+assert len(st) == plc["surface_triangles"], len(st)
+sid = sm.cell_data_dict["surface_id"]
+n_patches = len(model["patches"])
+assert set(np.unique(sid["quad"])) == set(range(n_patches))
+assert set(np.unique(sid["triangle"])) == set(range(n_patches, n_patches + 4))
+for f in ("region_front", "region_back"):
+    for kind in ("quad", "triangle"):
+        vals = sm.cell_data_dict[f][kind]
+        assert vals.min() >= -1 and vals.max() < len(model["regions"]), (f, kind)
+# every side triangle has the outside (-1) on its front (outward normal) side
+assert (sm.cell_data_dict["region_front"]["triangle"] == -1).all()
+assert (sm.cell_data_dict["region_back"]["triangle"] >= 0).all()
+assert 2 * len(sq) + len(st) == plc["triangles"]
 
 print(f"ok: {len(lines)} curve segments and {len(quads)} quads read back by meshio {meshio.__version__}, "
       f"every point within 1e-8 m of an independent evaluation")

@@ -1,0 +1,21 @@
+# `sbrm build MODEL -o OUT`, then TetGen's own program reads OUT/model.poly and its intersection
+# detection (`tetgen -d`) must find no intersecting faces: a model that passes our check never
+# makes TetGen report a self-intersection.
+file(REMOVE_RECURSE "${WORK}")
+execute_process(COMMAND "${SBRM}" build "${MODEL}" -o "${WORK}" RESULT_VARIABLE rc ERROR_VARIABLE err TIMEOUT 300)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "sbrm build failed (${rc}): ${err}")
+endif()
+execute_process(COMMAND "${TETGEN}" -d "${WORK}/model.poly" RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err TIMEOUT 300)
+message(STATUS "${out}")
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "tetgen -d failed (${rc}): ${err}")
+endif()
+string(FIND "${out}" "No faces are intersecting" pos)
+if(pos EQUAL -1)
+  message(FATAL_ERROR "tetgen -d reports intersecting faces")
+endif()
+string(REGEX MATCH "Opening ${WORK}/model.poly" opened "${out}")
+if(NOT opened)
+  message(FATAL_ERROR "tetgen did not read ${WORK}/model.poly")
+endif()
