@@ -8,7 +8,7 @@ JOBS  ?= $(shell nproc 2>/dev/null || echo 2)
 OUT   ?= out/paper
 CMAKE_FLAGS ?=
 
-.PHONY: all deps configure build demo test bench clean
+.PHONY: all deps configure build demo test bench bench-plc clean
 
 all: build
 
@@ -35,3 +35,7 @@ bench: configure
 
 clean:
 	rm -rf $(BUILD) out
+
+# Our exact PLC check against `tetgen -d` on a generated ~190k-triangle layered PLC.
+bench-plc: build
+	bash test/bench/plc_check_vs_tetgen.sh $(BUILD)

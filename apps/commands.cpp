@@ -118,7 +118,9 @@ nlohmann::ordered_json plc_json(const SurfaceStages& st) {
   for (const auto& p : st.check.problems)
     probs.push_back({{"kind", p.kind}, {"message", p.message}, {"where", {p.where.x, p.where.y, p.where.z}},
                      {"surfaces", p.surfaces}});
-  j["check"] = {{"ok", st.check.ok()}, {"pairs_tested", st.check.pairs_tested}, {"problems", probs}};
+  j["check"] = {{"ok", st.check.ok()}, {"pairs_tested", st.check.pairs_tested},
+                {"phase_s", {{"points", st.check.points_s}, {"broad", st.check.broad_s}, {"narrow", st.check.narrow_s}}},
+                {"problems", probs}};
   return j;
 }
 

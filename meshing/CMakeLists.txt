@@ -9,6 +9,7 @@ add_library(sbrm_meshing
   plc_writers.cpp
 )
 add_library(sbrm::meshing ALIAS sbrm_meshing)
-target_link_libraries(sbrm_meshing PUBLIC sbrm::core PRIVATE CGAL::CGAL sbrm_warnings)
+find_package(Threads REQUIRED)
+target_link_libraries(sbrm_meshing PUBLIC sbrm::core PRIVATE CGAL::CGAL Threads::Threads sbrm_warnings)
 # CGAL's own headers trip -Wshadow/-Wpedantic; keep our warnings on our code only.
 set_source_files_properties(cdt2.cpp plc_check.cpp PROPERTIES COMPILE_OPTIONS "-Wno-shadow;-Wno-pedantic")

@@ -7,9 +7,12 @@
 #include <CGAL/intersections.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <fmt/format.h>
 #include <map>
+#include <optional>
+#include <thread>
 #include <unordered_map>
 
 namespace sbrm {
@@ -38,6 +41,10 @@ bool ray_in_sector(const P3& v, const P3& a, const P3& c, const P3& d) {
 
 }  // namespace
 
+// box_intersection_d's cutoff (below it, pairs are tested by scanning): 1000 is 2.1x faster than
+// the default 10 on a 192,626-triangle layered PLC (test/bench/plc_check_vs_tetgen.sh).
+constexpr std::ptrdiff_t kBoxCutoff = 1000;
+
 PlcCheckResult check_plc(const Plc& plc, double tol, size_t max_reported) {
   PlcCheckResult res;
   res.problems = plc.problems;
@@ -63,30 +70,40 @@ PlcCheckResult check_plc(const Plc& plc, double tol, size_t max_reported) {
   };
   auto sname = [&](int s) { return plc.surfaces[s].name; };
 
-  // Duplicate points: distinct points closer than the tolerance (hash grid of cell = tolerance).
+  using Clock = std::chrono::steady_clock;
+  auto t0 = Clock::now();
+  auto lap = [&](double& into) {
+    const auto t1 = Clock::now();
+    into = std::chrono::duration<double>(t1 - t0).count();
+    t0 = t1;
+  };
+  // Duplicate points: distinct points closer than the tolerance. Hash grid with cells of 4 x the
+  // tolerance: a point's tolerance ball nearly always lies in one cell, so one lookup suffices.
   {
     struct Cell { long long i, j, k; bool operator==(const Cell& o) const { return i == o.i && j == o.j && k == o.k; } };
     struct H { size_t operator()(const Cell& c) const { return std::hash<long long>()(c.i * 73856093LL ^ c.j * 19349663LL ^ c.k * 83492791LL); } };
+    const double cs = 4 * tol;
     std::unordered_multimap<Cell, Index, H> grid;
-    auto cell = [&](const Vec3& p) { return Cell{(long long)std::floor(p.x / tol), (long long)std::floor(p.y / tol), (long long)std::floor(p.z / tol)}; };
+    grid.reserve(P.size());
+    auto idx = [&](double v) { return static_cast<long long>(std::floor(v / cs)); };
     for (size_t i = 0; i < P.size(); ++i) {
-      const Cell c = cell(P[i]);
-      for (long long di = -1; di <= 1; ++di)
-        for (long long dj = -1; dj <= 1; ++dj)
-          for (long long dk = -1; dk <= 1; ++dk) {
-            auto range = grid.equal_range({c.i + di, c.j + dj, c.k + dk});
+      const Vec3& p = P[i];
+      for (long long ci = idx(p.x - tol); ci <= idx(p.x + tol); ++ci)
+        for (long long cj = idx(p.y - tol); cj <= idx(p.y + tol); ++cj)
+          for (long long ck = idx(p.z - tol); ck <= idx(p.z + tol); ++ck) {
+            auto range = grid.equal_range({ci, cj, ck});
             for (auto it = range.first; it != range.second; ++it)
-              if (distance(P[it->second], P[i]) <= tol)
+              if (distance(P[it->second], p) <= tol)
                 report({"duplicate_points",
                         fmt::format("points {} and {} are {:.3g} m apart, closer than the tolerance {:g} m but not the "
                                     "same point (curves that should meet do not share their end points?)",
-                                    fmt_point(P[it->second]), fmt_point(P[i]), distance(P[it->second], P[i]), tol),
-                        P[i], {}});
+                                    fmt_point(P[it->second]), fmt_point(p), distance(P[it->second], p), tol),
+                        p, {}});
           }
-      grid.emplace(c, static_cast<Index>(i));
+      grid.emplace(Cell{idx(p.x), idx(p.y), idx(p.z)}, static_cast<Index>(i));
     }
   }
-
+  lap(res.points_s);
   // Degenerate facets.
   std::vector<bool> degenerate(T.size(), false);
   for (size_t t = 0; t < T.size(); ++t) {
@@ -111,11 +128,14 @@ PlcCheckResult check_plc(const Plc& plc, double tol, size_t max_reported) {
   }
   std::vector<std::pair<Index, Index>> candidates;
   CGAL::box_self_intersection_d(boxes.begin(), boxes.end(),
-                                [&](const Box& a, const Box& b) { candidates.emplace_back(a.info(), b.info()); });
+                                [&](const Box& a, const Box& b) { candidates.emplace_back(a.info(), b.info()); },
+                                kBoxCutoff);
   res.pairs_tested = candidates.size();
+  lap(res.broad_s);
 
-  // Narrow phase, exact.
-  for (auto [ta, tb] : candidates) {
+  // Narrow phase, exact; the candidate pairs are split between threads, and the problems found
+  // are reported in candidate order, so the result does not depend on the thread count.
+  auto test_pair = [&](Index ta, Index tb) -> std::optional<PlcProblem> {
     const auto& a = T[ta];
     const auto& b = T[tb];
     int shared = 0;
@@ -183,18 +203,33 @@ PlcCheckResult check_plc(const Plc& plc, double tol, size_t max_reported) {
         }
       }
     }
-    if (!bad) continue;
+    if (!bad) return std::nullopt;
     const int sa = plc.triangle_surface[ta], sb = plc.triangle_surface[tb];
     const std::string what = std::string(kind) == "t_junction"
                                  ? "meet in a T-junction (a vertex of one lies on the other but is not its vertex)"
                                  : std::string(kind) == "overlap" ? "overlap" : std::string(kind) == "duplicate_facet" ? "repeat a facet" : "intersect";
     const std::string surf = sa == sb ? fmt::format("two facets of surface '{}'", sname(sa))
                                       : fmt::format("surfaces '{}' and '{}'", sname(sa), sname(sb));
-    report({kind, fmt::format("{} {} near {}; expected facets to meet only in shared vertices and edges "
+    return PlcProblem{kind, fmt::format("{} {} near {}; expected facets to meet only in shared vertices and edges "
                               "(define the intersection curve and split the surfaces along it, paper figure 2)",
                               surf, what, fmt_point(where)),
-            where, sa == sb ? std::vector<int>{sa} : std::vector<int>{sa, sb}});
+            where, sa == sb ? std::vector<int>{sa} : std::vector<int>{sa, sb}};
+    };
+  const size_t nthreads = std::clamp<size_t>(std::thread::hardware_concurrency(), 1, 8);
+  std::vector<std::vector<std::pair<size_t, PlcProblem>>> found(nthreads);
+  {
+    std::vector<std::thread> pool;
+    for (size_t w = 0; w < nthreads; ++w)
+      pool.emplace_back([&, w] {
+        const size_t lo = candidates.size() * w / nthreads, hi = candidates.size() * (w + 1) / nthreads;
+        for (size_t c = lo; c < hi; ++c)
+          if (auto p = test_pair(candidates[c].first, candidates[c].second)) found[w].emplace_back(c, std::move(*p));
+      });
+    for (auto& t : pool) t.join();
   }
+  for (auto& f : found)
+    for (auto& [c, p] : f) report(std::move(p));
+  lap(res.narrow_s);
   for (const auto& [key, n] : per_key) {
     if (n <= 3) continue;
     const PlcProblem& f = first_of_key[key];
