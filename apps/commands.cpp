@@ -5,10 +5,12 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "core/histogram.hpp"
 #include "core/io/output_dir.hpp"
 #include "core/io/vtu_writer.hpp"
 #include "core/model.hpp"
 #include "meshing/curve_sampling.hpp"
+#include "meshing/curved_surface.hpp"
 #include "meshing/plc.hpp"
 #include "meshing/plc_check.hpp"
 #include "meshing/plc_writers.hpp"
@@ -265,6 +267,94 @@ int build(const std::string& path, const std::string& out_dir) {
     return 0;
   } catch (const InvalidInput& e) {
     return report_invalid(e, path, "build");
+  }
+}
+
+int surface(const std::string& path, const std::string& patch_name, const std::string& out_dir, int gu, int gv) {
+  const auto t_start = Clock::now();
+  try {
+    const Model m = read_model(path);
+    Index pi = kNone;
+    std::vector<std::string> names;
+    for (size_t p = 0; p < m.patches.size(); ++p) {
+      names.push_back(m.patches[p].name);
+      if (m.patches[p].name == patch_name) pi = static_cast<Index>(p);
+    }
+    if (pi == kNone) {
+      std::string list;
+      for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+      throw InvalidInput({{{path, 0, 0}, fmt::format("patch '{}'", patch_name),
+                           fmt::format("no such patch; expected one of: {}", list)}});
+    }
+    const PatchDef& pd = m.patches[pi];
+    CurvedSurfaceOptions o;
+    if (gu > 0) {
+      o.grid_u = gu;
+      o.grid_v = gv;
+    } else if (pd.grid) {
+      o.grid_u = (*pd.grid)[0];
+      o.grid_v = (*pd.grid)[1];
+    }
+    if (o.grid_u < 2 || o.grid_v < 2) throw InvalidInput("--grid needs at least 2 x 2 points");
+    OutputDir out(out_dir);
+    nlohmann::ordered_json r;
+    r["sbrm_version"] = SBRM_VERSION;
+    r["command"] = "surface";
+    r["model"] = {{"file", path}, {"name", m.name}, {"patch", patch_name}};
+    r["grid"] = {o.grid_u, o.grid_v};
+    r["min_angle_deg"] = o.min_angle_deg;
+    r["aspect_ratio_definition"] = "circumradius / (2 inradius) = abc / (8 (s-a)(s-b)(s-c)); 1 = equilateral";
+    const std::vector<double> edges = linear_edges(1.0, 5.0, 40);
+    std::vector<HistogramSeries> series;
+    struct Kind { SurfaceCoordinates c; const char* name; };
+    for (const Kind k : {Kind{SurfaceCoordinates::Parametric, "parametric"}, Kind{SurfaceCoordinates::Distance, "distance"}}) {
+      const CurvedSurfaceMesh sm = mesh_curved_patch(pd.patch, k.c, o);
+      std::vector<double> ar;
+      for (const auto& t : sm.triangles) ar.push_back(triangle_aspect_ratio(sm.points[t[0]], sm.points[t[1]], sm.points[t[2]]));
+      VtuMesh v;
+      v.points = sm.points;
+      std::vector<double> c2;
+      for (const auto& c : sm.coords) c2.insert(c2.end(), {c[0], c[1], 0.0});
+      for (const auto& t : sm.triangles) v.add_cell(kVtkTriangle, {t[0], t[1], t[2]});
+      v.cell_fields.push_back(real_field("aspect_ratio", ar));
+      v.point_fields.push_back(real_field("coords_2d", c2, 3));
+      write_vtu(out.file(fmt::format("surface_{}.vtu", k.name)), v);
+      const size_t below2 = std::count_if(ar.begin(), ar.end(), [](double a) { return a < 2.0; });
+      double sum = 0, mx = 0;
+      for (double a : ar) {
+        sum += a;
+        mx = std::max(mx, a);
+      }
+      Histogram h = make_histogram(ar, edges);
+      r[k.name] = {{"points", sm.points.size()}, {"triangles", sm.triangles.size()},
+                   {"fraction_below_2", ar.empty() ? 0.0 : static_cast<double>(below2) / ar.size()},
+                   {"aspect_ratio_max", mx}, {"aspect_ratio_mean", ar.empty() ? 0.0 : sum / ar.size()},
+                   {"histogram", {{"edges", h.edges}, {"counts", h.counts}}}};
+      series.push_back({k.name, std::move(h)});
+    }
+    std::string csv = "bin_lo,bin_hi,parametric,distance\n";
+    for (size_t b = 0; b + 1 < edges.size(); ++b)
+      csv += fmt::format("{:g},{:g},{},{}\n", edges[b], edges[b + 1], series[0].h.counts[b], series[1].h.counts[b]);
+    write_text_file(out.file("aspect_ratio.csv"), csv);
+    write_text_file(out.file("aspect_ratio.json"),
+                    nlohmann::ordered_json{{"parametric", r["parametric"]}, {"distance", r["distance"]}}.dump(2) + "\n");
+    write_histogram_svg(out.file("aspect_ratio.svg"),
+                        fmt::format("Triangle aspect ratio on patch {} ({}x{} grid)", patch_name, o.grid_u, o.grid_v),
+                        "aspect ratio (circumradius / 2 inradius)", series);
+    r["timings"] = {{"total_s", seconds_since(t_start)}};
+    r["files"] = {"surface_parametric.vtu", "surface_distance.vtu", "aspect_ratio.csv", "aspect_ratio.json",
+                  "aspect_ratio.svg", "report.json"};
+    write_text_file(out.file("report.json"), r.dump(2) + "\n");
+    out.commit();
+    std::cout << "sbrm surface " << path << " --patch " << patch_name << " -> " << out_dir << "\n";
+    for (const char* k : {"parametric", "distance"})
+      std::cout << fmt::format("  {:<10} {} triangles, {:.1f}% with aspect ratio below 2, max {:.3g}\n", k,
+                               r[k]["triangles"].get<size_t>(), 100 * r[k]["fraction_below_2"].get<double>(),
+                               r[k]["aspect_ratio_max"].get<double>());
+    std::cout << fmt::format("  wrote      {}/surface_parametric.vtu, surface_distance.vtu, aspect_ratio.csv/.json/.svg, report.json\n", out_dir);
+    return 0;
+  } catch (const InvalidInput& e) {
+    return report_invalid(e, path, "surface");
   }
 }
 

@@ -11,5 +11,8 @@ namespace sbrm::app {
 int check(const std::string& model_path);
 /// sbrm build MODEL -o OUT: curves.vtu, patches.vtu, report.json.
 int build(const std::string& model_path, const std::string& out_dir);
+/// sbrm surface MODEL --patch NAME -o OUT: appendix A, parametric against distance coordinates.
+int surface(const std::string& model_path, const std::string& patch, const std::string& out_dir, int grid_u,
+            int grid_v);
 
 }  // namespace sbrm::app

@@ -4,6 +4,7 @@
 //   sbrm check data/paper/model.yaml            validate the paper's model
 //   sbrm build data/paper/model.yaml -o out/p   curves.vtu, patches.vtu, report.json
 //   sbrm check data/broken/unknown_key.yaml     a typo, reported with its line and a suggestion
+//   sbrm surface data/curved_surface/model.yaml --patch stretched -o out/s   appendix A
 //
 // Exit codes: 0 success, 1 invalid input (every problem on stderr), 2 any other failure.
 
@@ -30,6 +31,16 @@ int main(int argc, char** argv) {
   build->add_option("MODEL", model, "model file")->required();
   build->add_option("-o,--output", out, "output folder (created if missing)")->required();
 
+  std::string patch;
+  std::vector<int> grid;
+  auto* surface = app.add_subcommand(
+      "surface", "Mesh one curved Coons patch with constrained Delaunay in parametric and in distance coordinates "
+                 "(paper appendix A); write both meshes and their triangle aspect-ratio histograms");
+  surface->add_option("MODEL", model, "model file")->required();
+  surface->add_option("--patch", patch, "name of the patch")->required();
+  surface->add_option("--grid", grid, "structured grid M N (default: the patch's grid, else 61 21)")->expected(2);
+  surface->add_option("-o,--output", out, "output folder (created if missing)")->required();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -38,6 +49,7 @@ int main(int argc, char** argv) {
   try {
     if (*check) return sbrm::app::check(model);
     if (*build) return sbrm::app::build(model, out);
+    if (*surface) return sbrm::app::surface(model, patch, out, grid.empty() ? 0 : grid[0], grid.empty() ? 0 : grid[1]);
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 2;

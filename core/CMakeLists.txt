@@ -5,6 +5,7 @@ add_library(sbrm_core
   coons_patch.cpp
   model.cpp
   model_parser.cpp
+  histogram.cpp
   io/output_dir.cpp
   io/vtu_writer.cpp
 )

@@ -7,6 +7,7 @@ add_library(sbrm_meshing
   plc.cpp
   plc_check.cpp       # CGAL: box_intersection_d + exact predicates
   plc_writers.cpp
+  curved_surface.cpp
 )
 add_library(sbrm::meshing ALIAS sbrm_meshing)
 find_package(Threads REQUIRED)

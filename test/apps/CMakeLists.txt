@@ -47,3 +47,8 @@ foreach(case json failed_build_leaves_nothing rebuild_replaces_outputs)
            COMMAND ${SBRM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.py $<TARGET_FILE:sbrm>
                    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_${case} ${case})
 endforeach()
+
+# Appendix A: distance coordinates against parametric coordinates on a stretched patch.
+add_test(NAME surface.curved_surface.aspect_ratio
+         COMMAND ${SBRM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/curved_surface_test.py $<TARGET_FILE:sbrm>
+                 ${PROJECT_SOURCE_DIR}/data/curved_surface/model.yaml stretched ${CMAKE_CURRENT_BINARY_DIR}/curved_surface)
