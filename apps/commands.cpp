@@ -143,11 +143,27 @@ void print_plc_lines(const SurfaceStages& st) {
 
 }  // namespace
 
-int check(const std::string& path) {
+int check(const std::string& path, const std::string& out_dir) {
+  // With -o, OUT/report.json is written whatever the verdict: a complete report of the check.
+  auto write_report = [&](const nlohmann::ordered_json& j) {
+    if (out_dir.empty()) return;
+    OutputDir out(out_dir);
+    write_text_file(out.file("report.json"), j.dump(2) + "\n");
+    out.commit();
+  };
+  nlohmann::ordered_json r;
+  r["sbrm_version"] = SBRM_VERSION;
+  r["command"] = "check";
+  r["model"] = {{"file", path}};
   try {
     const Model m = read_model(path);
+    r["model"]["name"] = m.name;
     nlohmann::ordered_json timings;
     const SurfaceStages st = surface_stages(m, timings);
+    r["valid_model"] = true;
+    r["plc"] = plc_json(st);
+    r["timings"] = timings;
+    write_report(r);
     if (!st.check.ok()) return report_plc_problems(m, st, "check");
     std::cout << "sbrm check " << path << ": ok\n";
     print_model_line(m);
@@ -156,6 +172,12 @@ int check(const std::string& path) {
     print_plc_lines(st);
     return 0;
   } catch (const InvalidInput& e) {
+    r["valid_model"] = false;
+    auto& d = r["model_problems"] = nlohmann::ordered_json::array();
+    for (const auto& p : e.diagnostics())
+      d.push_back({{"file", p.where.file}, {"line", p.where.line}, {"column", p.where.column}, {"object", p.object},
+                   {"message", p.message}});
+    write_report(r);
     return report_invalid(e, path, "check");
   }
 }

@@ -7,8 +7,9 @@
 
 namespace sbrm::app {
 
-/// sbrm check MODEL: read and validate the model, report every problem.
-int check(const std::string& model_path);
+/// sbrm check MODEL [-o OUT]: read and validate the model and check its PLC; report every
+/// problem (with -o also in OUT/report.json: valid_model, model_problems[], plc.check.ok, plc.check.problems[]).
+int check(const std::string& model_path, const std::string& out_dir);
 /// sbrm build MODEL -o OUT: curves.vtu, patches.vtu, report.json.
 int build(const std::string& model_path, const std::string& out_dir);
 /// sbrm surface MODEL --patch NAME -o OUT: appendix A, parametric against distance coordinates.

@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
 
   auto* check = app.add_subcommand("check", "Read and validate a model file (YAML or JSON); report every problem");
   check->add_option("MODEL", model, "model file")->required();
+  check->add_option("-o,--output", out, "also write OUT/report.json (whatever the verdict)");
 
   auto* build = app.add_subcommand("build", "Validate, sample the curves once, build the Coons patch grids; "
                                             "write OUT/curves.vtu, OUT/patches.vtu, OUT/report.json");
@@ -47,7 +48,7 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   try {
-    if (*check) return sbrm::app::check(model);
+    if (*check) return sbrm::app::check(model, out);
     if (*build) return sbrm::app::build(model, out);
     if (*surface) return sbrm::app::surface(model, patch, out, grid.empty() ? 0 : grid[0], grid.empty() ? 0 : grid[1]);
   } catch (const std::exception& e) {

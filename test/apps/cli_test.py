@@ -48,6 +48,27 @@ elif case == "rebuild_replaces_outputs":
     rep = json.load(open(os.path.join(out, "report.json")))
     assert rep["counts"]["curves"] == 24, rep["counts"]
     assert not [f for f in os.listdir(out) if f.startswith(".sbrm-staging")], os.listdir(out)
+elif case == "check_report":
+    # A failing PLC check still writes a complete report with the problems.
+    out = os.path.join(work, "bad")
+    r = run("check", os.path.join(src, "data/broken/plc_gap_patch_side.yaml"), "-o", out)
+    assert r.returncode == 1, r.stderr
+    rep = json.load(open(os.path.join(out, "report.json")))
+    assert rep["valid_model"] is True and rep["plc"]["check"]["ok"] is False, rep["plc"]["check"]
+    kinds = {p["kind"] for p in rep["plc"]["check"]["problems"]}
+    assert {"open_edge", "two_seeds"} <= kinds, kinds
+    # An invalid model: the diagnostics, with lines.
+    out = os.path.join(work, "invalid")
+    r = run("check", os.path.join(src, "data/broken/unknown_key.yaml"), "-o", out)
+    assert r.returncode == 1
+    rep = json.load(open(os.path.join(out, "report.json")))
+    assert rep["valid_model"] is False and rep["model_problems"][0]["line"] > 0, rep
+    # A valid one.
+    out = os.path.join(work, "good")
+    r = run("check", os.path.join(src, "data/paper/model.yaml"), "-o", out)
+    assert r.returncode == 0, r.stderr
+    rep = json.load(open(os.path.join(out, "report.json")))
+    assert rep["plc"]["check"]["ok"] is True and rep["plc"]["check"]["problems"] == []
 else:
     sys.exit(f"unknown case {case}")
 print("ok:", case)
