@@ -31,6 +31,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(fmt REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(Threads REQUIRED)
 
 add_library(sbrm_warnings INTERFACE)
 target_compile_options(sbrm_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow)

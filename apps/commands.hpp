@@ -16,4 +16,8 @@ int build(const std::string& model_path, const std::string& out_dir);
 int surface(const std::string& model_path, const std::string& patch, const std::string& out_dir, int grid_u,
             int grid_v);
 
+/// sbrm mesh MODEL -o OUT [--mesher tetgen] (and sbrm run, with command = "run"): the volume mesh,
+/// its quality and every export. Exit 3 when the mesher fails.
+int mesh(const std::string& model_path, const std::string& out_dir, const std::string& mesher, const char* command);
+
 }  // namespace sbrm::app

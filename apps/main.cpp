@@ -6,7 +6,8 @@
 //   sbrm check data/broken/unknown_key.yaml     a typo, reported with its line and a suggestion
 //   sbrm surface data/curved_surface/model.yaml --patch stretched -o out/s   appendix A
 //
-// Exit codes: 0 success, 1 invalid input (every problem on stderr), 2 any other failure.
+// Exit codes: 0 success, 1 invalid input (every problem on stderr), 2 any other failure,
+// 3 the mesher failed.
 
 #include <CLI/CLI.hpp>
 
@@ -42,6 +43,16 @@ int main(int argc, char** argv) {
   surface->add_option("--grid", grid, "structured grid M N (default: the patch's grid, else 61 21)")->expected(2);
   surface->add_option("-o,--output", out, "output folder (created if missing)")->required();
 
+  std::string mesher = "tetgen";
+  auto* mesh = app.add_subcommand("mesh", "Validate, build and check the PLC, place the wells, mesh with TetGen; write "
+                                          "mesh.vtu, mesh.msh, mesh.node/.ele/.face, quality.csv/.svg, wells.csv, report.json");
+  mesh->add_option("MODEL", model, "model file")->required();
+  mesh->add_option("-o,--output", out, "output folder (created if missing)")->required();
+  mesh->add_option("--mesher", mesher, "tetgen (the main path)")->check(CLI::IsMember({"tetgen", "cgal"}));
+  auto* run = app.add_subcommand("run", "Run every stage that exists on a model (today: everything `mesh` does)");
+  run->add_option("MODEL", model, "model file")->required();
+  run->add_option("-o,--output", out, "output folder (created if missing)")->required();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -50,6 +61,8 @@ int main(int argc, char** argv) {
   try {
     if (*check) return sbrm::app::check(model, out);
     if (*build) return sbrm::app::build(model, out);
+    if (*mesh) return sbrm::app::mesh(model, out, mesher, "mesh");
+    if (*run) return sbrm::app::mesh(model, out, "tetgen", "run");
     if (*surface) return sbrm::app::surface(model, patch, out, grid.empty() ? 0 : grid[0], grid.empty() ? 0 : grid[1]);
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";

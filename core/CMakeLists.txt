@@ -6,12 +6,15 @@ add_library(sbrm_core
   model.cpp
   model_parser.cpp
   histogram.cpp
+  tet_mesh.cpp
+  quality.cpp
   io/output_dir.cpp
   io/vtu_writer.cpp
+  io/tet_mesh_writers.cpp
 )
 add_library(sbrm::core ALIAS sbrm_core)
 target_include_directories(sbrm_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_features(sbrm_core PUBLIC cxx_std_20)
 target_link_libraries(sbrm_core
   PUBLIC fmt::fmt
-  PRIVATE Eigen3::Eigen yaml-cpp sbrm_warnings)
+  PRIVATE Eigen3::Eigen yaml-cpp Threads::Threads sbrm_warnings)

@@ -36,6 +36,7 @@ struct RegionDef {
   double porosity = 0.2;  ///< [-]
   double kh_md = 100;     ///< horizontal permeability [mD]
   double kv_kh = 0.1;     ///< vertical over horizontal permeability [-]
+  double max_volume = 0;  ///< maximum tet volume in this region [m^3]; 0 = none
   SourceLocation where;
 };
 
@@ -52,10 +53,24 @@ struct WellDef {
 
 enum class CurveSamplingRule { ArcLength, Parameter };
 
+/// Options of the TetGen run (switches in meshing/tetgen_backend.cpp).
+struct TetgenMeshOptions {
+  bool quality = true;         ///< -q
+  double radius_edge = 1.5;    ///< -q<r>: maximum radius-edge ratio (> 1)
+  double min_dihedral = 10;    ///< -q<r>/<d>: minimum dihedral angle [degrees]
+  double max_volume = 0;       ///< -a<V>: global maximum tet volume [m^3]; 0 = none
+  bool keep_surface = false;   ///< -Y: no Steiner points on the surfaces
+  double time_limit_s = 600;   ///< stop TetGen after this long [s]
+};
+
 struct MeshOptions {
   double target_edge_length = 0;  ///< [m]; 0 = automatic (1/20 of the longest box side)
   double tolerance = 1e-3;        ///< points closer than this are the same point [m]
   CurveSamplingRule sampling = CurveSamplingRule::ArcLength;  ///< where curve samples go
+  TetgenMeshOptions tetgen;
+  double well_spacing = 0;        ///< node spacing along wells [m]; 0 = target edge length / 2
+  double well_size = 0;           ///< target edge length at the wells [m]; 0 = the well spacing
+  double well_growth = 0.5;       ///< growth of the target edge length per metre away from a well [-]
 };
 
 struct SimulationOptions {
@@ -83,6 +98,8 @@ struct Model {
   Index find_curve(const std::string& name) const;  ///< kNone if there is none
   /// Target edge length in effect [m].
   double edge_length() const;
+  /// Well node spacing in effect [m].
+  double well_spacing() const;
 };
 
 /// Reads and validates a model file (YAML, or JSON). Throws InvalidInput carrying every problem

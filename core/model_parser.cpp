@@ -577,7 +577,7 @@ class Parser {
     });
 
     read_named_list(root["regions"], "regions", "region", [&](const YAML::Node& e, const std::string& name, const std::string& obj) {
-      if (!check_map(e, obj, "a region", {"name", "description", "seed", "porosity", "kh", "kv_kh"})) return;
+      if (!check_map(e, obj, "a region", {"name", "description", "seed", "porosity", "kh", "kv_kh", "max_volume"})) return;
       RegionDef r;
       r.name = name;
       r.where = loc(e);
@@ -595,6 +595,8 @@ class Parser {
         error(e["kh"], obj, fmt::format("kh {:g} mD must be positive", *v));
       if (auto v = optional_number(e, "kv_kh", obj, r.kv_kh); v && !(*v > 0))
         error(e["kv_kh"], obj, fmt::format("kv_kh {:g} must be positive", *v));
+      if (auto v = optional_number(e, "max_volume", obj, r.max_volume); v && !(*v >= 0))
+        error(e["max_volume"], obj, fmt::format("max_volume {:g} m^3 must be at least 0 (0: none)", *v));
       m.regions.push_back(r);
     });
 
@@ -653,14 +655,43 @@ class Parser {
 
   void read_mesh(const YAML::Node& n, MeshOptions& o) {
     const std::string obj = "mesh options";
-    if (!check_map(n, obj, "mesh options", {"target_edge_length", "tolerance", "curve_sampling"})) return;
-    if (auto v = optional_number(n, "target_edge_length", obj, o.target_edge_length); v && !(*v > 0))
-      error(n["target_edge_length"], obj, fmt::format("target_edge_length {:g} m must be positive", *v));
-    if (auto v = optional_number(n, "tolerance", obj, o.tolerance); v && !(*v > 0))
-      error(n["tolerance"], obj, fmt::format("tolerance {:g} m must be positive", *v));
+    if (!check_map(n, obj, "mesh options",
+                   {"target_edge_length", "tolerance", "curve_sampling", "tetgen", "well_spacing", "well_size",
+                    "well_growth"}))
+      return;
+    auto positive = [&](const char* key, double& target, const char* unit) {
+      if (auto v = optional_number(n, key, obj, target); v && !(*v > 0))
+        error(n[key], obj, fmt::format("{} {:g} {} must be positive", key, *v, unit));
+    };
+    positive("target_edge_length", o.target_edge_length, "m");
+    positive("tolerance", o.tolerance, "m");
+    positive("well_spacing", o.well_spacing, "m");
+    positive("well_size", o.well_size, "m");
+    if (auto v = optional_number(n, "well_growth", obj, o.well_growth); v && !(*v >= 0))
+      error(n["well_growth"], obj, fmt::format("well_growth {:g} must be at least 0", *v));
     if (n["curve_sampling"].IsDefined())
       if (auto s = choice(n["curve_sampling"], obj, "curve_sampling", {"arc_length", "parameter"}))
         o.sampling = *s == "arc_length" ? CurveSamplingRule::ArcLength : CurveSamplingRule::Parameter;
+    if (const YAML::Node t = n["tetgen"]; t.IsDefined()) {
+      const std::string tobj = "mesh.tetgen options";
+      if (!check_map(t, tobj, "TetGen options",
+                     {"quality", "radius_edge", "min_dihedral", "max_volume", "keep_surface", "time_limit"}))
+        return;
+      auto flag = [&](const char* key, bool& target) {
+        if (!t[key].IsDefined()) return;
+        if (auto s = choice(t[key], tobj, key, {"true", "false"})) target = *s == "true";
+      };
+      flag("quality", o.tetgen.quality);
+      flag("keep_surface", o.tetgen.keep_surface);
+      if (auto v = optional_number(t, "radius_edge", tobj, o.tetgen.radius_edge); v && !(*v > 1.0))
+        error(t["radius_edge"], tobj, fmt::format("radius_edge {:g} must exceed 1.0 (TetGen's -q bound)", *v));
+      if (auto v = optional_number(t, "min_dihedral", tobj, o.tetgen.min_dihedral); v && !(*v >= 0 && *v < 70))
+        error(t["min_dihedral"], tobj, fmt::format("min_dihedral {:g} degrees must be in [0, 70)", *v));
+      if (auto v = optional_number(t, "max_volume", tobj, o.tetgen.max_volume); v && !(*v >= 0))
+        error(t["max_volume"], tobj, fmt::format("max_volume {:g} m^3 must be at least 0 (0: none)", *v));
+      if (auto v = optional_number(t, "time_limit", tobj, o.tetgen.time_limit_s); v && !(*v > 0))
+        error(t["time_limit"], tobj, fmt::format("time_limit {:g} s must be positive", *v));
+    }
   }
 
   void read_simulation(const YAML::Node& n, SimulationOptions& s) {

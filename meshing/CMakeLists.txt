@@ -1,4 +1,7 @@
 find_package(CGAL REQUIRED)
+# Debian ships TetGen 1.5 (libtet1.5-dev) without a CMake config.
+find_path(TETGEN_INCLUDE_DIR tetgen.h REQUIRED)
+find_library(TETGEN_LIBRARY NAMES tet REQUIRED)
 
 add_library(sbrm_meshing
   curve_sampling.cpp
@@ -8,9 +11,13 @@ add_library(sbrm_meshing
   plc_check.cpp       # CGAL: box_intersection_d + exact predicates
   plc_writers.cpp
   curved_surface.cpp
+  wells.cpp
+  conformity.cpp
+  tetgen_backend.cpp  # TetGen: the only file that includes tetgen.h
 )
 add_library(sbrm::meshing ALIAS sbrm_meshing)
 find_package(Threads REQUIRED)
-target_link_libraries(sbrm_meshing PUBLIC sbrm::core PRIVATE CGAL::CGAL Threads::Threads sbrm_warnings)
+target_link_libraries(sbrm_meshing PUBLIC sbrm::core PRIVATE CGAL::CGAL Threads::Threads ${TETGEN_LIBRARY} sbrm_warnings)
+target_include_directories(sbrm_meshing PRIVATE ${TETGEN_INCLUDE_DIR})
 # CGAL's own headers trip -Wshadow/-Wpedantic; keep our warnings on our code only.
-set_source_files_properties(cdt2.cpp plc_check.cpp PROPERTIES COMPILE_OPTIONS "-Wno-shadow;-Wno-pedantic")
+set_source_files_properties(cdt2.cpp plc_check.cpp tetgen_backend.cpp PROPERTIES COMPILE_OPTIONS "-Wno-shadow;-Wno-pedantic")

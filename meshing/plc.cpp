@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
+#include <cstdlib>
 #include <numeric>
+#include <string>
 #include <map>
 #include <set>
 
@@ -259,6 +261,32 @@ Plc build_plc(const Model& m, const SurfaceMesh& sm) {
                             cell_point[c], std::vector<int>(cell_surfaces[c].begin(), cell_surfaces[c].end())});
   }
   return plc;
+}
+
+int region_at(const Plc& plc, const Vec3& s, double tol) {
+  const auto& P = plc.points;
+  double best = INFINITY, best_z = 0;
+  Index best_t = kNone;
+  for (size_t t = 0; t < plc.triangles.size(); ++t) {
+    const auto& v = plc.triangles[t];
+    const Vec3 &a = P[v[0]], &b = P[v[1]], &c = P[v[2]];
+    const double det = (b.x - a.x) * (c.y - a.y) - (c.x - a.x) * (b.y - a.y);
+    if (det == 0) continue;
+    const double l1 = ((s.x - a.x) * (c.y - a.y) - (c.x - a.x) * (s.y - a.y)) / det;
+    const double l2 = ((b.x - a.x) * (s.y - a.y) - (s.x - a.x) * (b.y - a.y)) / det;
+    if (l1 < 0 || l2 < 0 || l1 + l2 > 1) continue;
+    const double z = a.z + l1 * (b.z - a.z) + l2 * (c.z - a.z);
+    if (std::abs(z - s.z) < best) {
+      best = std::abs(z - s.z);
+      best_t = static_cast<Index>(t);
+      best_z = z;
+    }
+  }
+  if (best_t == kNone) return kOutside;
+  if (best <= tol) return kNoRegion;
+  const auto& v = plc.triangles[best_t];
+  const Vec3 n = cross(P[v[1]] - P[v[0]], P[v[2]] - P[v[0]]);
+  return plc.triangle_regions[best_t][(s.z - best_z) * n.z > 0 ? 0 : 1];
 }
 
 }  // namespace sbrm

@@ -49,7 +49,7 @@ void write_poly(const std::filesystem::path& path, const Plc& plc) {
   out.print("# Part 1 - nodes\n{} 3 0 0\n", plc.points.size());
   for (size_t i = 0; i < plc.points.size(); ++i) {
     const Vec3& p = plc.points[i];
-    out.print("{} {:.17g} {:.17g} {:.17g}\n", i, p.x, p.y, p.z);
+    out.print("{} {} {} {}\n", i, p.x, p.y, p.z);
   }
   out.print("# Part 2 - facets\n{} 1\n", plc.triangles.size());
   for (size_t t = 0; t < plc.triangles.size(); ++t) {
@@ -59,7 +59,7 @@ void write_poly(const std::filesystem::path& path, const Plc& plc) {
   out.print("# Part 3 - holes\n0\n# Part 4 - regions (attribute = region index + 1)\n{}\n", plc.seeds.size());
   for (size_t r = 0; r < plc.seeds.size(); ++r) {
     const Vec3& s = plc.seeds[r];
-    out.print("{} {:.17g} {:.17g} {:.17g} {} -1\n", r, s.x, s.y, s.z, r + 1);
+    out.print("{} {} {} {} {} -1\n", r, s.x, s.y, s.z, r + 1);
   }
   out.close();
 }

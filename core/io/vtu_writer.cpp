@@ -33,25 +33,24 @@ namespace {
 
 void base64(std::ostream& os, const unsigned char* data, size_t n) {
   static const char* tbl = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  out.reserve((n + 2) / 3 * 4);
+  std::string out((n + 2) / 3 * 4, '=');
+  char* o = out.data();
   size_t i = 0;
   for (; i + 2 < n; i += 3) {
     const unsigned v = (data[i] << 16) | (data[i + 1] << 8) | data[i + 2];
-    out += tbl[(v >> 18) & 63];
-    out += tbl[(v >> 12) & 63];
-    out += tbl[(v >> 6) & 63];
-    out += tbl[v & 63];
+    *o++ = tbl[(v >> 18) & 63];
+    *o++ = tbl[(v >> 12) & 63];
+    *o++ = tbl[(v >> 6) & 63];
+    *o++ = tbl[v & 63];
   }
   if (i < n) {
     unsigned v = data[i] << 16;
     if (i + 1 < n) v |= data[i + 1] << 8;
-    out += tbl[(v >> 18) & 63];
-    out += tbl[(v >> 12) & 63];
-    out += (i + 1 < n) ? tbl[(v >> 6) & 63] : '=';
-    out += '=';
+    *o++ = tbl[(v >> 18) & 63];
+    *o++ = tbl[(v >> 12) & 63];
+    if (i + 1 < n) *o++ = tbl[(v >> 6) & 63];
   }
-  os << out;
+  os.write(out.data(), static_cast<std::streamsize>(out.size()));
 }
 
 // One binary DataArray: an 8-byte length header and the raw bytes, base64 encoded together.

@@ -182,3 +182,39 @@ regions:
     porosity: 0.2
     kh: 1000        # mD
     kv_kh: 0.1
+
+# Wells (paper section 5.1): four injectors near the corners penetrating the entire formation,
+# and one curved producer inside (a quadratic NURBS trajectory). Pressures as in the paper.
+wells:
+  - name: INJ_SW
+    type: injector
+    pressure: 100   # bar
+    trajectory: {polyline: [[50, 50, 599], [50, 50, 1]]}
+  - name: INJ_SE
+    type: injector
+    pressure: 100
+    trajectory: {polyline: [[950, 50, 599], [950, 50, 1]]}
+  - name: INJ_NE
+    type: injector
+    pressure: 100
+    trajectory: {polyline: [[950, 450, 599], [950, 450, 1]]}
+  - name: INJ_NW
+    type: injector
+    pressure: 100
+    trajectory: {polyline: [[50, 450, 599], [50, 450, 1]]}
+  - name: PROD
+    type: producer
+    pressure: 1     # bar
+    trajectory:
+      nurbs: {degree: 2, control_points: [[400, 250, 470], [520, 230, 380], [620, 300, 180]]}
+
+# The paper's model run (section 5.2): viscosity 1 cP, S_iw = 0.2, initial S_w = S_iw, pressure
+# solved once and kept fixed, saturation shown after 347 days.
+simulation:
+  end_time: 2.99808e7     # s (347 days)
+  viscosity_water: 1.0    # cP
+  viscosity_oil: 1.0      # cP
+  swi: 0.2
+  initial_sw: 0.2
+  brooks_corey_lambda: 2.0
+  pressure: fixed

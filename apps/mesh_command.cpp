@@ -1,0 +1,208 @@
+// sbrm mesh / run: the TetGen path from the model to the measured, written tet mesh.
+
+#include <fmt/format.h>
+
+#include <future>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "apps/commands.hpp"
+#include "apps/pipeline.hpp"
+#include "core/io/output_dir.hpp"
+#include "core/io/tet_mesh_writers.hpp"
+#include "core/quality.hpp"
+#include "meshing/conformity.hpp"
+#include "meshing/plc_writers.hpp"
+#include "meshing/tetgen_backend.hpp"
+#include "meshing/wells.hpp"
+
+namespace sbrm::app {
+
+namespace {
+
+nlohmann::ordered_json hist_json(const Histogram& h) {
+  return {{"edges", h.edges}, {"counts", h.counts}, {"below", h.below}, {"total", h.total}};
+}
+
+}  // namespace
+
+nlohmann::ordered_json quality_json(const MeshQuality& q) {
+  nlohmann::ordered_json j;
+  j["aspect_ratio"] = {{"definition", "longest edge / smallest height (TetGen); equilateral 1.2247"},
+                       {"max", q.aspect_max}, {"mean", q.aspect_mean},
+                       {"fraction_above_6", q.fraction_aspect_above_6}, {"histogram", hist_json(q.aspect_hist)}};
+  j["dihedral_deg"] = {{"min", q.dihedral_min}, {"max", q.dihedral_max}, {"histogram", hist_json(q.dihedral_hist)}};
+  j["radius_edge"] = {{"definition", "circumradius / shortest edge; equilateral 0.6124"},
+                      {"max", q.radius_edge_max}, {"histogram", hist_json(q.radius_edge_hist)}};
+  j["volume_min_m3"] = q.volume_min;
+  j["volume_total_m3"] = q.volume_total;
+  return j;
+}
+
+void write_quality_files(OutputDir& out, const TetMesh& mesh, const MeshQuality& q, const std::string& title) {
+  fmt::memory_buffer csv;
+  fmt::format_to(std::back_inserter(csv), "tet,region,volume_m3,aspect_ratio,radius_edge,min_dihedral_deg,max_dihedral_deg\n");
+  for (size_t t = 0; t < q.tets.size(); ++t) {
+    const TetQuality& tq = q.tets[t];
+    fmt::format_to(std::back_inserter(csv), "{},{},{:.10g},{:.6g},{:.6g},{:.6g},{:.6g}\n", t, mesh.tet_region[t], tq.volume,
+                   tq.aspect_ratio, tq.radius_edge, tq.min_dihedral_deg(), tq.max_dihedral_deg());
+  }
+  write_text_file(out.file("quality.csv"), fmt::to_string(csv));
+  write_histogram_svg(out.file("quality.svg"),
+                      {{fmt::format("{}: tet aspect ratio (TetGen's, paper figure 8)", title),
+                        "aspect ratio (longest edge / smallest height)", {{"tets", q.aspect_hist}}},
+                       {fmt::format("{}: dihedral angles", title), "dihedral angle [degrees]",
+                        {{"dihedral angles", q.dihedral_hist}}}});
+}
+
+int mesh(const std::string& path, const std::string& out_dir, const std::string& mesher, const char* command) {
+  const auto t_start = Clock::now();
+  nlohmann::ordered_json timings;
+  try {
+    if (mesher != "tetgen")
+      throw InvalidInput(fmt::format("--mesher {}: only tetgen is built in (expected tetgen)", mesher));
+    auto t0 = Clock::now();
+    const Model m = read_model(path);
+    timings["parse_s"] = seconds_since(t0);
+    SurfaceStages st = surface_stages(m, timings);
+    if (!st.check.ok()) return report_plc_problems(m, st, command);
+
+    t0 = Clock::now();
+    Plc plc = st.plc;  // the wells split its facets where they cross them
+    const PlacedWells wells = place_wells(m, plc);
+    TetgenExtras extras;
+    extras.points = wells.extra_points;
+    extras.point_well = wells.extra_point_well;
+    if (!m.wells.empty()) {
+      const double size = m.mesh.well_size > 0 ? m.mesh.well_size : m.well_spacing();
+      extras.point_size = well_sizing(plc, wells, size, m.mesh.well_growth, m.edge_length());
+    }
+    for (const auto& r : m.regions) extras.region_max_volume.push_back(r.max_volume);
+    timings["wells_s"] = seconds_since(t0);
+
+    TetgenOptions to;
+    to.quality = m.mesh.tetgen.quality;
+    to.radius_edge = m.mesh.tetgen.radius_edge;
+    to.min_dihedral = m.mesh.tetgen.min_dihedral;
+    to.max_volume = m.mesh.tetgen.max_volume;
+    to.keep_surface = m.mesh.tetgen.keep_surface;
+    to.time_limit_s = m.mesh.tetgen.time_limit_s;
+    TetgenRun run = tetgen_mesh(plc, extras, to);
+    timings["tetgen_s"] = run.seconds;
+    TetMesh& tm = run.mesh;
+    tm.well_names = wells.names;
+    check_invariants(tm);
+
+    t0 = Clock::now();
+    const MeshQuality q = measure_quality(tm);
+    timings["quality_s"] = seconds_since(t0);
+    t0 = Clock::now();
+    const Conformity conf = boundary_conformity(plc, tm, 1e-6 * norm(m.box.extent()));
+    timings["conformity_s"] = seconds_since(t0);
+
+    t0 = Clock::now();
+    OutputDir out(out_dir);
+    RegionProperties props;
+    for (const auto& r : m.regions) {
+      props.kh_md.push_back(r.kh_md);
+      props.kv_md.push_back(r.kh_md * r.kv_kh);
+      props.porosity.push_back(r.porosity);
+    }
+    // The writers are independent: run them side by side (names are registered first, in order).
+    const auto f_vtu = out.file("mesh.vtu"), f_msh = out.file("mesh.msh"), base = out.file("mesh");
+    out.file("mesh.node");
+    out.file("mesh.ele");
+    out.file("mesh.face");
+    out.file("quality.csv");
+    out.file("quality.svg");
+    const auto f_wells = out.file("wells.csv"), f_surface = out.file("surface.vtu"), f_poly = out.file("model.poly");
+    std::vector<std::future<void>> jobs;
+    jobs.push_back(std::async(std::launch::async, [&] { write_mesh_vtu(f_vtu, tm, props); }));
+    jobs.push_back(std::async(std::launch::async, [&] { write_msh41(f_msh, tm); }));
+    jobs.push_back(std::async(std::launch::async, [&] { write_tetgen_files(base, tm); }));
+    jobs.push_back(std::async(std::launch::async, [&] { write_quality_files(out, tm, q, m.name.empty() ? "mesh" : m.name); }));
+    jobs.push_back(std::async(std::launch::async, [&] {
+      std::string wcsv = "well,name,type,node,mesh_node,x_m,y_m,z_m,surface\n";
+      for (size_t w = 0; w < wells.nodes.size(); ++w)
+        for (size_t k = 0; k < wells.nodes[w].size(); ++k) {
+          const WellNode& n = wells.nodes[w][k];
+          wcsv += fmt::format("{},{},{},{},{},{:.10g},{:.10g},{:.10g},{}\n", w, m.wells[w].name,
+                              m.wells[w].kind == WellKind::Injector ? "injector" : "producer", k, n.point, n.position.x,
+                              n.position.y, n.position.z, n.surface >= 0 ? plc.surfaces[n.surface].name : "");
+        }
+      write_text_file(f_wells, wcsv);
+      write_surface_vtu(f_surface, st.surface, st.plc);
+      write_poly(f_poly, plc);
+    }));
+    for (auto& j : jobs) j.get();  // rethrows a writer's error
+    timings["write_s"] = seconds_since(t0);
+    timings["total_s"] = seconds_since(t_start);
+    const double outside = timings["total_s"].get<double>() - run.seconds;
+    timings["outside_tetgen_s"] = outside;
+    timings["outside_over_tetgen"] = run.seconds > 0 ? outside / run.seconds : 0.0;
+
+    nlohmann::ordered_json r;
+    r["sbrm_version"] = SBRM_VERSION;
+    r["command"] = command;
+    r["model"] = {{"file", path}, {"name", m.name}};
+    r["plc"] = plc_json(st);
+    nlohmann::ordered_json regions = nlohmann::ordered_json::array();
+    double worst_rel = 0;
+    for (const auto& rv : q.regions) {
+      const double exact = st.plc.region_volume[rv.id];
+      const double rel = exact > 0 ? std::abs(rv.volume - exact) / exact : 0.0;
+      worst_rel = std::max(worst_rel, rel);
+      regions.push_back({{"id", rv.id}, {"name", rv.name}, {"tets", rv.tets}, {"volume", rv.volume},
+                         {"exact_volume", exact}, {"volume_rel_error", rel}});
+    }
+    nlohmann::ordered_json jw = nlohmann::ordered_json::array();
+    for (size_t w = 0; w < wells.nodes.size(); ++w) {
+      double gap = 0;
+      for (size_t k = 1; k < wells.nodes[w].size(); ++k)
+        gap = std::max(gap, distance(wells.nodes[w][k - 1].position, wells.nodes[w][k].position));
+      jw.push_back({{"id", w}, {"name", m.wells[w].name},
+                    {"type", m.wells[w].kind == WellKind::Injector ? "injector" : "producer"},
+                    {"pressure_bar", m.wells[w].pressure_bar}, {"nodes", wells.nodes[w].size()},
+                    {"max_node_spacing_m", gap}, {"spacing_m", m.well_spacing()}});
+    }
+    r["mesh"] = {{"mesher", "tetgen"}, {"switches", "-" + run.switches}, {"nodes", tm.points.size()},
+                 {"tets", tm.tets.size()}, {"faces", tm.faces.size()}, {"regions", regions},
+                 {"max_volume_rel_error", worst_rel}, {"wells", jw}, {"well_crossings", wells.crossings},
+                 {"tetgen_peak_rss_mb", run.peak_rss_mb}};
+    r["quality"] = quality_json(q);
+    nlohmann::ordered_json cs = nlohmann::ordered_json::array();
+    for (const auto& s : conf.surfaces)
+      cs.push_back({{"name", s.name}, {"plc_area_m2", s.plc_area}, {"mesh_area_m2", s.mesh_area}, {"faces", s.faces},
+                    {"faces_off_surface", s.faces_off_surface}, {"facets_uncovered", s.facets_uncovered}});
+    r["conformity"] = {{"ok", conf.ok()}, {"max_area_rel_error", conf.max_area_rel_error}, {"surfaces", cs}};
+    r["timings"] = timings;
+    r["files"] = {"mesh.vtu", "mesh.msh", "mesh.node", "mesh.ele", "mesh.face", "quality.csv", "quality.svg",
+                  "wells.csv", "surface.vtu", "model.poly", "report.json"};
+    write_text_file(out.file("report.json"), r.dump(2) + "\n");
+    out.commit();
+
+    std::cout << "sbrm " << command << " " << path << " -> " << out_dir << "\n";
+    print_model_line(m);
+    print_plc_lines(st);
+    std::cout << fmt::format("  wells     {} wells, {} nodes inside the model, {} surface crossings inserted (spacing {:g} m)\n",
+                             m.wells.size(), wells.extra_points.size(), wells.crossings, m.well_spacing());
+    std::cout << fmt::format("  TetGen    -{}: {} nodes, {} tets in {:.2f} s (peak {:.0f} MiB)\n", run.switches,
+                             tm.points.size(), tm.tets.size(), run.seconds, run.peak_rss_mb);
+    std::cout << fmt::format("  quality   aspect ratio max {:.3g}, {:.2f}% above 6; dihedral {:.2f}..{:.2f} deg; radius-edge max {:.3g}\n",
+                             q.aspect_max, 100 * q.fraction_aspect_above_6, q.dihedral_min, q.dihedral_max, q.radius_edge_max);
+    std::cout << fmt::format("  volumes   worst region volume error {:.2e} relative to the exact PLC volumes; conformity {}\n",
+                             worst_rel, conf.ok() ? "ok" : "FAILED");
+    std::cout << fmt::format("  time      {:.2f} s in all, {:.2f} s outside TetGen ({:.0f}% of TetGen's time)\n",
+                             timings["total_s"].get<double>(), outside, 100 * timings["outside_over_tetgen"].get<double>());
+    std::cout << fmt::format("  wrote     {}/mesh.vtu, mesh.msh, mesh.node/.ele/.face, quality.csv/.svg, wells.csv, report.json\n", out_dir);
+    return 0;
+  } catch (const InvalidInput& e) {
+    return report_invalid(e, path, command);
+  } catch (const MeshingFailed& e) {
+    std::cerr << "error: " << path << ": meshing failed: " << e.what() << "\n";
+    std::cerr << fmt::format("sbrm {}: nothing was written\n", command);
+    return 3;
+  }
+}
+
+}  // namespace sbrm::app

@@ -1,0 +1,121 @@
+#include "apps/pipeline.hpp"
+
+#include <fmt/format.h>
+#include <iostream>
+
+namespace sbrm::app {
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+int report_invalid(const InvalidInput& e, const std::string& path, const char* command) {
+  for (const auto& d : e.diagnostics()) std::cerr << "error: " << d.str() << "\n";
+  const size_t n = e.diagnostics().size();
+  std::cerr << fmt::format("sbrm {}: {} problem{} in {}{}\n", command, n, n == 1 ? "" : "s", path,
+                           std::string_view(command) == "check" ? "" : "; nothing was written");
+  return 1;
+}
+
+std::string box_text(const BBox3& b) {
+  return fmt::format("x [{:g}, {:g}] y [{:g}, {:g}] z [{:g}, {:g}] m", b.min.x, b.max.x, b.min.y, b.max.y,
+                     b.min.z, b.max.z);
+}
+
+void print_model_line(const Model& m) {
+  std::cout << fmt::format("  model     {}: {} curves, {} patches, {} regions, {} wells; box {}\n",
+                           m.name.empty() ? "(unnamed)" : m.name, m.curves.size(), m.patches.size(),
+                           m.regions.size(), m.wells.size(), box_text(m.box));
+}
+
+SurfaceStages surface_stages(const Model& m, nlohmann::ordered_json& timings) {
+  SurfaceStages st;
+  auto t0 = Clock::now();
+  st.sampling = sample_curves(m);
+  timings["sampling_s"] = seconds_since(t0);
+  t0 = Clock::now();
+  st.surface = build_surface_mesh(m, st.sampling);
+  timings["surface_mesh_s"] = seconds_since(t0);
+  t0 = Clock::now();
+  st.plc = build_plc(m, st.surface);
+  timings["plc_s"] = seconds_since(t0);
+  t0 = Clock::now();
+  st.check = check_plc(st.plc, m.mesh.tolerance);
+  timings["plc_check_s"] = seconds_since(t0);
+  return st;
+}
+
+// PLC problems as errors, located at the first patch involved (its line in the model file).
+int report_plc_problems(const Model& m, const SurfaceStages& st, const char* command) {
+  for (const auto& p : st.check.problems) {
+    SourceLocation where{m.file, 0, 0};
+    for (int s : p.surfaces)
+      if (st.plc.surfaces[s].kind == SurfaceKind::Patch) {
+        where = m.patches[st.plc.surfaces[s].source].where;
+        break;
+      }
+    std::cerr << "error: " << Diagnostic{where, "PLC check (" + p.kind + ")", p.message}.str() << "\n";
+  }
+  std::cerr << fmt::format("sbrm {}: the PLC of {} fails its check: {} problem{}{}\n", command, m.file,
+                           st.check.num_problems_found + st.plc.problems.size(),
+                           st.check.num_problems_found + st.plc.problems.size() == 1 ? "" : "s",
+                           std::string_view(command) == "check" ? "" : "; nothing was written");
+  return 1;
+}
+
+nlohmann::ordered_json plc_json(const SurfaceStages& st) {
+  const Plc& plc = st.plc;
+  nlohmann::ordered_json j;
+  j["points"] = plc.points.size();
+  j["triangles"] = plc.triangles.size();
+  j["surface_quads"] = st.surface.quads.size();
+  j["surface_triangles"] = st.surface.tris.size();
+  j["side_steiner_points"] = st.surface.num_steiner_side_points;
+  j["nonmanifold_edges"] = plc.num_nonmanifold_edges;
+  j["open_edges"] = plc.num_open_edges;
+  j["quad_nonplanarity"] = {{"max", plc.max_quad_nonplanarity}, {"mean", plc.mean_quad_nonplanarity}};
+  j["quad_split_rule"] = "shorter diagonal (ties: corners 0-2)";
+  auto& surf = j["surfaces"] = nlohmann::ordered_json::array();
+  std::vector<size_t> count(plc.surfaces.size(), 0);
+  for (int s : plc.triangle_surface) ++count[s];
+  for (size_t s = 0; s < plc.surfaces.size(); ++s)
+    surf.push_back({{"id", s}, {"name", plc.surfaces[s].name},
+                    {"kind", plc.surfaces[s].kind == SurfaceKind::Patch ? "patch" : "side"},
+                    {"marker", s + 1}, {"triangles", count[s]}});
+  auto& reg = j["regions"] = nlohmann::ordered_json::array();
+  double sum = 0;
+  for (size_t r = 0; r < plc.seeds.size(); ++r) {
+    reg.push_back({{"id", r}, {"name", plc.region_names[r]}, {"attribute", r + 1},
+                   {"seed", {plc.seeds[r].x, plc.seeds[r].y, plc.seeds[r].z}}, {"volume_m3", plc.region_volume[r]}});
+    sum += plc.region_volume[r];
+  }
+  j["enclosed_volume_m3"] = plc.enclosed_volume;
+  j["region_volume_sum_m3"] = sum;
+  j["cells"] = plc.num_cells;
+  auto probs = nlohmann::ordered_json::array();
+  for (const auto& p : st.check.problems)
+    probs.push_back({{"kind", p.kind}, {"message", p.message}, {"where", {p.where.x, p.where.y, p.where.z}},
+                     {"surfaces", p.surfaces}});
+  j["check"] = {{"ok", st.check.ok()}, {"pairs_tested", st.check.pairs_tested},
+                {"phase_s", {{"points", st.check.points_s}, {"broad", st.check.broad_s}, {"narrow", st.check.narrow_s}}},
+                {"problems", probs}};
+  return j;
+}
+
+void print_plc_lines(const SurfaceStages& st) {
+  const Plc& plc = st.plc;
+  std::cout << fmt::format("  surface   {} quads on patches, {} triangles on the 4 sides ({} Steiner points inside the sides)\n",
+                           st.surface.quads.size(), st.surface.tris.size(), st.surface.num_steiner_side_points);
+  std::cout << fmt::format("  PLC       {} points, {} triangles, {} junction edges (3+ facets), quad non-planarity max {:.3g}\n",
+                           plc.points.size(), plc.triangles.size(), plc.num_nonmanifold_edges, plc.max_quad_nonplanarity);
+  std::string regions;
+  for (size_t r = 0; r < plc.seeds.size(); ++r)
+    regions += fmt::format("{}{} {:.6g} m^3", r ? ", " : "", plc.region_names[r], plc.region_volume[r]);
+  std::cout << fmt::format("  regions   {}; enclosed {:.9g} m^3\n", regions, plc.enclosed_volume);
+  std::cout << fmt::format("  check     {} ({} candidate facet pairs tested exactly)\n",
+                           st.check.ok() ? "ok: no open edges, no self-intersections, one seed per cell" : "FAILED",
+                           st.check.pairs_tested);
+}
+
+
+}  // namespace sbrm::app

@@ -1,0 +1,41 @@
+#pragma once
+/// \file pipeline.hpp
+/// Stages shared by the subcommands: timing, the surface stages (sampling, surface mesh, PLC,
+/// check) and how their results are reported.
+
+#include <chrono>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "core/error.hpp"
+#include "core/model.hpp"
+#include "meshing/curve_sampling.hpp"
+#include "meshing/plc.hpp"
+#include "meshing/plc_check.hpp"
+#include "meshing/surface_assembly.hpp"
+
+namespace sbrm::app {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0);
+
+/// Prints every diagnostic as "error: ..." and a closing line; returns 1.
+int report_invalid(const InvalidInput& e, const std::string& path, const char* command);
+std::string box_text(const BBox3& b);
+void print_model_line(const Model& m);
+
+struct SurfaceStages {
+  CurveSampling sampling;
+  SurfaceMesh surface;
+  Plc plc;
+  PlcCheckResult check;
+};
+
+/// Sampling, surface mesh, PLC and its check, each timed into `timings`.
+SurfaceStages surface_stages(const Model& m, nlohmann::ordered_json& timings);
+/// PLC problems as errors located at the first patch involved; returns 1.
+int report_plc_problems(const Model& m, const SurfaceStages& st, const char* command);
+nlohmann::ordered_json plc_json(const SurfaceStages& st);
+void print_plc_lines(const SurfaceStages& st);
+
+}  // namespace sbrm::app

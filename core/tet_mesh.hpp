@@ -1,0 +1,31 @@
+#pragma once
+/// \file tet_mesh.hpp
+/// The tetrahedral mesh every mesher produces and every later stage consumes.
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "core/vec3.hpp"
+
+namespace sbrm {
+
+struct TetMesh {
+  std::vector<Vec3> points;                  ///< size num_points [m]
+  std::vector<std::array<Index, 4>> tets;    ///< positive orientation (volume > 0)
+  std::vector<int> tet_region;               ///< size num_tets: region index into region_names
+  std::vector<std::array<Index, 3>> faces;   ///< faces on model surfaces (boundary and internal)
+  std::vector<int> face_surface;             ///< size num_faces: surface index into surface_names
+  std::vector<int> point_well;               ///< size num_points: well index, kNone where none
+  std::vector<std::string> region_names, surface_names, well_names;
+};
+
+/// Signed volume det[b-a, c-a, d-a] / 6 of the tet (a, b, c, d) [m^3]: positive when d lies on
+/// the side the right-hand normal of (a, b, c) points to.
+double tet_volume(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
+
+/// Throws sbrm::Error naming the first violated invariant: array sizes, index ranges,
+/// positive tet volumes, region and surface indices in range.
+void check_invariants(const TetMesh& mesh);
+
+}  // namespace sbrm
