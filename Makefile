@@ -1,5 +1,5 @@
 # sbrm top-level driver. The two commands of the README:
-#   make demo   install what is missing, build, run the main job on the paper's model
+#   make demo   install what is missing, build, run the main job (sbrm run) on the paper's model
 #   make test   install what is missing, build, run every test (ctest)
 # Both are idempotent. Variables: BUILD (build folder), JOBS (parallel jobs), OUT (demo output).
 
@@ -24,7 +24,7 @@ build: configure
 	cmake --build $(BUILD) -j $(JOBS)
 
 demo: build
-	$(BUILD)/apps/sbrm build data/paper/model.yaml -o $(OUT)
+	$(BUILD)/apps/sbrm run data/paper/model.yaml -o $(OUT)
 
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)

@@ -157,7 +157,10 @@ void fill_input(tetgenio& in, const Plc& plc, const TetgenExtras& x) {
 [[noreturn]] void child_main(int fd, const Plc& plc, const TetgenExtras& x, const std::string& switches) {
   Writer w{fd};
   try {
-    tetgenio in, out;
+    // Never destroyed: after TetGen throws, ~tetgenio may free what TetGen already freed (seen:
+    // SIGSEGV during unwinding). This child process ends with _exit() either way.
+    tetgenio& in = *new tetgenio;
+    tetgenio& out = *new tetgenio;
     fill_input(in, plc, x);
     std::vector<char> sw(switches.begin(), switches.end());
     sw.push_back('\0');
@@ -279,11 +282,23 @@ TetgenRun tetgen_mesh(const Plc& plc, const TetgenExtras& x, const TetgenOptions
                                     "raise mesh.tetgen.time_limit or coarsen the mesh", o.time_limit_s, run.switches));
   if (WIFSIGNALED(status)) {
     const int sig = WTERMSIG(status);
+    // Debian's TetGen 1.5 crashes in its own error path (terminatetetgen() frees the mesh, then
+    // tetrahedralize() frees it again: SIGSEGV in memorypool::~memorypool), so a thrown error code
+    // usually arrives as a signal. Say what our exact check finds in the PLC instead.
+    std::string found;
+    if (sig != SIGKILL) {
+      const PlcCheckResult c = check_plc(plc, 0.0, 3);
+      for (const auto& p : c.problems) found += " " + p.message + ";";
+    }
     throw MeshingFailed(fmt::format(
-        "TetGen stopped with signal {} ({}){} while meshing with -{}: {}{}", sig, strsignal(sig),
-        sig == SIGABRT ? ", an internal assertion" : "", run.switches,
-        sig == SIGKILL ? "killed (out of memory?)" : "TetGen 1.5 aborts on some nearly degenerate inputs "
-                                                     "(facets whose collinearity depends on rounding)",
+        "TetGen stopped with signal {} ({}) while meshing with -{}: {}{}{}", sig, strsignal(sig), run.switches,
+        sig == SIGKILL   ? "killed (out of memory?)"
+        : sig == SIGABRT ? "an internal assertion; TetGen 1.5 aborts on some nearly degenerate inputs (facets whose "
+                           "collinearity depends on rounding)"
+                         : "a crash, usually on its error path after it found a problem in the input (the error code "
+                           "is lost)",
+        found.empty() ? (sig == SIGKILL ? "" : "; our exact PLC check finds no problem in the input")
+                      : "; our exact PLC check finds:" + found,
         tail));
   }
   if (msg.size() < sizeof(std::int32_t))

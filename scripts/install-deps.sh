@@ -15,6 +15,7 @@ pkgs=(
   libgtest-dev libgmock-dev              # unit tests
   libbenchmark-dev                       # test/bench (Google Benchmark)
   python3 python3-meshio python3-numpy python3-yaml  # independent readers in tests
+  gmsh                                   # opens our .msh files in the tests
 )
 missing=()
 for p in "${pkgs[@]}"; do

@@ -9,6 +9,8 @@ add_executable(sbrm_unit_tests
   meshing/curve_sampling_test.cpp
   meshing/plc_test.cpp
   meshing/cdt2_test.cpp
+  meshing/tetgen_test.cpp
+  core/quality_test.cpp
   solver/buckley_leverett_test.cpp
 )
 target_link_libraries(sbrm_unit_tests PRIVATE sbrm::core sbrm::meshing sbrm::solver GTest::gmock GTest::gtest_main sbrm_warnings)

@@ -39,7 +39,7 @@ regions:
 wells:
   - name: INJ1
     type: injector
-    trajectory: {polyline: [[10, 10, 27], [10, 10, 3]]}
+    trajectory: {polyline: [[10, 10, 29.5], [10, 10, 0.5]]}   # through the whole formation
     pressure: 100   # bar
   - name: PROD1
     type: producer

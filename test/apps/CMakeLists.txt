@@ -52,3 +52,13 @@ endforeach()
 add_test(NAME surface.curved_surface.aspect_ratio
          COMMAND ${SBRM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/curved_surface_test.py $<TARGET_FILE:sbrm>
                  ${PROJECT_SOURCE_DIR}/data/curved_surface/model.yaml stretched ${CMAKE_CURRENT_BINARY_DIR}/curved_surface)
+
+# sbrm mesh on the example models of the TetGen issue, read back by meshio, gmsh and tetgen.
+find_program(SBRM_GMSH gmsh REQUIRED)
+foreach(model paper/model buckley_leverett/model buckley_leverett/model_fine examples/layered_box examples/crossing_pair)
+  string(REPLACE "/" "." name ${model})
+  add_test(NAME mesh.${name}.readback
+           COMMAND ${SBRM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/mesh_readback_test.py $<TARGET_FILE:sbrm>
+                   ${PROJECT_SOURCE_DIR}/data/${model}.yaml ${CMAKE_CURRENT_BINARY_DIR}/mesh_${name})
+endforeach()
+set_tests_properties(mesh.buckley_leverett.model_fine.readback PROPERTIES LABELS slow)
