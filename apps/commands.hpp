@@ -20,4 +20,7 @@ int surface(const std::string& model_path, const std::string& patch, const std::
 /// its quality and every export. Exit 3 when the mesher fails.
 int mesh(const std::string& model_path, const std::string& out_dir, const std::string& mesher, const char* command);
 
+/// sbrm quality MESH [-o OUT]: measure any mesh file sbrm writes (.vtu, .msh, TetGen .node/.ele).
+int quality(const std::string& mesh_path, const std::string& out_dir);
+
 }  // namespace sbrm::app

@@ -53,6 +53,12 @@ int main(int argc, char** argv) {
   run->add_option("MODEL", model, "model file")->required();
   run->add_option("-o,--output", out, "output folder (created if missing)")->required();
 
+  std::string mesh_file;
+  auto* quality = app.add_subcommand("quality", "Measure a tet mesh written by sbrm (mesh.vtu, mesh.msh or TetGen "
+                                                "mesh.node/.ele): aspect ratio, dihedral angles, radius-edge, volumes");
+  quality->add_option("MESH", mesh_file, "mesh file")->required();
+  quality->add_option("-o,--output", out, "also write OUT/quality.csv, quality.svg, report.json");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -61,6 +67,7 @@ int main(int argc, char** argv) {
   try {
     if (*check) return sbrm::app::check(model, out);
     if (*build) return sbrm::app::build(model, out);
+    if (*quality) return sbrm::app::quality(mesh_file, out);
     if (*mesh) return sbrm::app::mesh(model, out, mesher, "mesh");
     if (*run) return sbrm::app::mesh(model, out, "tetgen", "run");
     if (*surface) return sbrm::app::surface(model, patch, out, grid.empty() ? 0 : grid[0], grid.empty() ? 0 : grid[1]);

@@ -9,6 +9,7 @@
 #include "apps/commands.hpp"
 #include "apps/pipeline.hpp"
 #include "core/io/output_dir.hpp"
+#include "core/io/tet_mesh_readers.hpp"
 #include "core/io/tet_mesh_writers.hpp"
 #include "core/quality.hpp"
 #include "meshing/conformity.hpp"
@@ -202,6 +203,43 @@ int mesh(const std::string& path, const std::string& out_dir, const std::string&
     std::cerr << "error: " << path << ": meshing failed: " << e.what() << "\n";
     std::cerr << fmt::format("sbrm {}: nothing was written\n", command);
     return 3;
+  }
+}
+
+int quality(const std::string& mesh_path, const std::string& out_dir) {
+  const auto t0 = Clock::now();
+  try {
+    const TetMesh m = read_tet_mesh(mesh_path);
+    check_invariants(m);
+    const MeshQuality q = measure_quality(m);
+    nlohmann::ordered_json r;
+    r["sbrm_version"] = SBRM_VERSION;
+    r["command"] = "quality";
+    r["input"] = mesh_path;
+    nlohmann::ordered_json regions = nlohmann::ordered_json::array();
+    for (const auto& rv : q.regions)
+      regions.push_back({{"id", rv.id}, {"name", rv.name}, {"tets", rv.tets}, {"volume", rv.volume}});
+    r["mesh"] = {{"nodes", m.points.size()}, {"tets", m.tets.size()}, {"faces", m.faces.size()}, {"regions", regions}};
+    r["quality"] = quality_json(q);
+    r["timings"] = {{"total_s", seconds_since(t0)}};
+    if (!out_dir.empty()) {
+      OutputDir out(out_dir);
+      write_quality_files(out, m, q, std::filesystem::path(mesh_path).filename().string());
+      write_text_file(out.file("report.json"), r.dump(2) + "\n");
+      out.commit();
+    }
+    std::cout << "sbrm quality " << mesh_path << "\n";
+    std::cout << fmt::format("  mesh      {} nodes, {} tets, {} surface faces, {} regions\n", m.points.size(),
+                             m.tets.size(), m.faces.size(), m.region_names.size());
+    std::cout << fmt::format("  quality   aspect ratio max {:.3g} (mean {:.3g}), {:.2f}% above 6; dihedral {:.2f}..{:.2f} deg; "
+                             "radius-edge max {:.3g}; smallest volume {:.3g} m^3\n",
+                             q.aspect_max, q.aspect_mean, 100 * q.fraction_aspect_above_6, q.dihedral_min, q.dihedral_max,
+                             q.radius_edge_max, q.volume_min);
+    for (const auto& rv : q.regions)
+      std::cout << fmt::format("  region    {}: {} tets, {:.9g} m^3\n", rv.name, rv.tets, rv.volume);
+    return 0;
+  } catch (const InvalidInput& e) {
+    return report_invalid(e, mesh_path, "quality");
   }
 }
 

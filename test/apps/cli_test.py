@@ -69,6 +69,41 @@ elif case == "check_report":
     assert r.returncode == 0, r.stderr
     rep = json.load(open(os.path.join(out, "report.json")))
     assert rep["plc"]["check"]["ok"] is True and rep["plc"]["check"]["problems"] == []
+elif case == "quality_roundtrip":
+    # `sbrm quality` on each file `sbrm mesh` writes measures the same mesh as `sbrm mesh` did.
+    out = os.path.join(work, "mesh")
+    r = run("mesh", os.path.join(src, "data/examples/layered_box.yaml"), "-o", out)
+    assert r.returncode == 0, r.stderr
+    ref = json.load(open(os.path.join(out, "report.json")))
+    for f in ("mesh.vtu", "mesh.msh", "mesh.node", "mesh"):
+        qo = os.path.join(work, "q_" + f.replace(".", "_"))
+        r = run("quality", os.path.join(out, f), "-o", qo)
+        assert r.returncode == 0, (f, r.stderr)
+        rep = json.load(open(os.path.join(qo, "report.json")))
+        assert rep["mesh"]["tets"] == ref["mesh"]["tets"] and rep["mesh"]["nodes"] == ref["mesh"]["nodes"], f
+        for k, sub in (("aspect_ratio", "max"), ("dihedral_deg", "min"), ("dihedral_deg", "max"), ("radius_edge", "max")):
+            a, b = rep["quality"][k][sub], ref["quality"][k][sub]
+            assert abs(a - b) <= 1e-12 * abs(b), (f, k, sub, a, b)
+        for ra, rb in zip(rep["mesh"]["regions"], ref["mesh"]["regions"]):
+            assert abs(ra["volume"] - rb["volume"]) <= 1e-12 * rb["volume"], (f, ra, rb)
+        assert os.path.isfile(os.path.join(qo, "quality.csv")) and os.path.isfile(os.path.join(qo, "quality.svg"))
+    # A file that is not a mesh: a clear error naming it.
+    bad = os.path.join(work, "bad.ele")
+    open(os.path.join(work, "bad.node"), "w").write("2 3 0 0\n0 0 0 0\n1 1 0 0\n")
+    open(bad, "w").write("1 4 0\n0 0 1 2 7\n")
+    r = run("quality", bad)
+    assert r.returncode == 1 and "bad.ele" in r.stderr and "point 7 is not in bad.node" in r.stderr, r.stderr
+elif case == "mesher_failure_is_reported":
+    # A TetGen time limit far too short for the model: a clear error, exit 3, nothing written.
+    model = yaml.safe_load(open(os.path.join(src, "data/paper/model.yaml")))
+    model["mesh"]["tetgen"] = {"time_limit": 0.001}
+    path = os.path.join(work, "short.yaml")
+    yaml.safe_dump(model, open(path, "w"))
+    out = os.path.join(work, "out")
+    r = run("mesh", path, "-o", out)
+    assert r.returncode == 3, (r.returncode, r.stderr)
+    assert "did not finish within the time limit" in r.stderr and "nothing was written" in r.stderr, r.stderr
+    assert not os.path.exists(out) or [f for f in os.listdir(out) if not f.startswith(".")] == [], os.listdir(out)
 else:
     sys.exit(f"unknown case {case}")
 print("ok:", case)
