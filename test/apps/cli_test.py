@@ -89,7 +89,7 @@ elif case == "quality_roundtrip":
         assert os.path.isfile(os.path.join(qo, "quality.csv")) and os.path.isfile(os.path.join(qo, "quality.svg"))
     # A file that is not a mesh: a clear error naming it.
     bad = os.path.join(work, "bad.ele")
-    open(os.path.join(work, "bad.node"), "w").write("2 3 0 0\n0 0 0 0\n1 1 0 0\n")
+    open(os.path.join(work, "bad.node"), "w").write("3 3 0 0\n0 0 0 0\n1 1 0 0\n2 0 1 0\n")
     open(bad, "w").write("1 4 0\n0 0 1 2 7\n")
     r = run("quality", bad)
     assert r.returncode == 1 and "bad.ele" in r.stderr and "point 7 is not in bad.node" in r.stderr, r.stderr
