@@ -212,28 +212,20 @@ std::vector<double> well_sizing(const Plc& plc, const PlacedWells& wells, double
   std::vector<Vec3> at;
   for (const auto& nodes : wells.nodes)
     for (const auto& n : nodes) at.push_back(n.position);
-  // Away from the wells a point keeps the size of the surface mesh around it (its mean incident
-  // PLC edge length), so that the metric only refines near the wells and coarsens nothing.
-  std::vector<double> local(plc.points.size(), 0.0);
-  std::vector<int> count(plc.points.size(), 0);
-  for (const auto& t : plc.triangles)
-    for (int k = 0; k < 3; ++k) {
-      const double l = distance(plc.points[t[k]], plc.points[t[(k + 1) % 3]]);
-      for (Index v : {t[k], t[(k + 1) % 3]}) {
-        local[v] += l;
-        ++count[v];
-      }
-    }
+  // Only points near a well get a size: size + growth * distance while that is below `far`.
+  // Elsewhere the size is 0, which TetGen reads as "no size here", so the rest of the mesh is as
+  // without -m (sizes everywhere made TetGen 1.5 ignore -a and produce flat tets on the curved
+  // surfaces at 1.9M tets; measured on the paper's model).
   std::vector<double> out;
   out.reserve(plc.points.size() + wells.extra_points.size());
-  auto size_at = [&](const Vec3& p, double cap) {
+  auto size_at = [&](const Vec3& p) {
     double d = INFINITY;
     for (const Vec3& q : at) d = std::min(d, distance(p, q));
-    return std::min(cap, size + growth * d);
+    const double s = size + growth * d;
+    return s < far ? s : 0.0;
   };
-  for (size_t i = 0; i < plc.points.size(); ++i)
-    out.push_back(size_at(plc.points[i], count[i] ? std::min(far, local[i] / count[i]) : far));
-  for (const Vec3& p : wells.extra_points) out.push_back(size_at(p, far));
+  for (const Vec3& p : plc.points) out.push_back(size_at(p));
+  for (const Vec3& p : wells.extra_points) out.push_back(std::max(size_at(p), size));
   return out;
 }
 

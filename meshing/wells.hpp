@@ -32,9 +32,8 @@ struct PlacedWells {
 /// Throws InvalidInput when a well lies entirely outside the model.
 PlacedWells place_wells(const Model& model, Plc& plc);
 
-/// Target edge length at each PLC point and each extra point: min(local, size + growth * distance
-/// to the nearest well node) [m], where local is the mean length of the PLC edges at the point
-/// (bounded by `far`; `far` alone for the well nodes).
+/// Target edge length [m] at each PLC point and each extra point (TetGen -m): size + growth *
+/// distance to the nearest well node where that is below `far`, else 0 (no size there).
 std::vector<double> well_sizing(const Plc& plc, const PlacedWells& wells, double size, double growth, double far);
 
 }  // namespace sbrm

@@ -123,6 +123,19 @@ TEST(Tetgen, WellsAreMeshNodesAtTheirSpacing) {
   int on_surface = 0;
   for (const auto& n : w.nodes[0]) on_surface += n.surface >= 0;
   EXPECT_GE(on_surface, 3);  // bottom, horizon, top
+  // The mesh is refined around the wells: edges at well nodes are shorter than on average.
+  std::vector<double> at_well, all;
+  for (const auto& t : run.mesh.tets)
+    for (int i = 0; i < 4; ++i)
+      for (int j = i + 1; j < 4; ++j) {
+        const double l = distance(run.mesh.points[t[i]], run.mesh.points[t[j]]);
+        all.push_back(l);
+        if (run.mesh.point_well[t[i]] != kNone || run.mesh.point_well[t[j]] != kNone) at_well.push_back(l);
+      }
+  auto mean = [](const std::vector<double>& v) { double s = 0; for (double e : v) s += e; return s / v.size(); };
+  ASSERT_FALSE(at_well.empty());
+  EXPECT_LT(mean(at_well), mean(all));
+  EXPECT_LT(mean(at_well), 1.5 * spacing);
   // Exact volumes survive the facet splits.
   const MeshQuality q = measure_quality(run.mesh);
   for (const auto& r : q.regions) EXPECT_NEAR(r.volume, plc.region_volume[r.id], 1e-9 * plc.region_volume[r.id]);
