@@ -21,6 +21,11 @@ Histogram make_histogram(const std::vector<double>& values, std::vector<double> 
   Histogram h;
   h.edges = std::move(edges);
   h.counts.assign(h.edges.size() - 1, 0);
+  const double width = (h.edges.back() - h.edges.front()) / h.counts.size();
+  bool uniform = width > 0;
+  for (size_t k = 0; k < h.edges.size() && uniform; ++k)
+    uniform = std::abs(h.edges[k] - (h.edges.front() + width * k)) <= 1e-12 * std::abs(width) * h.counts.size();
+  const double inv_width = uniform ? 1.0 / width : 0.0;
   for (double v : values) {
     ++h.total;
     if (std::isfinite(v) && v < h.edges.front()) {
@@ -29,8 +34,15 @@ Histogram make_histogram(const std::vector<double>& values, std::vector<double> 
     }
     size_t k = h.counts.size() - 1;
     if (std::isfinite(v)) {
-      const auto it = std::upper_bound(h.edges.begin(), h.edges.end(), v);
-      k = std::min<size_t>(static_cast<size_t>(it - h.edges.begin()) - 1, h.counts.size() - 1);
+      if (uniform) {  // O(1) bin, checked against the edges (rounding at a bin boundary)
+        double f = (v - h.edges.front()) * inv_width;
+        k = f >= static_cast<double>(k) ? k : static_cast<size_t>(f);
+        while (k > 0 && v < h.edges[k]) --k;
+        while (k + 1 < h.counts.size() && v >= h.edges[k + 1]) ++k;
+      } else {
+        const auto it = std::upper_bound(h.edges.begin(), h.edges.end(), v);
+        k = std::min<size_t>(static_cast<size_t>(it - h.edges.begin()) - 1, h.counts.size() - 1);
+      }
     }
     ++h.counts[k];
   }

@@ -65,3 +65,25 @@ TEST(Quality, MeshSummaryAndRegionVolumes) {
 
 }  // namespace
 }  // namespace sbrm
+
+namespace sbrm {
+namespace {
+
+TEST(Histogram, UniformAndGeneralEdgesAgree) {
+  std::vector<double> v;
+  for (int i = 0; i < 10000; ++i) v.push_back(std::fmod(i * 0.7373, 13.0) - 1.0);  // -1 .. 12
+  v.push_back(INFINITY);
+  v.push_back(2.0);  // exactly on an edge
+  const Histogram u = make_histogram(v, linear_edges(0.0, 10.0, 20));
+  std::vector<double> e = linear_edges(0.0, 10.0, 20);
+  e[20] += 1e-9;  // no longer uniform: the general path
+  const Histogram g = make_histogram(v, e);
+  EXPECT_EQ(u.counts, g.counts);
+  EXPECT_EQ(u.below, g.below);
+  size_t sum = u.below;
+  for (size_t c : u.counts) sum += c;
+  EXPECT_EQ(sum, v.size());
+}
+
+}  // namespace
+}  // namespace sbrm

@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# The paper's model meshed to about a million tets by the same pipeline (its wells included),
+# with the timings of every stage: usage mesh_million.sh BUILD_DIR [MAX_VOLUME_M3]
+set -euo pipefail
+build=${1:-build}
+vmax=${2:-580}
+here=$(cd "$(dirname "$0")/../.." && pwd)
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+/usr/bin/python3 - "$here/data/paper/model.yaml" "$work/model.yaml" "$vmax" <<'PY'
+import sys, yaml
+m = yaml.safe_load(open(sys.argv[1]))
+m["mesh"].setdefault("tetgen", {})["max_volume"] = float(sys.argv[3])
+yaml.safe_dump(m, open(sys.argv[2], "w"))
+PY
+/usr/bin/time -v "$build/apps/sbrm" mesh "$work/model.yaml" -o "$work/out" 2> "$work/time.txt"
+grep -E "Maximum resident set size|Elapsed \(wall" "$work/time.txt"
+/usr/bin/python3 - "$work/out/report.json" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+t = r["timings"]
+print(f"tets {r['mesh']['tets']}, nodes {r['mesh']['nodes']}, switches {r['mesh']['switches']}")
+print("timings [s]: " + ", ".join(f"{k} {v:.3f}" for k, v in t.items()))
+print(f"TetGen {r['mesh']['tets'] / t['tetgen_s']:.0f} tets/s; outside TetGen {t['outside_tetgen_s']:.2f} s = "
+      f"{100 * t['outside_over_tetgen']:.0f}% of TetGen's time")
+q = r["quality"]
+print(f"quality: aspect max {q['aspect_ratio']['max']:.3g}, {100 * q['aspect_ratio']['fraction_above_6']:.2f}% above 6, "
+      f"dihedral {q['dihedral_deg']['min']:.2f}..{q['dihedral_deg']['max']:.2f} deg; worst volume error "
+      f"{r['mesh']['max_volume_rel_error']:.1e}")
+PY
