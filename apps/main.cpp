@@ -7,7 +7,7 @@
 //   sbrm surface data/curved_surface/model.yaml --patch stretched -o out/s   appendix A
 //
 // Exit codes: 0 success, 1 invalid input (every problem on stderr), 2 any other failure,
-// 3 the mesher failed.
+// 3 the mesher failed, 4 the simulation did not converge.
 
 #include <CLI/CLI.hpp>
 
@@ -49,7 +49,11 @@ int main(int argc, char** argv) {
   mesh->add_option("MODEL", model, "model file")->required();
   mesh->add_option("-o,--output", out, "output folder (created if missing)")->required();
   mesh->add_option("--mesher", mesher, "tetgen (the main path)")->check(CLI::IsMember({"tetgen", "cgal"}));
-  auto* run = app.add_subcommand("run", "Run every stage that exists on a model (today: everything `mesh` does)");
+  auto* simulate = app.add_subcommand("simulate", "Everything `mesh` does, then the CVFEM/IMPES waterflood: solution.pvd, "
+                                                  "profile.csv, profile.svg (Buckley-Leverett cases), report.json");
+  simulate->add_option("MODEL", model, "model file")->required();
+  simulate->add_option("-o,--output", out, "output folder (created if missing)")->required();
+  auto* run = app.add_subcommand("run", "Run every stage: mesh, and simulate when the model sets simulation.end_time");
   run->add_option("MODEL", model, "model file")->required();
   run->add_option("-o,--output", out, "output folder (created if missing)")->required();
 
@@ -70,6 +74,7 @@ int main(int argc, char** argv) {
     if (*quality) return sbrm::app::quality(mesh_file, out);
     if (*mesh) return sbrm::app::mesh(model, out, mesher, "mesh");
     if (*run) return sbrm::app::mesh(model, out, "tetgen", "run");
+    if (*simulate) return sbrm::app::mesh(model, out, "tetgen", "simulate");
     if (*surface) return sbrm::app::surface(model, patch, out, grid.empty() ? 0 : grid[0], grid.empty() ? 0 : grid[1]);
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";

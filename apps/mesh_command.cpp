@@ -9,6 +9,7 @@
 
 #include "apps/commands.hpp"
 #include "apps/pipeline.hpp"
+#include "apps/simulate_stage.hpp"
 #include "core/io/output_dir.hpp"
 #include "core/io/tet_mesh_readers.hpp"
 #include "core/io/tet_mesh_writers.hpp"
@@ -138,6 +139,16 @@ int mesh(const std::string& path, const std::string& out_dir, const std::string&
     }));
     for (auto& j : jobs) j.get();  // rethrows a writer's error
     timings["write_s"] = seconds_since(t0);
+    // sbrm simulate, and sbrm run on a model with a simulated time: the flow on this mesh.
+    const bool simulate = std::string_view(command) == "simulate" ||
+                          (std::string_view(command) == "run" && m.simulation.end_time_s > 0);
+    nlohmann::ordered_json sim;
+    if (simulate) {
+      std::vector<std::vector<Index>> well_nodes(wells.nodes.size());
+      for (size_t w = 0; w < wells.nodes.size(); ++w)
+        for (const auto& n : wells.nodes[w]) well_nodes[w].push_back(n.point);
+      sim = simulate_stage(m, tm, well_nodes, out, timings);
+    }
     timings["total_s"] = seconds_since(t_start);
     const double outside = timings["total_s"].get<double>() - run.seconds;
     timings["outside_tetgen_s"] = outside;
@@ -172,6 +183,11 @@ int mesh(const std::string& path, const std::string& out_dir, const std::string&
                  {"max_volume_rel_error", worst_rel}, {"wells", jw}, {"well_crossings", wells.crossings},
                  {"tetgen_peak_rss_mb", run.peak_rss_mb}};
     r["quality"] = quality_json(q);
+    if (simulate) {
+      r["dual"] = sim["dual"];
+      sim.erase("dual");
+      r["simulation"] = sim;
+    }
     nlohmann::ordered_json cs = nlohmann::ordered_json::array();
     for (const auto& s : conf.surfaces)
       cs.push_back({{"name", s.name}, {"plc_area_m2", s.plc_area}, {"mesh_area_m2", s.mesh_area}, {"faces", s.faces},
@@ -183,6 +199,16 @@ int mesh(const std::string& path, const std::string& out_dir, const std::string&
     write_text_file(out.file("report.json"), r.dump(2) + "\n");
     out.commit();
 
+    if (simulate) {
+      std::cout << fmt::format("  simulate  {} steps to t = {:g} s, {} pressure solves; mass balance {:.1e}; Sw in [{:.6g}, {:.6g}]; "
+                               "{} wrong-sign edges of {}\n",
+                               sim["steps"].get<size_t>(), sim["time_s"].get<double>(), sim["pressure_solves"].get<size_t>(),
+                               sim["mass_balance_rel"].get<double>(), sim["sw_min"].get<double>(), sim["sw_max"].get<double>(),
+                               r["dual"]["wrong_sign_edges"].get<size_t>(), r["dual"]["edges"].get<size_t>());
+      if (sim.contains("l1_error_m"))
+        std::cout << fmt::format("  Buckley-Leverett L1 error {:.4g} m (front at {:.4g} m)\n", sim["l1_error_m"].get<double>(),
+                                 sim["buckley_leverett"]["front_position_m"].get<double>());
+    }
     std::cout << "sbrm " << command << " " << path << " -> " << out_dir << "\n";
     print_model_line(m);
     print_plc_lines(st);
@@ -200,6 +226,10 @@ int mesh(const std::string& path, const std::string& out_dir, const std::string&
     return 0;
   } catch (const InvalidInput& e) {
     return report_invalid(e, path, command);
+  } catch (const NotConverged& e) {
+    std::cerr << "error: " << path << ": the simulation did not converge: " << e.what() << "\n";
+    std::cerr << fmt::format("sbrm {}: nothing was written\n", command);
+    return 4;
   } catch (const MeshingFailed& e) {
     std::cerr << "error: " << path << ": meshing failed: " << e.what() << "\n";
     std::cerr << fmt::format("sbrm {}: nothing was written\n", command);

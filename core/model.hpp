@@ -81,6 +81,13 @@ struct SimulationOptions {
   double brooks_corey_lambda = 2.0; ///< pore-size index; 2 gives the paper's eqs. (8)-(9) [-]
   double initial_sw = 0.2;          ///< initial water saturation [-] (default: swi)
   bool fixed_pressure = false;      ///< solve pressure once and keep it (the paper's model run)
+  std::string inflow_surface;       ///< surface through which water enters at inflow_velocity; "" = none
+  double inflow_velocity = 0;       ///< Darcy velocity of the inflow [m/s]
+  std::string outlet_surface;       ///< surface held at outlet_pressure_bar; "" = none
+  double outlet_pressure_bar = 0;   ///< [bar]
+  double cfl = 0.9;                 ///< fraction of the stable explicit step taken, (0, 1]
+  int outputs = 10;                 ///< solution snapshots written (solution.pvd), >= 1
+  SourceLocation where;             ///< the simulation block in the file
 };
 
 struct Model {

@@ -642,6 +642,19 @@ class Parser {
       }
       m.wells.push_back(std::move(w));
     });
+
+    // Boundary surfaces named by the simulation options must exist.
+    std::vector<std::string> surfaces = {"side_xmin", "side_xmax", "side_ymin", "side_ymax"};
+    for (const auto& p : m.patches) surfaces.push_back(p.name);
+    for (const char* key : {"inflow", "outlet"}) {
+      const YAML::Node b = root["simulation"].IsDefined() ? root["simulation"][key] : YAML::Node();
+      const std::string& name = std::string(key) == "inflow" ? m.simulation.inflow_surface : m.simulation.outlet_surface;
+      if (name.empty() || std::find(surfaces.begin(), surfaces.end(), name) != surfaces.end()) continue;
+      const std::string near = nearest(name, surfaces);
+      error(b["surface"], "simulation options",
+            fmt::format("{} surface '{}' does not exist{}; expected a patch name or one of side_xmin, side_xmax, "
+                        "side_ymin, side_ymax", key, name, near.empty() ? "" : fmt::format(" (did you mean '{}'?)", near)));
+    }
     return m;
   }
 
@@ -698,8 +711,34 @@ class Parser {
     const std::string obj = "simulation options";
     if (!check_map(n, obj, "simulation options",
                    {"end_time", "viscosity_water", "viscosity_oil", "swi", "brooks_corey_lambda", "initial_sw",
-                    "pressure"}))
+                    "pressure", "inflow", "outlet", "cfl", "outputs"}))
       return;
+    s.where = loc(n);
+    if (const YAML::Node in = n["inflow"]; in.IsDefined()) {
+      if (check_map(in, obj, "the inflow boundary {surface, velocity}", {"surface", "velocity"})) {
+        if (auto t = text(need(in, "surface", obj, "the name of the surface water enters through"), obj, "inflow surface"))
+          s.inflow_surface = *t;
+        if (auto v = number(need(in, "velocity", obj, "the inflow Darcy velocity in m/s"), obj, "inflow velocity")) {
+          s.inflow_velocity = *v;
+          if (!(*v > 0)) error(in["velocity"], obj, fmt::format("inflow velocity {:g} m/s must be positive", *v));
+        }
+      }
+    }
+    if (const YAML::Node out = n["outlet"]; out.IsDefined()) {
+      if (check_map(out, obj, "the outlet boundary {surface, pressure}", {"surface", "pressure"})) {
+        if (auto t = text(need(out, "surface", obj, "the name of the surface held at the outlet pressure"), obj, "outlet surface"))
+          s.outlet_surface = *t;
+        if (auto v = number(need(out, "pressure", obj, "the outlet pressure in bar"), obj, "outlet pressure"))
+          s.outlet_pressure_bar = *v;
+      }
+    }
+    if (auto v = optional_number(n, "cfl", obj, s.cfl); v && !(*v > 0 && *v <= 1))
+      error(n["cfl"], obj, fmt::format("cfl {:g} must be in (0, 1]", *v));
+    if (n["outputs"].IsDefined())
+      if (auto v = integer(n["outputs"], obj, "outputs")) {
+        s.outputs = *v;
+        if (*v < 1) error(n["outputs"], obj, fmt::format("outputs {} must be at least 1", *v));
+      }
     auto positive = [&](const char* key, double& target, const char* unit) {
       if (auto v = optional_number(n, key, obj, target); v && !(*v > 0))
         error(n[key], obj, fmt::format("{} {:g} {} must be positive", key, *v, unit));

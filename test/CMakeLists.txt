@@ -12,6 +12,7 @@ add_executable(sbrm_unit_tests
   meshing/tetgen_test.cpp
   core/quality_test.cpp
   solver/buckley_leverett_test.cpp
+  solver/dual_mesh_test.cpp
 )
 target_link_libraries(sbrm_unit_tests PRIVATE sbrm::core sbrm::meshing sbrm::solver GTest::gmock GTest::gtest_main sbrm_warnings)
 target_compile_definitions(sbrm_unit_tests PRIVATE SBRM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

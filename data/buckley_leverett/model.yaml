@@ -30,3 +30,6 @@ simulation:
   initial_sw: 0.0
   brooks_corey_lambda: 2.0
   pressure: every_step
+  inflow: {surface: side_xmin, velocity: 9.87e-6}   # m/s of water through the face x = 0
+  outlet: {surface: side_xmax, pressure: 0}         # bar on the face x = 100 m
+  outputs: 5

@@ -1,0 +1,331 @@
+#include "solver/impes.hpp"
+
+#include <Eigen/IterativeLinearSolvers>
+#include <Eigen/Sparse>
+#include <Eigen/SparseCholesky>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fmt/format.h>
+
+#include "core/error.hpp"
+
+namespace sbrm {
+namespace {
+
+// Up to this many nodes the direct solver is used by "auto" (measured: see the closing note).
+constexpr size_t kDirectMaxNodes = 200000;
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+struct Mobility {
+  const FlowProblem& p;
+  double water(double s) const { return p.relperm.krw(s) / p.mu_w; }
+  double oil(double s) const { return p.relperm.kro(s) / p.mu_o; }
+  double total(double s) const { return water(s) + oil(s); }
+  double fw(double s) const {
+    const double w = water(s), t = w + oil(s);
+    return t > 0 ? w / t : 1.0;
+  }
+};
+
+// The pressure system on the free nodes, with its sparsity pattern built once.
+class PressureSolver {
+ public:
+  PressureSolver(const DualMesh& d, const std::vector<double>& dirichlet) : d_(d), dir_(dirichlet) {
+    const size_t np = dirichlet.size();
+    unknown_.assign(np, kNone);
+    for (size_t i = 0; i < np; ++i)
+      if (std::isnan(dirichlet[i])) unknown_[i] = n_++;
+    SBRM_REQUIRE(n_ < static_cast<Index>(np), "the pressure needs at least one fixed (Dirichlet) node: a well or an outlet");
+    std::vector<Eigen::Triplet<double>> trip;
+    for (size_t i = 0; i < np; ++i)
+      if (unknown_[i] != kNone) trip.emplace_back(unknown_[i], unknown_[i], 1.0);
+    for (const auto& e : d.edges) {
+      const Index a = unknown_[e[0]], b = unknown_[e[1]];
+      if (a != kNone && b != kNone) {
+        trip.emplace_back(a, b, 1.0);
+        trip.emplace_back(b, a, 1.0);
+      }
+    }
+    A_.resize(n_, n_);
+    A_.setFromTriplets(trip.begin(), trip.end());
+    A_.makeCompressed();
+    diag_.resize(n_);
+    for (Index i = 0; i < n_; ++i) diag_[i] = &A_.coeffRef(i, i);
+    off_.resize(d.edges.size(), {nullptr, nullptr});
+    for (size_t e = 0; e < d.edges.size(); ++e) {
+      const Index a = unknown_[d.edges[e][0]], b = unknown_[d.edges[e][1]];
+      if (a != kNone && b != kNone) off_[e] = {&A_.coeffRef(a, b), &A_.coeffRef(b, a)};
+    }
+  }
+
+  // Solves sum_j c_ij (p_i - p_j) = q_i on the free nodes; returns the true relative residual.
+  double solve(const std::vector<double>& c, const std::vector<double>& q, std::vector<double>& p, size_t& iterations) {
+    for (Index i = 0; i < n_; ++i) *diag_[i] = 0;
+    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n_);
+    for (size_t i = 0; i < unknown_.size(); ++i)
+      if (unknown_[i] != kNone) rhs[unknown_[i]] += q[i];
+    for (size_t e = 0; e < d_.edges.size(); ++e) {
+      const Index i = d_.edges[e][0], j = d_.edges[e][1];
+      const Index a = unknown_[i], b = unknown_[j];
+      if (a != kNone) *diag_[a] += c[e];
+      if (b != kNone) *diag_[b] += c[e];
+      if (a != kNone && b != kNone) {
+        *off_[e][0] = -c[e];
+        *off_[e][1] = -c[e];
+      } else if (a != kNone) {
+        rhs[a] += c[e] * dir_[j];
+      } else if (b != kNone) {
+        rhs[b] += c[e] * dir_[i];
+      }
+    }
+    // Conjugate gradients with an incomplete Cholesky preconditioner (chosen by measurement, see
+    // the closing note of the solver issue); the symbolic pattern is the same every step.
+    // The incomplete Cholesky factor is recomputed on the first solve, every 20 solves, and when
+    // the iteration count has doubled since it was computed; in between the preconditioner of a
+    // nearby matrix serves (cg_ keeps a reference to A_, whose values were updated above).
+    if (direct_) {
+      // Direct LDL^T with the symbolic analysis done once (the pattern never changes).
+      if (!ldlt_analyzed_) {
+        ldlt_.analyzePattern(A_);
+        ldlt_analyzed_ = true;
+      }
+      ldlt_.factorize(A_);
+      if (ldlt_.info() != Eigen::Success) throw NotConverged("the LDL^T factorisation of the pressure matrix failed");
+      const Eigen::VectorXd x = ldlt_.solve(rhs);
+      iterations = 0;
+      for (size_t i = 0; i < unknown_.size(); ++i) p[i] = unknown_[i] != kNone ? x[unknown_[i]] : dir_[i];
+      const double bn = rhs.norm();
+      return bn > 0 ? (A_ * x - rhs).norm() / bn : (A_ * x - rhs).norm();
+    }
+    if (!cg_ready_ || solves_since_factor_ >= 20 || last_iterations_ > 2 * factor_iterations_ + 10) {
+      cg_.setTolerance(tol_);
+      cg_.setMaxIterations(20000);
+      cg_.compute(A_);
+      cg_ready_ = true;
+      solves_since_factor_ = 0;
+      factor_iterations_ = 0;
+    }
+    ++solves_since_factor_;
+    auto& cg = cg_;
+    Eigen::VectorXd x0(n_);
+    for (size_t i = 0; i < unknown_.size(); ++i)
+      if (unknown_[i] != kNone) x0[unknown_[i]] = std::isfinite(p[i]) ? p[i] : 0.0;
+    Eigen::VectorXd x = cg.solveWithGuess(rhs, x0);
+    iterations = static_cast<size_t>(cg.iterations());
+    last_iterations_ = iterations;
+    if (factor_iterations_ == 0) factor_iterations_ = iterations;
+    if (cg.info() != Eigen::Success) {
+      // Not an M-matrix (wrong-sign edges) can defeat CG: fall back to a direct factorisation.
+      Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(A_);
+      if (ldlt.info() != Eigen::Success) throw NotConverged("the pressure system could not be solved (CG and LDLT failed)");
+      x = ldlt.solve(rhs);
+      fallback_used_ = true;
+    }
+    for (size_t i = 0; i < unknown_.size(); ++i) p[i] = unknown_[i] != kNone ? x[unknown_[i]] : dir_[i];
+    const double bn = rhs.norm();
+    return bn > 0 ? (A_ * x - rhs).norm() / bn : (A_ * x - rhs).norm();
+  }
+  void set_tolerance(double t) { tol_ = t; }
+  void set_direct(bool d) { direct_ = d; }
+  bool fallback_used() const { return fallback_used_; }
+
+ private:
+  const DualMesh& d_;
+  const std::vector<double>& dir_;
+  std::vector<Index> unknown_;
+  Index n_ = 0;
+  Eigen::SparseMatrix<double> A_;
+  std::vector<double*> diag_;
+  std::vector<std::array<double*, 2>> off_;
+  double tol_ = 1e-10;
+  bool fallback_used_ = false;
+  Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper, Eigen::IncompleteCholesky<double>> cg_;
+  bool cg_ready_ = false;
+  bool direct_ = false, ldlt_analyzed_ = false;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt_;
+  size_t solves_since_factor_ = 0, last_iterations_ = 0, factor_iterations_ = 0;
+};
+
+}  // namespace
+
+FlowResult run_impes(const TetMesh& m, const DualMesh& d, const FlowProblem& pb,
+                     const std::function<void(const FlowSnapshot&)>& snapshot) {
+  const size_t np = m.points.size(), ne = d.edges.size();
+  SBRM_REQUIRE(pb.dirichlet.size() == np && pb.inflow.size() == np, "boundary data must be given per node");
+  SBRM_REQUIRE(pb.porosity.size() == m.tets.size(), "one porosity per tet is needed");
+  SBRM_REQUIRE(pb.end_time > 0, "the simulated time must be positive (simulation.end_time)");
+  const Mobility mob{pb};
+  FlowResult r;
+  const auto trans = edge_transmissibility(m, d, pb.k);
+  r.wrong_sign = count_wrong_sign_edges(m, d, trans);
+  // Pore volume per control volume.
+  std::vector<double> pore(np, 0.0);
+  for (size_t t = 0; t < m.tets.size(); ++t) {
+    const auto& v = m.tets[t];
+    const double vol = tet_volume(m.points[v[0]], m.points[v[1]], m.points[v[2]], m.points[v[3]]);
+    for (Index k : v) pore[k] += 0.25 * vol * pb.porosity[t];
+  }
+  // Largest slope of the fractional flow on [S_iw, 1]: it bounds the explicit step.
+  double dfmax = 0;
+  for (int k = 0; k < 2000; ++k) {
+    const double s0 = pb.relperm.swi + (1 - pb.relperm.swi) * k / 2000.0, s1 = pb.relperm.swi + (1 - pb.relperm.swi) * (k + 1) / 2000.0;
+    dfmax = std::max(dfmax, (mob.fw(s1) - mob.fw(s0)) / (s1 - s0));
+  }
+  dfmax *= 1.05;  // the secant slope on a 1/2000 grid, with a margin for the true maximum
+  std::vector<double>& sw = r.sw;
+  sw.assign(np, pb.initial_sw);
+  std::vector<double>& p = r.pressure;
+  p.assign(np, 0.0);
+  for (size_t i = 0; i < np; ++i)
+    if (!std::isnan(pb.dirichlet[i])) p[i] = pb.dirichlet[i];
+  PressureSolver ps(d, pb.dirichlet);
+  ps.set_tolerance(pb.solver_tolerance);
+  const bool direct = pb.linear_solver == "ldlt" || (pb.linear_solver == "auto" && np <= kDirectMaxNodes);
+  ps.set_direct(direct);
+  r.solver = direct ? "Eigen SimplicialLDLT (symbolic analysis reused)" : "Eigen ConjugateGradient + IncompleteCholesky";
+  double in_place0 = 0;
+  for (size_t i = 0; i < np; ++i) in_place0 += pore[i] * sw[i];
+  std::vector<double> c(ne), flux(ne), out(np), ext(np), dS(np), fw(np), lam(np), leave(np), lo(np), hi(np);
+  // Secant slopes of f_w on a grid of [S_iw, 1]: the local Lipschitz bound of the explicit step.
+  constexpr int kBins = 1000;
+  const double s_lo = pb.relperm.swi, s_w = (1 - pb.relperm.swi) / kBins;
+  std::vector<double> slope(kBins);
+  for (int k = 0; k < kBins; ++k) slope[k] = 1.02 * std::abs(mob.fw(s_lo + s_w * (k + 1)) - mob.fw(s_lo + s_w * k)) / s_w;
+  auto lipschitz = [&](double a, double b) {
+    const int ka = std::clamp(static_cast<int>((a - s_lo) / s_w), 0, kBins - 1);
+    const int kb = std::clamp(static_cast<int>((b - s_lo) / s_w), 0, kBins - 1);
+    double mx = 0;
+    for (int k = ka; k <= kb; ++k) mx = std::max(mx, slope[k]);
+    return mx;
+  };
+  (void)dfmax;
+  if (snapshot) snapshot({0.0, &p, &sw});
+  int next_output = 1;
+  double t = 0;
+  bool first = true;
+  while (t < pb.end_time * (1 - 1e-14)) {
+    for (size_t i = 0; i < np; ++i) {
+      fw[i] = mob.fw(sw[i]);
+      lam[i] = mob.total(sw[i]);
+    }
+    // Pressure with the total mobility upwinded per edge (by the last potential difference),
+    // then the total fluxes i -> j. With a fixed pressure the fluxes of the first solve are kept.
+    if (first || !pb.fixed_pressure) {
+      const auto t0 = Clock::now();
+      for (int pass = 0; pass < (first ? 2 : 1); ++pass) {
+        // The first step has no flow direction yet: solve with mean mobilities, then upwind.
+        for (size_t e = 0; e < ne; ++e) {
+          const Index i = d.edges[e][0], j = d.edges[e][1];
+          c[e] = (first && pass == 0 ? 0.5 * (lam[i] + lam[j]) : lam[p[i] >= p[j] ? i : j]) * trans[e];
+        }
+        size_t it = 0;
+        const double res = ps.solve(c, pb.inflow, p, it);
+        r.max_pressure_residual = std::max(r.max_pressure_residual, res);
+        r.max_solver_iterations = std::max(r.max_solver_iterations, it);
+        ++r.pressure_solves;
+      }
+      r.pressure_s += since(t0);
+      std::fill(out.begin(), out.end(), 0.0);
+      for (size_t e = 0; e < ne; ++e) {
+        const Index i = d.edges[e][0], j = d.edges[e][1];
+        flux[e] = lam[p[i] >= p[j] ? i : j] * trans[e] * (p[i] - p[j]);
+        out[i] += flux[e];
+        out[j] -= flux[e];
+      }
+      for (size_t i = 0; i < np; ++i) ext[i] = std::isnan(pb.dirichlet[i]) ? 0.0 : out[i] - pb.inflow[i];
+      first = false;
+    }
+    const auto t1 = Clock::now();
+    // Stable step: dt <= cfl * pore / (outflow * L), with outflow every flux leaving the control
+    // volume (to neighbours and, produced, to the outside) and L the largest slope of f_w between
+    // the saturations the update mixes (its own, its upstream neighbours', 1 where water enters).
+    std::fill(leave.begin(), leave.end(), 0.0);
+    for (size_t i = 0; i < np; ++i) {
+      lo[i] = hi[i] = sw[i];
+      if (pb.inflow[i] > 0 || ext[i] > 0) hi[i] = 1.0;
+    }
+    for (size_t e = 0; e < ne; ++e) {
+      const Index i = d.edges[e][0], j = d.edges[e][1];
+      const Index up = flux[e] >= 0 ? i : j, down = flux[e] >= 0 ? j : i;
+      leave[up] += std::abs(flux[e]);
+      lo[down] = std::min(lo[down], sw[up]);
+      hi[down] = std::max(hi[down], sw[up]);
+    }
+    double dt = pb.end_time - t;
+    for (size_t i = 0; i < np; ++i) {
+      const double o = std::max(leave[i] + std::max(0.0, -ext[i]), pb.inflow[i] + std::max(0.0, ext[i]));
+      const double L = lipschitz(lo[i], hi[i]);
+      if (o > 0 && L > 0) dt = std::min(dt, pb.cfl * pore[i] / (o * L));
+    }
+    const double t_out = pb.end_time * next_output / pb.outputs;
+    if (t + dt > t_out) dt = t_out - t;
+    // Explicit single-point upstream update of the water saturation.
+    std::fill(dS.begin(), dS.end(), 0.0);
+    double inj = 0, prod = 0;
+    for (size_t e = 0; e < ne; ++e) {
+      const Index i = d.edges[e][0], j = d.edges[e][1];
+      const double w = flux[e] * fw[flux[e] >= 0 ? i : j];
+      dS[i] -= w;
+      dS[j] += w;
+    }
+    for (size_t i = 0; i < np; ++i) {
+      double q = pb.inflow[i];  // water through the inflow boundary
+      if (ext[i] > 0) q += ext[i];               // injected at a fixed-pressure node (water)
+      inj += q;
+      if (ext[i] < 0) {
+        const double pw = -ext[i] * fw[i];  // produced by fractional flow
+        q -= pw;
+        prod += pw;
+      }
+      dS[i] += q;
+    }
+    double in_place = 0;
+    for (size_t i = 0; i < np; ++i) {
+      if (pore[i] > 0) sw[i] += dt * dS[i] / pore[i];
+      r.sw_min = std::min(r.sw_min, sw[i]);
+      r.sw_max = std::max(r.sw_max, sw[i]);
+      in_place += pore[i] * sw[i];
+    }
+    t += dt;
+    r.injected += dt * inj;
+    r.produced += dt * prod;
+    r.in_place_change = in_place - in_place0;
+    if (r.injected > 0)
+      r.mass_balance_rel = std::max(r.mass_balance_rel, std::abs(r.injected - r.produced - r.in_place_change) / r.injected);
+    ++r.steps;
+    r.transport_s += since(t1);
+    if (t >= t_out * (1 - 1e-14)) {
+      if (snapshot) snapshot({t, &p, &sw});
+      ++next_output;
+    }
+    if (r.steps > 10000000) throw NotConverged("more than 10 million time steps; the explicit step has collapsed");
+  }
+  r.time = t;
+  if (ps.fallback_used()) r.solver += " (with SimplicialLDLT where CG failed)";
+  return r;
+}
+
+std::vector<Vec3> tet_velocities(const TetMesh& m, const FlowProblem& pb, const std::vector<double>& p,
+                                 const std::vector<double>& sw) {
+  const Mobility mob{pb};
+  std::vector<Vec3> u(m.tets.size());
+  for (size_t t = 0; t < m.tets.size(); ++t) {
+    const auto& v = m.tets[t];
+    const auto g = p1_gradients(m.points[v[0]], m.points[v[1]], m.points[v[2]], m.points[v[3]]);
+    Vec3 grad;
+    double s = 0;
+    for (int k = 0; k < 4; ++k) {
+      grad += p[v[k]] * g[k];
+      s += 0.25 * sw[v[k]];
+    }
+    const double lam = mob.total(s);
+    u[t] = {-lam * pb.k.kh[t] * grad.x, -lam * pb.k.kh[t] * grad.y, -lam * pb.k.kv[t] * grad.z};
+  }
+  return u;
+}
+
+}  // namespace sbrm
