@@ -18,6 +18,8 @@
 #include "meshing/plc_writers.hpp"
 #include "meshing/tetgen_backend.hpp"
 #include "meshing/wells.hpp"
+#include "solver/cvfem.hpp"
+#include "solver/dual_mesh.hpp"
 
 namespace sbrm::app {
 
@@ -139,6 +141,7 @@ int mesh(const std::string& path, const std::string& out_dir, const std::string&
     }));
     for (auto& j : jobs) j.get();  // rethrows a writer's error
     timings["write_s"] = seconds_since(t0);
+    const double mesh_stages_s = seconds_since(t_start);  // everything up to here: the meshing path
     // sbrm simulate, and sbrm run on a model with a simulated time: the flow on this mesh.
     const bool simulate = std::string_view(command) == "simulate" ||
                           (std::string_view(command) == "run" && m.simulation.end_time_s > 0);
@@ -150,7 +153,8 @@ int mesh(const std::string& path, const std::string& out_dir, const std::string&
       sim = simulate_stage(m, tm, well_nodes, out, timings);
     }
     timings["total_s"] = seconds_since(t_start);
-    const double outside = timings["total_s"].get<double>() - run.seconds;
+    // Our own meshing stages (parse, sampling, PLC, checks, wells, quality, writers) beside TetGen's call.
+    const double outside = mesh_stages_s - run.seconds;
     timings["outside_tetgen_s"] = outside;
     timings["outside_over_tetgen"] = run.seconds > 0 ? outside / run.seconds : 0.0;
 
@@ -220,8 +224,9 @@ int mesh(const std::string& path, const std::string& out_dir, const std::string&
                              q.aspect_max, 100 * q.fraction_aspect_above_6, q.dihedral_min, q.dihedral_max, q.radius_edge_max);
     std::cout << fmt::format("  volumes   worst region volume error {:.2e} relative to the exact PLC volumes; conformity {}\n",
                              worst_rel, conf.ok() ? "ok" : "FAILED");
-    std::cout << fmt::format("  time      {:.2f} s in all, {:.2f} s outside TetGen ({:.0f}% of TetGen's time)\n",
-                             timings["total_s"].get<double>(), outside, 100 * timings["outside_over_tetgen"].get<double>());
+    std::cout << fmt::format("  time      {:.2f} s in all; meshing {:.2f} s, of which {:.2f} s outside TetGen ({:.0f}% of TetGen's time)\n",
+                             timings["total_s"].get<double>(), mesh_stages_s, outside,
+                             100 * timings["outside_over_tetgen"].get<double>());
     std::cout << fmt::format("  wrote     {}/mesh.vtu, mesh.msh, mesh.node/.ele/.face, quality.csv/.svg, wells.csv, report.json\n", out_dir);
     return 0;
   } catch (const InvalidInput& e) {
@@ -252,6 +257,13 @@ int quality(const std::string& mesh_path, const std::string& out_dir) {
       regions.push_back({{"id", rv.id}, {"name", rv.name}, {"tets", rv.tets}, {"volume", rv.volume}});
     r["mesh"] = {{"nodes", m.points.size()}, {"tets", m.tets.size()}, {"faces", m.faces.size()}, {"regions", regions}};
     r["quality"] = quality_json(q);
+    // CVFEM's mesh-quality figure: edges whose assembled coefficient has the wrong sign, here for
+    // an isotropic unit permeability (a property of the mesh alone; sbrm simulate reports it for
+    // the model's own K).
+    const DualMesh dual = build_dual_mesh(m);
+    const Permeability unit{std::vector<double>(m.tets.size(), 1.0), std::vector<double>(m.tets.size(), 1.0)};
+    const WrongSignEdges ws = count_wrong_sign_edges(m, dual, edge_transmissibility(m, dual, unit));
+    r["dual"] = {{"permeability", "isotropic, unit"}, {"edges", ws.edges}, {"wrong_sign_edges", ws.total}};
     r["timings"] = {{"total_s", seconds_since(t0)}};
     if (!out_dir.empty()) {
       OutputDir out(out_dir);
@@ -268,6 +280,8 @@ int quality(const std::string& mesh_path, const std::string& out_dir) {
                              q.radius_edge_max, q.volume_min);
     for (const auto& rv : q.regions)
       std::cout << fmt::format("  region    {}: {} tets, {:.9g} m^3\n", rv.name, rv.tets, rv.volume);
+    std::cout << fmt::format("  CVFEM     {} of {} edges have a wrong-sign coefficient (isotropic K: no M-matrix there)\n",
+                             ws.total, ws.edges);
     return 0;
   } catch (const InvalidInput& e) {
     return report_invalid(e, mesh_path, "quality");

@@ -167,8 +167,8 @@ nlohmann::ordered_json simulate_stage(const Model& m, const TetMesh& tm, const s
     auto svg = fmt::output_file(out.file("profile.svg").string());
     svg.print("<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{}\" height=\"{}\" font-family=\"sans-serif\" font-size=\"12\">\n", W, H);
     svg.print("<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n");
-    svg.print("<text x=\"{}\" y=\"22\" text-anchor=\"middle\" font-size=\"14\">Water saturation at t = {:g} s: CVFEM nodes "
-              "against Buckley-Leverett (L1 error {:.3g} m)</text>\n", W / 2, fr.time, l1);
+    svg.print("<text x=\"{}\" y=\"22\" text-anchor=\"middle\" font-size=\"14\">Sw at t = {:g} s against Buckley-Leverett "
+              "(L1 error {:.3g} m)</text>\n", W / 2, fr.time, l1);
     svg.print("<line x1=\"{}\" y1=\"{}\" x2=\"{}\" y2=\"{}\" stroke=\"black\"/><line x1=\"{}\" y1=\"{}\" x2=\"{}\" y2=\"{}\" stroke=\"black\"/>\n",
               L, H - B, W - R, H - B, L, T, L, H - B);
     for (int k = 0; k <= 5; ++k) {

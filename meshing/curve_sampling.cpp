@@ -1,5 +1,7 @@
 #include "meshing/curve_sampling.hpp"
 
+#include "core/union_find.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
@@ -12,20 +14,6 @@ size_t CurveSampling::num_points() const {
   for (const auto& c : curves) n += c.points.size();
   return n;
 }
-
-namespace {
-
-struct UnionFind {
-  std::vector<Index> parent;
-  explicit UnionFind(size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
-  Index find(Index i) {
-    while (parent[i] != i) i = parent[i] = parent[parent[i]];
-    return i;
-  }
-  void unite(Index a, Index b) { parent[find(a)] = find(b); }
-};
-
-}  // namespace
 
 CurveSampling sample_curves(const Model& m) {
   const size_t nc = m.curves.size();

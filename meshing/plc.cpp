@@ -1,5 +1,7 @@
 #include "meshing/plc.hpp"
 
+#include "core/union_find.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
@@ -13,17 +15,30 @@ namespace sbrm {
 
 namespace {
 
-struct UnionFind {
-  std::vector<Index> parent;
-  explicit UnionFind(size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
-  Index find(Index i) {
-    while (parent[i] != i) i = parent[i] = parent[parent[i]];
-    return i;
-  }
-  void unite(Index a, Index b) { parent[find(a)] = find(b); }
-};
-
 std::string fmt_point(const Vec3& p) { return fmt::format("({:.6g}, {:.6g}, {:.6g})", p.x, p.y, p.z); }
+
+// The triangle a vertical ray from s meets nearest to s (kNone if none), its distance |z - s.z|
+// and the height z where it meets it. Vertical triangles are never met.
+struct RayHit {
+  Index tri = kNone;
+  double distance = INFINITY;
+  double z = 0;
+};
+RayHit vertical_ray(const std::vector<Vec3>& P, const std::vector<std::array<Index, 3>>& tris, const Vec3& s) {
+  RayHit h;
+  for (size_t t = 0; t < tris.size(); ++t) {
+    const auto& v = tris[t];
+    const Vec3 &a = P[v[0]], &b = P[v[1]], &c = P[v[2]];
+    const double det = (b.x - a.x) * (c.y - a.y) - (c.x - a.x) * (b.y - a.y);
+    if (det == 0) continue;
+    const double l1 = ((s.x - a.x) * (c.y - a.y) - (c.x - a.x) * (s.y - a.y)) / det;
+    const double l2 = ((b.x - a.x) * (s.y - a.y) - (s.x - a.x) * (b.y - a.y)) / det;
+    if (l1 < 0 || l2 < 0 || l1 + l2 > 1) continue;
+    const double z = a.z + l1 * (b.z - a.z) + l2 * (c.z - a.z);
+    if (std::abs(z - s.z) < h.distance) h = {static_cast<Index>(t), std::abs(z - s.z), z};
+  }
+  return h;
+}
 
 }  // namespace
 
@@ -160,24 +175,9 @@ Plc build_plc(const Model& m, const SurfaceMesh& sm) {
   const double tol = m.mesh.tolerance;
   for (size_t r = 0; r < plc.seeds.size(); ++r) {
     const Vec3 s = plc.seeds[r];
-    double best = INFINITY;
-    Index best_t = kNone;
-    double best_z = 0;
-    for (size_t t = 0; t < nt; ++t) {
-      const auto& v = plc.triangles[t];
-      const Vec3 &a = P[v[0]], &b = P[v[1]], &c = P[v[2]];
-      const double det = (b.x - a.x) * (c.y - a.y) - (c.x - a.x) * (b.y - a.y);
-      if (det == 0) continue;  // vertical triangle: a vertical ray does not cross it
-      const double l1 = ((s.x - a.x) * (c.y - a.y) - (c.x - a.x) * (s.y - a.y)) / det;
-      const double l2 = ((b.x - a.x) * (s.y - a.y) - (s.x - a.x) * (b.y - a.y)) / det;
-      if (l1 < 0 || l2 < 0 || l1 + l2 > 1) continue;
-      const double z = a.z + l1 * (b.z - a.z) + l2 * (c.z - a.z);
-      if (std::abs(z - s.z) < best) {
-        best = std::abs(z - s.z);
-        best_t = static_cast<Index>(t);
-        best_z = z;
-      }
-    }
+    const RayHit hit = vertical_ray(P, plc.triangles, s);
+    const Index best_t = hit.tri;
+    const double best = hit.distance, best_z = hit.z;
     const std::string obj = fmt::format("region '{}'", plc.region_names[r]);
     if (best_t == kNone) {
       plc.problems.push_back({"seed_outside", fmt::format("{}: seed {} is not below or above any surface; expected "
@@ -264,29 +264,12 @@ Plc build_plc(const Model& m, const SurfaceMesh& sm) {
 }
 
 int region_at(const Plc& plc, const Vec3& s, double tol) {
-  const auto& P = plc.points;
-  double best = INFINITY, best_z = 0;
-  Index best_t = kNone;
-  for (size_t t = 0; t < plc.triangles.size(); ++t) {
-    const auto& v = plc.triangles[t];
-    const Vec3 &a = P[v[0]], &b = P[v[1]], &c = P[v[2]];
-    const double det = (b.x - a.x) * (c.y - a.y) - (c.x - a.x) * (b.y - a.y);
-    if (det == 0) continue;
-    const double l1 = ((s.x - a.x) * (c.y - a.y) - (c.x - a.x) * (s.y - a.y)) / det;
-    const double l2 = ((b.x - a.x) * (s.y - a.y) - (s.x - a.x) * (b.y - a.y)) / det;
-    if (l1 < 0 || l2 < 0 || l1 + l2 > 1) continue;
-    const double z = a.z + l1 * (b.z - a.z) + l2 * (c.z - a.z);
-    if (std::abs(z - s.z) < best) {
-      best = std::abs(z - s.z);
-      best_t = static_cast<Index>(t);
-      best_z = z;
-    }
-  }
-  if (best_t == kNone) return kOutside;
-  if (best <= tol) return kNoRegion;
-  const auto& v = plc.triangles[best_t];
-  const Vec3 n = cross(P[v[1]] - P[v[0]], P[v[2]] - P[v[0]]);
-  return plc.triangle_regions[best_t][(s.z - best_z) * n.z > 0 ? 0 : 1];
+  const RayHit hit = vertical_ray(plc.points, plc.triangles, s);
+  if (hit.tri == kNone) return kOutside;
+  if (hit.distance <= tol) return kNoRegion;
+  const auto& v = plc.triangles[hit.tri];
+  const Vec3 n = cross(plc.points[v[1]] - plc.points[v[0]], plc.points[v[2]] - plc.points[v[0]]);
+  return plc.triangle_regions[hit.tri][(s.z - hit.z) * n.z > 0 ? 0 : 1];
 }
 
 }  // namespace sbrm

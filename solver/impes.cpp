@@ -5,6 +5,7 @@
 #include <Eigen/SparseCholesky>
 
 #include <algorithm>
+#include <bit>
 #include <chrono>
 #include <cmath>
 #include <fmt/format.h>
@@ -195,12 +196,19 @@ FlowResult run_impes(const TetMesh& m, const DualMesh& d, const FlowProblem& pb,
   const double s_lo = pb.relperm.swi, s_w = (1 - pb.relperm.swi) / kBins;
   std::vector<double> slope(kBins);
   for (int k = 0; k < kBins; ++k) slope[k] = 1.02 * std::abs(mob.fw(s_lo + s_w * (k + 1)) - mob.fw(s_lo + s_w * k)) / s_w;
+  // Range maxima of the slopes in O(1) (sparse table): table[l][k] = max of slope[k .. k + 2^l).
+  std::vector<std::vector<double>> table{slope};
+  for (int l = 1; (1 << l) <= kBins; ++l) {
+    const auto& prev = table.back();
+    std::vector<double> next(kBins - (1 << l) + 1);
+    for (size_t k = 0; k < next.size(); ++k) next[k] = std::max(prev[k], prev[k + (1 << (l - 1))]);
+    table.push_back(std::move(next));
+  }
   auto lipschitz = [&](double a, double b) {
     const int ka = std::clamp(static_cast<int>((a - s_lo) / s_w), 0, kBins - 1);
     const int kb = std::clamp(static_cast<int>((b - s_lo) / s_w), 0, kBins - 1);
-    double mx = 0;
-    for (int k = ka; k <= kb; ++k) mx = std::max(mx, slope[k]);
-    return mx;
+    const int l = std::bit_width(static_cast<unsigned>(kb - ka + 1)) - 1;
+    return std::max(table[l][ka], table[l][kb - (1 << l) + 1]);
   };
   (void)dfmax;
   if (snapshot) snapshot({0.0, &p, &sw});

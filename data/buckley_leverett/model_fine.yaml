@@ -29,7 +29,8 @@ simulation:
   swi: 0.0
   initial_sw: 0.0
   brooks_corey_lambda: 2.0
-  pressure: every_step
+  pressure: fixed         # 1D displacement: the total velocity is uniform and does not depend on the
+                          # saturation, so the total flux of the first solve is exact (see data/README.md)
   inflow: {surface: side_xmin, velocity: 9.87e-6}   # m/s of water through the face x = 0
   outlet: {surface: side_xmax, pressure: 0}         # bar on the face x = 100 m
   outputs: 5

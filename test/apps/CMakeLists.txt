@@ -62,3 +62,15 @@ foreach(model paper/model buckley_leverett/model buckley_leverett/model_fine exa
                    ${PROJECT_SOURCE_DIR}/data/${model}.yaml ${CMAKE_CURRENT_BINARY_DIR}/mesh_${name})
 endforeach()
 set_tests_properties(mesh.buckley_leverett.model_fine.readback PROPERTIES LABELS slow)
+
+# Buckley-Leverett validation (paper figure 13): L1 error at most 1.0 m on the ~1 m mesh and at most
+# 0.6 m on the ~0.5 m mesh, and smaller on the finer one.
+add_test(NAME simulate.buckley_leverett.coarse
+         COMMAND ${SBRM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/simulate_bl_test.py $<TARGET_FILE:sbrm>
+                 ${PROJECT_SOURCE_DIR}/data/buckley_leverett/model.yaml ${CMAKE_CURRENT_BINARY_DIR}/bl_coarse 1.0)
+add_test(NAME simulate.buckley_leverett.fine
+         COMMAND ${SBRM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/simulate_bl_test.py $<TARGET_FILE:sbrm>
+                 ${PROJECT_SOURCE_DIR}/data/buckley_leverett/model_fine.yaml ${CMAKE_CURRENT_BINARY_DIR}/bl_fine 0.6
+                 ${CMAKE_CURRENT_BINARY_DIR}/bl_coarse/out/report.json)
+set_tests_properties(simulate.buckley_leverett.fine PROPERTIES DEPENDS simulate.buckley_leverett.coarse)
+set_tests_properties(simulate.buckley_leverett.coarse simulate.buckley_leverett.fine PROPERTIES LABELS slow TIMEOUT 3000)

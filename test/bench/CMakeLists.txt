@@ -2,3 +2,8 @@ find_package(benchmark REQUIRED)
 add_executable(sbrm_bench nurbs_bench.cpp coons_bench.cpp)
 target_link_libraries(sbrm_bench PRIVATE sbrm::core benchmark::benchmark benchmark::benchmark_main)
 # Benchmarks are measurements, not tests: `make bench` runs them (they are built with the tests).
+add_executable(sbrm_pressure_bench pressure_bench.cpp)
+target_link_libraries(sbrm_pressure_bench PRIVATE sbrm::core sbrm::meshing sbrm::solver Eigen3::Eigen
+                      benchmark::benchmark benchmark::benchmark_main)
+target_compile_definitions(sbrm_pressure_bench PRIVATE SBRM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_options(sbrm_pressure_bench PRIVATE -Wno-shadow)
