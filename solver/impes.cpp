@@ -15,8 +15,10 @@
 namespace sbrm {
 namespace {
 
-// Up to this many nodes the direct solver is used by "auto" (measured: see the closing note).
-constexpr size_t kDirectMaxNodes = 200000;
+// "auto": up to this many unknowns the first pressure solve is done both ways and the faster
+// solver is kept (measured: LDLT 81 ms vs CG+IC 420 ms on the 30k-node Buckley-Leverett slab, but
+// 0.53 s vs 0.14 s on the 18k-node paper mesh; at 206k unknowns LDLT takes 767 s, CG+IC 6 s).
+constexpr Index kTryDirectMaxUnknowns = 60000;
 
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
@@ -132,6 +134,8 @@ class PressureSolver {
   }
   void set_tolerance(double t) { tol_ = t; }
   void set_direct(bool d) { direct_ = d; }
+  bool direct() const { return direct_; }
+  Index unknowns() const { return n_; }
   bool fallback_used() const { return fallback_used_; }
 
  private:
@@ -185,9 +189,8 @@ FlowResult run_impes(const TetMesh& m, const DualMesh& d, const FlowProblem& pb,
     if (!std::isnan(pb.dirichlet[i])) p[i] = pb.dirichlet[i];
   PressureSolver ps(d, pb.dirichlet);
   ps.set_tolerance(pb.solver_tolerance);
-  const bool direct = pb.linear_solver == "ldlt" || (pb.linear_solver == "auto" && np <= kDirectMaxNodes);
-  ps.set_direct(direct);
-  r.solver = direct ? "Eigen SimplicialLDLT (symbolic analysis reused)" : "Eigen ConjugateGradient + IncompleteCholesky";
+  ps.set_direct(pb.linear_solver == "ldlt");
+  bool choose = pb.linear_solver == "auto" && ps.unknowns() <= kTryDirectMaxUnknowns;
   double in_place0 = 0;
   for (size_t i = 0; i < np; ++i) in_place0 += pore[i] * sw[i];
   std::vector<double> c(ne), flux(ne), out(np), ext(np), dS(np), fw(np), lam(np), leave(np), lo(np), hi(np);
@@ -231,7 +234,23 @@ FlowResult run_impes(const TetMesh& m, const DualMesh& d, const FlowProblem& pb,
           c[e] = (first && pass == 0 ? 0.5 * (lam[i] + lam[j]) : lam[p[i] >= p[j] ? i : j]) * trans[e];
         }
         size_t it = 0;
-        const double res = ps.solve(c, pb.inflow, p, it);
+        double res = 0;
+        if (choose) {
+          // Measure both solvers on this first solve and keep the faster one.
+          std::vector<double> p_cg = p;
+          ps.set_direct(false);
+          auto tc = Clock::now();
+          res = ps.solve(c, pb.inflow, p_cg, it);
+          const double t_cg = since(tc);
+          ps.set_direct(true);
+          tc = Clock::now();
+          res = std::max(res, ps.solve(c, pb.inflow, p, it));
+          const double t_ldlt = since(tc);
+          ps.set_direct(t_ldlt < t_cg);
+          choose = false;
+        } else {
+          res = ps.solve(c, pb.inflow, p, it);
+        }
         r.max_pressure_residual = std::max(r.max_pressure_residual, res);
         r.max_solver_iterations = std::max(r.max_solver_iterations, it);
         ++r.pressure_solves;
@@ -313,6 +332,8 @@ FlowResult run_impes(const TetMesh& m, const DualMesh& d, const FlowProblem& pb,
     if (r.steps > 10000000) throw NotConverged("more than 10 million time steps; the explicit step has collapsed");
   }
   r.time = t;
+  r.solver = ps.direct() ? "Eigen SimplicialLDLT (symbolic analysis reused)" : "Eigen ConjugateGradient + IncompleteCholesky";
+  if (pb.linear_solver == "auto") r.solver += ps.unknowns() <= kTryDirectMaxUnknowns ? " (faster on the first solve)" : " (large system)";
   if (ps.fallback_used()) r.solver += " (with SimplicialLDLT where CG failed)";
   return r;
 }
