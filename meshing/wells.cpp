@@ -77,7 +77,11 @@ Index insert_point(Plc& plc, Index tri, const Vec3& p) {
     const Index ea = v[(k + 1) % 3], eb = v[(k + 2) % 3];
     const Vec3 A = plc.points[ea], B = plc.points[eb];
     const double f = std::clamp(dot(p - A, B - A) / dot(B - A, B - A), 0.0, 1.0);
-    plc.points.push_back((1 - f) * A + f * B);
+    const Vec3 q = (1 - f) * A + f * B;
+    // The projection may land on (or next to) an end of the edge: use that vertex.
+    if (distance(q, A) <= 0.1 * lmin) return ea;
+    if (distance(q, B) <= 0.1 * lmin) return eb;
+    plc.points.push_back(q);
     const size_t nt = plc.triangles.size();
     for (size_t t = 0; t < nt; ++t) {
       auto& T = plc.triangles[t];

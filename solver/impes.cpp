@@ -208,8 +208,9 @@ FlowResult run_impes(const TetMesh& m, const DualMesh& d, const FlowProblem& pb,
     table.push_back(std::move(next));
   }
   auto lipschitz = [&](double a, double b) {
-    const int ka = std::clamp(static_cast<int>((a - s_lo) / s_w), 0, kBins - 1);
-    const int kb = std::clamp(static_cast<int>((b - s_lo) / s_w), 0, kBins - 1);
+    // One bin more on each side: a secant inside a bin can exceed that bin's own secant slope.
+    const int ka = std::clamp(static_cast<int>((a - s_lo) / s_w) - 1, 0, kBins - 1);
+    const int kb = std::clamp(static_cast<int>((b - s_lo) / s_w) + 1, 0, kBins - 1);
     const int l = std::bit_width(static_cast<unsigned>(kb - ka + 1)) - 1;
     return std::max(table[l][ka], table[l][kb - (1 << l) + 1]);
   };
@@ -242,11 +243,19 @@ FlowResult run_impes(const TetMesh& m, const DualMesh& d, const FlowProblem& pb,
           auto tc = Clock::now();
           res = ps.solve(c, pb.inflow, p_cg, it);
           const double t_cg = since(tc);
+          const size_t it_cg = it;
           ps.set_direct(true);
           tc = Clock::now();
-          res = std::max(res, ps.solve(c, pb.inflow, p, it));
-          const double t_ldlt = since(tc);
+          double t_ldlt = INFINITY;
+          try {
+            res = std::max(res, ps.solve(c, pb.inflow, p, it));
+            t_ldlt = since(tc);
+          } catch (const NotConverged&) {
+            p = p_cg;  // LDL^T failed (a zero pivot): CG solved it, keep CG
+          }
+          if (!(t_ldlt < t_cg)) p = p_cg;
           ps.set_direct(t_ldlt < t_cg);
+          it = std::max(it, it_cg);
           choose = false;
         } else {
           res = ps.solve(c, pb.inflow, p, it);
@@ -257,9 +266,11 @@ FlowResult run_impes(const TetMesh& m, const DualMesh& d, const FlowProblem& pb,
       }
       r.pressure_s += since(t0);
       std::fill(out.begin(), out.end(), 0.0);
+      // The fluxes of the system just solved (its upwinding), so that every free control volume
+      // is exactly balanced; the saturation is then upwinded by the sign of these fluxes.
       for (size_t e = 0; e < ne; ++e) {
         const Index i = d.edges[e][0], j = d.edges[e][1];
-        flux[e] = lam[p[i] >= p[j] ? i : j] * trans[e] * (p[i] - p[j]);
+        flux[e] = c[e] * (p[i] - p[j]);
         out[i] += flux[e];
         out[j] -= flux[e];
       }
