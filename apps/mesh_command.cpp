@@ -98,14 +98,9 @@ int mesh(const std::string& path, const std::string& out_dir, const std::string&
     tm.well_names = wells.names;
     check_invariants(tm);
 
-    t0 = Clock::now();
-    const MeshQuality q = measure_quality(tm);
-    timings["quality_s"] = seconds_since(t0);
-    t0 = Clock::now();
-    const Conformity conf = boundary_conformity(plc, tm, 1e-6 * norm(m.box.extent()));
-    timings["conformity_s"] = seconds_since(t0);
-
-    t0 = Clock::now();
+    // The mesh-file writers need only the mesh: they start now and run while the quality and
+    // the conformity are measured (names are registered first, in their order).
+    const auto t_write = Clock::now();
     OutputDir out(out_dir);
     RegionProperties props;
     for (const auto& r : m.regions) {
@@ -113,7 +108,6 @@ int mesh(const std::string& path, const std::string& out_dir, const std::string&
       props.kv_md.push_back(r.kh_md * r.kv_kh);
       props.porosity.push_back(r.porosity);
     }
-    // The writers are independent: run them side by side (names are registered first, in order).
     const auto f_vtu = out.file("mesh.vtu"), f_msh = out.file("mesh.msh"), base = out.file("mesh");
     out.file("mesh.node");
     out.file("mesh.ele");
@@ -125,7 +119,6 @@ int mesh(const std::string& path, const std::string& out_dir, const std::string&
     jobs.push_back(std::async(std::launch::async, [&] { write_mesh_vtu(f_vtu, tm, props); }));
     jobs.push_back(std::async(std::launch::async, [&] { write_msh41(f_msh, tm); }));
     jobs.push_back(std::async(std::launch::async, [&] { write_tetgen_files(base, tm); }));
-    jobs.push_back(std::async(std::launch::async, [&] { write_quality_files(out, tm, q, m.name.empty() ? "mesh" : m.name); }));
     jobs.push_back(std::async(std::launch::async, [&] {
       std::string wcsv = "well,name,type,node,mesh_node,x_m,y_m,z_m,surface\n";
       for (size_t w = 0; w < wells.nodes.size(); ++w)
@@ -139,6 +132,14 @@ int mesh(const std::string& path, const std::string& out_dir, const std::string&
       write_surface_vtu(f_surface, st.surface, st.plc);
       write_poly(f_poly, plc);
     }));
+    t0 = Clock::now();
+    const MeshQuality q = measure_quality(tm);
+    timings["quality_s"] = seconds_since(t0);
+    jobs.push_back(std::async(std::launch::async, [&] { write_quality_files(out, tm, q, m.name.empty() ? "mesh" : m.name); }));
+    t0 = Clock::now();
+    const Conformity conf = boundary_conformity(plc, tm, 1e-6 * norm(m.box.extent()));
+    timings["conformity_s"] = seconds_since(t0);
+    t0 = t_write;
     for (auto& j : jobs) j.get();  // rethrows a writer's error
     timings["write_s"] = seconds_since(t0);
     const double mesh_stages_s = seconds_since(t_start);  // everything up to here: the meshing path
