@@ -666,16 +666,19 @@ class Parser {
     return v;
   }
 
+  // An optional key whose value must be a positive number (unit for the message).
+  void positive_number(const YAML::Node& n, const char* key, const std::string& obj, double& target, const char* unit) {
+    if (auto v = optional_number(n, key, obj, target); v && !(*v > 0))
+      error(n[key], obj, fmt::format("{} {:g} {} must be positive", key, *v, unit));
+  }
+
   void read_mesh(const YAML::Node& n, MeshOptions& o) {
     const std::string obj = "mesh options";
     if (!check_map(n, obj, "mesh options",
                    {"target_edge_length", "tolerance", "curve_sampling", "tetgen", "well_spacing", "well_size",
                     "well_growth"}))
       return;
-    auto positive = [&](const char* key, double& target, const char* unit) {
-      if (auto v = optional_number(n, key, obj, target); v && !(*v > 0))
-        error(n[key], obj, fmt::format("{} {:g} {} must be positive", key, *v, unit));
-    };
+    auto positive = [&](const char* key, double& target, const char* unit) { positive_number(n, key, obj, target, unit); };
     positive("target_edge_length", o.target_edge_length, "m");
     positive("tolerance", o.tolerance, "m");
     positive("well_spacing", o.well_spacing, "m");
@@ -739,10 +742,7 @@ class Parser {
         s.outputs = *v;
         if (*v < 1) error(n["outputs"], obj, fmt::format("outputs {} must be at least 1", *v));
       }
-    auto positive = [&](const char* key, double& target, const char* unit) {
-      if (auto v = optional_number(n, key, obj, target); v && !(*v > 0))
-        error(n[key], obj, fmt::format("{} {:g} {} must be positive", key, *v, unit));
-    };
+    auto positive = [&](const char* key, double& target, const char* unit) { positive_number(n, key, obj, target, unit); };
     positive("end_time", s.end_time_s, "s");
     positive("viscosity_water", s.viscosity_water_cp, "cP");
     positive("viscosity_oil", s.viscosity_oil_cp, "cP");
