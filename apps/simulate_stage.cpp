@@ -72,6 +72,7 @@ nlohmann::ordered_json simulate_stage(const Model& m, const TetMesh& tm, const s
   pb.initial_sw = so.initial_sw;
   pb.end_time = so.end_time_s;
   pb.fixed_pressure = so.fixed_pressure;
+  pb.linear_solver = so.linear_solver;
   pb.cfl = so.cfl;
   pb.outputs = so.outputs;
 

@@ -87,6 +87,7 @@ struct SimulationOptions {
   double outlet_pressure_bar = 0;   ///< [bar]
   double cfl = 0.9;                 ///< fraction of the stable explicit step taken, (0, 1]
   int outputs = 10;                 ///< solution snapshots written (solution.pvd), >= 1
+  std::string linear_solver = "auto"; ///< pressure solver: auto | amg | cg | ldlt (see solver/impes.hpp)
   SourceLocation where;             ///< the simulation block in the file
 };
 

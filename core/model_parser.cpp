@@ -714,7 +714,7 @@ class Parser {
     const std::string obj = "simulation options";
     if (!check_map(n, obj, "simulation options",
                    {"end_time", "viscosity_water", "viscosity_oil", "swi", "brooks_corey_lambda", "initial_sw",
-                    "pressure", "inflow", "outlet", "cfl", "outputs"}))
+                    "pressure", "inflow", "outlet", "cfl", "outputs", "linear_solver"}))
       return;
     s.where = loc(n);
     if (const YAML::Node in = n["inflow"]; in.IsDefined()) {
@@ -754,6 +754,8 @@ class Parser {
       error(n["initial_sw"], obj, fmt::format("initial_sw {:g} must lie in [swi, 1] = [{:g}, 1]", *v, s.swi));
     if (n["pressure"].IsDefined())
       if (auto p = choice(n["pressure"], obj, "pressure", {"every_step", "fixed"})) s.fixed_pressure = *p == "fixed";
+    if (n["linear_solver"].IsDefined())
+      if (auto p = choice(n["linear_solver"], obj, "linear_solver", {"auto", "amg", "cg", "ldlt"})) s.linear_solver = *p;
   }
 
  private:

@@ -10,6 +10,8 @@ pkgs=(
   nlohmann-json3-dev                     # report.json
   libcli11-dev                           # command line
   libcgal-dev libgmp-dev libmpfr-dev libboost-dev  # CGAL 5.5: constrained Delaunay (sides), exact PLC checks
+  libhypre-dev libopenmpi-dev             # hypre BoomerAMG (algebraic multigrid for the pressure; hypre needs MPI)
+  libtbb-dev                             # TBB: CGAL Mesh_3 parallel meshing
   libtet1.5-dev                          # TetGen 1.5 library (volume meshing)
   tetgen                                 # the tetgen program: reads our .poly back, `tetgen -d` in tests and benchmarks
   libgtest-dev libgmock-dev              # unit tests

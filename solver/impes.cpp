@@ -9,15 +9,20 @@
 #include <chrono>
 #include <cmath>
 #include <fmt/format.h>
+#include <memory>
 
 #include "core/error.hpp"
+#ifdef SBRM_WITH_HYPRE
+#include "solver/amg.hpp"
+#endif
 
 namespace sbrm {
 namespace {
 
-// "auto": up to this many unknowns the first pressure solve is done both ways and the faster
-// solver is kept (measured: LDLT 81 ms vs CG+IC 420 ms on the 30k-node Buckley-Leverett slab, but
-// 0.53 s vs 0.14 s on the 18k-node paper mesh; at 206k unknowns LDLT takes 767 s, CG+IC 6 s).
+// "auto": up to this many unknowns the first pressure solve is done by every solver and the fastest
+// is kept (measured: LDLT 81 ms vs CG+IC 420 ms on the 30k-node Buckley-Leverett slab, but
+// 0.53 s vs 0.14 s on the 18k-node paper mesh; at 206k unknowns LDLT takes 767 s, CG+IC 6 s, so
+// large systems go to BoomerAMG-CG where hypre is built in, else to CG+IC).
 constexpr Index kTryDirectMaxUnknowns = 60000;
 
 using Clock = std::chrono::steady_clock;
@@ -33,6 +38,17 @@ struct Mobility {
     return t > 0 ? w / t : 1.0;
   }
 };
+
+enum class Method { Cg, Ldlt, Amg };
+
+const char* method_name(Method m) {
+  switch (m) {
+    case Method::Ldlt: return "Eigen SimplicialLDLT (symbolic analysis reused)";
+    case Method::Amg: return "hypre BoomerAMG-preconditioned CG";
+    case Method::Cg: break;
+  }
+  return "Eigen ConjugateGradient + IncompleteCholesky";
+}
 
 // The pressure system on the free nodes, with its sparsity pattern built once.
 class PressureSolver {
@@ -85,12 +101,7 @@ class PressureSolver {
         rhs[b] += c[e] * dir_[i];
       }
     }
-    // Conjugate gradients with an incomplete Cholesky preconditioner (chosen by measurement, see
-    // the closing note of the solver issue); the symbolic pattern is the same every step.
-    // The incomplete Cholesky factor is recomputed on the first solve, every 20 solves, and when
-    // the iteration count has doubled since it was computed; in between the preconditioner of a
-    // nearby matrix serves (cg_ keeps a reference to A_, whose values were updated above).
-    if (direct_) {
+    if (method_ == Method::Ldlt) {
       // Direct LDL^T with the symbolic analysis done once (the pattern never changes).
       if (!ldlt_analyzed_) {
         ldlt_.analyzePattern(A_);
@@ -100,24 +111,43 @@ class PressureSolver {
       if (ldlt_.info() != Eigen::Success) throw NotConverged("the LDL^T factorisation of the pressure matrix failed");
       const Eigen::VectorXd x = ldlt_.solve(rhs);
       iterations = 0;
-      for (size_t i = 0; i < unknown_.size(); ++i) p[i] = unknown_[i] != kNone ? x[unknown_[i]] : dir_[i];
-      const double bn = rhs.norm();
-      return bn > 0 ? (A_ * x - rhs).norm() / bn : (A_ * x - rhs).norm();
+      return finish(x, rhs, p);
     }
-    if (!cg_ready_ || solves_since_factor_ >= 20 || last_iterations_ > 2 * factor_iterations_ + 10) {
-      cg_.setTolerance(tol_);
-      cg_.setMaxIterations(20000);
-      cg_.compute(A_);
-      cg_ready_ = true;
+    Eigen::VectorXd x(n_);
+    for (size_t i = 0; i < unknown_.size(); ++i)
+      if (unknown_[i] != kNone) x[unknown_[i]] = std::isfinite(p[i]) ? p[i] : 0.0;
+    // Both iterative methods keep their preconditioner (incomplete Cholesky factor, multigrid
+    // hierarchy) for later matrices: it is rebuilt on the first solve, every 20 solves, and when
+    // the iteration count has doubled since it was built; in between the preconditioner of a
+    // nearby matrix serves (the pattern is the same, only the mobilities change).
+    const bool rebuild = !precond_ready_ || solves_since_factor_ >= 20 || last_iterations_ > 2 * factor_iterations_ + 10;
+    if (rebuild) {
       solves_since_factor_ = 0;
       factor_iterations_ = 0;
     }
+#ifdef SBRM_WITH_HYPRE
+    if (method_ == Method::Amg) {
+      if (!amg_) amg_ = std::make_unique<AmgCg>();
+      amg_->set_matrix(static_cast<int>(n_), A_.outerIndexPtr(), A_.innerIndexPtr(), A_.valuePtr());  // symmetric: CSC = CSR
+      if (rebuild) amg_->refresh();
+      precond_ready_ = true;
+      ++solves_since_factor_;
+      iterations = amg_->solve(rhs.data(), x.data(), tol_);
+      last_iterations_ = iterations;
+      if (factor_iterations_ == 0) factor_iterations_ = iterations;
+      return finish(x, rhs, p);
+    }
+#endif
+    if (rebuild) {
+      cg_.setTolerance(tol_);
+      cg_.setMaxIterations(20000);
+      cg_.compute(A_);
+      precond_ready_ = true;
+    }
     ++solves_since_factor_;
     auto& cg = cg_;
-    Eigen::VectorXd x0(n_);
-    for (size_t i = 0; i < unknown_.size(); ++i)
-      if (unknown_[i] != kNone) x0[unknown_[i]] = std::isfinite(p[i]) ? p[i] : 0.0;
-    Eigen::VectorXd x = cg.solveWithGuess(rhs, x0);
+    const Eigen::VectorXd x0 = x;
+    x = cg.solveWithGuess(rhs, x0);
     iterations = static_cast<size_t>(cg.iterations());
     last_iterations_ = iterations;
     if (factor_iterations_ == 0) factor_iterations_ = iterations;
@@ -128,17 +158,25 @@ class PressureSolver {
       x = ldlt.solve(rhs);
       fallback_used_ = true;
     }
-    for (size_t i = 0; i < unknown_.size(); ++i) p[i] = unknown_[i] != kNone ? x[unknown_[i]] : dir_[i];
-    const double bn = rhs.norm();
-    return bn > 0 ? (A_ * x - rhs).norm() / bn : (A_ * x - rhs).norm();
+    return finish(x, rhs, p);
   }
   void set_tolerance(double t) { tol_ = t; }
-  void set_direct(bool d) { direct_ = d; }
-  bool direct() const { return direct_; }
+  void set_method(Method m) {
+    if (m != method_) precond_ready_ = false;
+    method_ = m;
+  }
+  Method method() const { return method_; }
   Index unknowns() const { return n_; }
   bool fallback_used() const { return fallback_used_; }
 
  private:
+  // Writes the solution into p (the fixed values at the Dirichlet nodes); the true relative residual.
+  double finish(const Eigen::VectorXd& x, const Eigen::VectorXd& rhs, std::vector<double>& p) const {
+    for (size_t i = 0; i < unknown_.size(); ++i) p[i] = unknown_[i] != kNone ? x[unknown_[i]] : dir_[i];
+    const double bn = rhs.norm(), rn = (A_ * x - rhs).norm();
+    return bn > 0 ? rn / bn : rn;
+  }
+
   const DualMesh& d_;
   const std::vector<double>& dir_;
   std::vector<Index> unknown_;
@@ -149,8 +187,12 @@ class PressureSolver {
   double tol_ = 1e-10;
   bool fallback_used_ = false;
   Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper, Eigen::IncompleteCholesky<double>> cg_;
-  bool cg_ready_ = false;
-  bool direct_ = false, ldlt_analyzed_ = false;
+  bool precond_ready_ = false;
+  Method method_ = Method::Cg;
+  bool ldlt_analyzed_ = false;
+#ifdef SBRM_WITH_HYPRE
+  std::unique_ptr<AmgCg> amg_;
+#endif
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt_;
   size_t solves_since_factor_ = 0, last_iterations_ = 0, factor_iterations_ = 0;
 };
@@ -189,8 +231,21 @@ FlowResult run_impes(const TetMesh& m, const DualMesh& d, const FlowProblem& pb,
     if (!std::isnan(pb.dirichlet[i])) p[i] = pb.dirichlet[i];
   PressureSolver ps(d, pb.dirichlet);
   ps.set_tolerance(pb.solver_tolerance);
-  ps.set_direct(pb.linear_solver == "ldlt");
-  bool choose = pb.linear_solver == "auto" && ps.unknowns() <= kTryDirectMaxUnknowns;
+#ifdef SBRM_WITH_HYPRE
+  constexpr bool amg_built = true;
+#else
+  constexpr bool amg_built = false;
+#endif
+  if (pb.linear_solver == "amg" && !amg_built)
+    throw Error("simulation.linear_solver: 'amg' needs hypre, and this sbrm was built without it "
+                "(install libhypre-dev and rebuild; or choose auto, cg or ldlt)");
+  const bool large = ps.unknowns() > kTryDirectMaxUnknowns;
+  ps.set_method(pb.linear_solver == "ldlt"  ? Method::Ldlt
+                : pb.linear_solver == "amg" ? Method::Amg
+                : pb.linear_solver == "cg"  ? Method::Cg
+                : large && amg_built        ? Method::Amg
+                                            : Method::Cg);
+  bool choose = pb.linear_solver == "auto" && !large;
   double in_place0 = 0;
   for (size_t i = 0; i < np; ++i) in_place0 += pore[i] * sw[i];
   std::vector<double> c(ne), flux(ne), out(np), ext(np), dS(np), fw(np), lam(np), leave(np), lo(np), hi(np);
@@ -237,25 +292,35 @@ FlowResult run_impes(const TetMesh& m, const DualMesh& d, const FlowProblem& pb,
         size_t it = 0;
         double res = 0;
         if (choose) {
-          // Measure both solvers on this first solve and keep the faster one.
-          std::vector<double> p_cg = p;
-          ps.set_direct(false);
-          auto tc = Clock::now();
-          res = ps.solve(c, pb.inflow, p_cg, it);
-          const double t_cg = since(tc);
-          const size_t it_cg = it;
-          ps.set_direct(true);
-          tc = Clock::now();
-          double t_ldlt = INFINITY;
-          try {
-            res = std::max(res, ps.solve(c, pb.inflow, p, it));
-            t_ldlt = since(tc);
-          } catch (const NotConverged&) {
-            p = p_cg;  // LDL^T failed (a zero pivot): CG solved it, keep CG
+          // Measure every solver on this first solve and keep the fastest that succeeded.
+          std::vector<Method> candidates{Method::Cg, Method::Ldlt};
+          if (amg_built) candidates.push_back(Method::Amg);
+          double best = INFINITY;
+          std::vector<double> p_best;
+          Method chosen = Method::Cg;
+          std::string failures;
+          for (const Method m : candidates) {
+            std::vector<double> p_try = p;
+            size_t it_try = 0;
+            ps.set_method(m);
+            const auto tc = Clock::now();
+            try {
+              const double res_try = ps.solve(c, pb.inflow, p_try, it_try);
+              const double t_try = since(tc);
+              if (t_try < best) {
+                best = t_try;
+                p_best = std::move(p_try);
+                chosen = m;
+                res = res_try;
+                it = it_try;
+              }
+            } catch (const NotConverged& e) {
+              failures += fmt::format("; {}: {}", method_name(m), e.what());
+            }
           }
-          if (!(t_ldlt < t_cg)) p = p_cg;
-          ps.set_direct(t_ldlt < t_cg);
-          it = std::max(it, it_cg);
+          if (p_best.empty()) throw NotConverged("no linear solver solved the first pressure system" + failures);
+          p = std::move(p_best);
+          ps.set_method(chosen);
           choose = false;
         } else {
           res = ps.solve(c, pb.inflow, p, it);
@@ -343,8 +408,8 @@ FlowResult run_impes(const TetMesh& m, const DualMesh& d, const FlowProblem& pb,
     if (r.steps > 10000000) throw NotConverged("more than 10 million time steps; the explicit step has collapsed");
   }
   r.time = t;
-  r.solver = ps.direct() ? "Eigen SimplicialLDLT (symbolic analysis reused)" : "Eigen ConjugateGradient + IncompleteCholesky";
-  if (pb.linear_solver == "auto") r.solver += ps.unknowns() <= kTryDirectMaxUnknowns ? " (faster on the first solve)" : " (large system)";
+  r.solver = method_name(ps.method());
+  if (pb.linear_solver == "auto") r.solver += large ? " (large system)" : " (fastest on the first solve)";
   if (ps.fallback_used()) r.solver += " (with SimplicialLDLT where CG failed)";
   return r;
 }

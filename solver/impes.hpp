@@ -30,7 +30,7 @@ struct FlowProblem {
   double cfl = 0.9;
   int outputs = 10;                    ///< snapshots at end_time * k / outputs, k = 1..outputs
   double solver_tolerance = 1e-10;     ///< relative residual of the pressure solves (CG)
-  std::string linear_solver = "auto";  ///< "ldlt" (direct), "cg" (CG + incomplete Cholesky), "auto"
+  std::string linear_solver = "auto";  ///< "ldlt" (direct), "cg" (CG + incomplete Cholesky), "amg" (hypre BoomerAMG + CG), "auto"
 };
 
 struct FlowSnapshot {

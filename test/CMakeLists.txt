@@ -14,7 +14,10 @@ add_executable(sbrm_unit_tests
   solver/buckley_leverett_test.cpp
   solver/dual_mesh_test.cpp
 )
-target_link_libraries(sbrm_unit_tests PRIVATE sbrm::core sbrm::meshing sbrm::solver GTest::gmock GTest::gtest_main sbrm_warnings)
+if(SBRM_WITH_HYPRE)
+  target_sources(sbrm_unit_tests PRIVATE solver/amg_test.cpp)
+endif()
+target_link_libraries(sbrm_unit_tests PRIVATE sbrm::core sbrm::meshing sbrm::solver GTest::gmock GTest::gtest_main Eigen3::Eigen sbrm_warnings)
 target_compile_definitions(sbrm_unit_tests PRIVATE SBRM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(sbrm_unit_tests DISCOVERY_TIMEOUT 60)
 

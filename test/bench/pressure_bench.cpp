@@ -1,7 +1,7 @@
 // Pressure solve and saturation step of the CVFEM solver (solver issue):
 //   - one pressure solve on the paper model's default mesh and on a ~1M-tet mesh of it, with
-//     SimplicialLDLT (symbolic analysis reused) and with CG + incomplete Cholesky: setup and solve
-//     seconds, iterations, true relative residual;
+//     SimplicialLDLT (symbolic analysis reused), with CG + incomplete Cholesky and with CG +
+//     hypre BoomerAMG: setup and solve seconds, iterations, true relative residual;
 //   - the explicit saturation step as edges processed per second, beside the memory-traffic bound
 //     of that loop (bytes it must move per edge / measured copy bandwidth).
 // Run: build/test/bench/sbrm_pressure_bench [--benchmark_filter=...]   (the 1M mesh takes ~10 s to build)
@@ -23,6 +23,9 @@
 #include "meshing/tetgen_backend.hpp"
 #include "meshing/wells.hpp"
 #include "solver/cvfem.hpp"
+#ifdef SBRM_WITH_HYPRE
+#include "solver/amg.hpp"
+#endif
 #include "solver/dual_mesh.hpp"
 
 namespace {
@@ -149,6 +152,37 @@ void BM_PressureCgIc(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_PressureCgIc)->Arg(0)->Arg(580)->Iterations(1)->Unit(benchmark::kSecond);
+
+#ifdef SBRM_WITH_HYPRE
+// hypre BoomerAMG (HMIS, ext+i interpolation, l1 Gauss-Seidel) as the preconditioner of CG, as
+// sbrm's pressure solver uses it ("amg", and "auto" on large systems).
+void BM_PressureAmg(benchmark::State& state) {
+  const Case& c = paper_case(static_cast<double>(state.range(0)));
+  Eigen::SparseMatrix<double> A;
+  Eigen::VectorXd b;
+  system(c, A, b);
+  A.makeCompressed();
+  for (auto _ : state) {
+    auto t0 = std::chrono::steady_clock::now();
+    AmgCg amg;
+    amg.set_matrix(static_cast<int>(A.rows()), A.outerIndexPtr(), A.innerIndexPtr(), A.valuePtr());
+    amg.refresh();
+    const double setup = seconds(t0);
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(A.rows());
+    t0 = std::chrono::steady_clock::now();
+    const size_t it = amg.solve(b.data(), x.data(), 1e-8);
+    const double solve = seconds(t0);
+    state.counters["unknowns"] = static_cast<double>(A.rows());
+    state.counters["tets"] = static_cast<double>(c.mesh.tets.size());
+    state.counters["setup_s"] = setup;
+    state.counters["solve_s"] = solve;
+    state.counters["total_s"] = setup + solve;
+    state.counters["iterations"] = static_cast<double>(it);
+    state.counters["residual"] = (A * x - b).norm() / b.norm();
+  }
+}
+BENCHMARK(BM_PressureAmg)->Arg(0)->Arg(580)->Iterations(1)->Unit(benchmark::kSecond);
+#endif
 
 // The saturation update's edge loop (as in solver/impes.cpp): per edge it reads two node ids
 // (8 B), the flux (8 B), the upstream node's fractional flow (8 B, gathered) and adds into two

@@ -105,7 +105,11 @@ TEST_P(DualOnMeshes, LinearPressureIsReproducedWithTheExactFlux) {
   pb.end_time = 1e-9;
   pb.fixed_pressure = true;
   pb.outputs = 1;
-  for (const char* solver : {"ldlt", "cg"}) {
+  std::vector<const char*> solvers{"ldlt", "cg", "auto"};
+#ifdef SBRM_WITH_HYPRE
+  solvers.push_back("amg");
+#endif
+  for (const char* solver : solvers) {
     pb.linear_solver = solver;
     const FlowResult r = run_impes(m, d, pb);
     double worst = 0, scale = 0;
