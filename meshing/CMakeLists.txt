@@ -14,6 +14,7 @@ add_library(sbrm_meshing
   wells.cpp
   conformity.cpp
   tetgen_backend.cpp  # TetGen: the only file that includes tetgen.h
+  child_process.cpp   # forked guard for the mesher calls
 )
 add_library(sbrm::meshing ALIAS sbrm_meshing)
 find_package(Threads REQUIRED)

@@ -8,11 +8,7 @@
 
 #include "meshing/tetgen_backend.hpp"
 
-#include <poll.h>
 #include <signal.h>
-#include <sys/resource.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -23,6 +19,7 @@
 #include <fmt/format.h>
 
 #include "core/error.hpp"
+#include "meshing/child_process.hpp"
 #include "meshing/plc_check.hpp"
 
 namespace sbrm {
@@ -54,38 +51,10 @@ std::string tetgen_switches(const TetgenOptions& o, bool sizing, bool regional_v
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
 
 // Child -> parent message: int32 status; status 0: counts and arrays; else code + text.
-struct Writer {
-  int fd;
-  bool ok = true;
-  void bytes(const void* p, size_t n) {
-    const char* c = static_cast<const char*>(p);
-    while (n > 0 && ok) {
-      const ssize_t w = ::write(fd, c, n);
-      if (w < 0) {
-        if (errno == EINTR) continue;
-        ok = false;
-        return;
-      }
-      c += w;
-      n -= static_cast<size_t>(w);
-    }
-  }
-  template <class T> void value(const T& v) { bytes(&v, sizeof v); }
-};
-
-struct Reader {
-  const std::string& s;
-  size_t pos = 0;
-  void bytes(void* p, size_t n) {
-    SBRM_CHECK(pos + n <= s.size(), "truncated message from the TetGen process");
-    std::memcpy(p, s.data() + pos, n);
-    pos += n;
-  }
-  template <class T> T value() { T v; bytes(&v, sizeof v); return v; }
-};
+using Writer = PipeWriter;
+using Reader = PipeReader;
 
 // Facet markers. TetGen merges adjacent coplanar facets when their markers are equal and
 // retriangulates the union. On the planar box sides that is exact and lets TetGen treat a side as
@@ -153,9 +122,8 @@ void fill_input(tetgenio& in, const Plc& plc, const TetgenExtras& x) {
   }
 }
 
-// In the child: mesh and send the result. Never returns.
-[[noreturn]] void child_main(int fd, const Plc& plc, const TetgenExtras& x, const std::string& switches) {
-  Writer w{fd};
+// In the child: mesh and send the result.
+void child_main(Writer& w, const Plc& plc, const TetgenExtras& x, const std::string& switches) {
   try {
     // Never destroyed: after TetGen throws, ~tetgenio may free what TetGen already freed (seen:
     // SIGSEGV during unwinding). This child process ends with _exit() either way.
@@ -192,25 +160,6 @@ void fill_input(tetgenio& in, const Plc& plc, const TetgenExtras& x) {
     w.value<std::int32_t>(-2);
     w.value<std::int64_t>(0);
   }
-  ::close(fd);
-  std::fflush(stdout);
-  ::_exit(0);
-}
-
-std::string last_lines(FILE* log, size_t max_bytes) {
-  if (!log) return {};
-  std::fflush(log);
-  std::fseek(log, 0, SEEK_END);
-  const long size = std::ftell(log);
-  const long from = size > static_cast<long>(max_bytes) ? size - static_cast<long>(max_bytes) : 0;
-  std::fseek(log, from, SEEK_SET);
-  std::string s(static_cast<size_t>(size - from), '\0');
-  const size_t got = std::fread(s.data(), 1, s.size(), log);
-  s.resize(got);
-  while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
-  for (char& c : s)
-    if (c == '\n') c = ' ';
-  return s;
 }
 
 }  // namespace
@@ -225,63 +174,18 @@ TetgenRun tetgen_mesh(const Plc& plc, const TetgenExtras& x, const TetgenOptions
   TetgenRun run;
   run.switches = tetgen_switches(o, !x.point_size.empty(), regional);
 
-  int fds[2];
-  if (::pipe(fds) != 0) throw MeshingFailed(std::string("cannot create a pipe for TetGen: ") + std::strerror(errno));
-  FILE* log = std::tmpfile();
-  std::fflush(stdout);
-  std::fflush(stderr);
-  const auto t0 = Clock::now();
-  const pid_t pid = ::fork();
-  if (pid < 0) {
-    ::close(fds[0]);
-    ::close(fds[1]);
-    if (log) std::fclose(log);
-    throw MeshingFailed(std::string("cannot start the TetGen process: ") + std::strerror(errno));
-  }
-  if (pid == 0) {
-    ::close(fds[0]);
-    if (log) {
-      ::dup2(fileno(log), STDOUT_FILENO);
-      ::dup2(fileno(log), STDERR_FILENO);
-    }
-    child_main(fds[1], plc, x, run.switches);
-  }
-  ::close(fds[1]);
-  std::string msg;
-  bool timed_out = false;
-  char buf[1 << 16];
-  for (;;) {
-    const double left = o.time_limit_s - std::chrono::duration<double>(Clock::now() - t0).count();
-    if (left <= 0) {
-      timed_out = true;
-      break;
-    }
-    pollfd p{fds[0], POLLIN, 0};
-    const int pr = ::poll(&p, 1, static_cast<int>(std::min(left * 1000.0, 1000.0)) + 1);
-    if (pr < 0 && errno == EINTR) continue;
-    if (pr == 0) continue;
-    const ssize_t n = ::read(fds[0], buf, sizeof buf);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) break;
-    msg.append(buf, static_cast<size_t>(n));
-  }
-  ::close(fds[0]);
-  if (timed_out) ::kill(pid, SIGKILL);
-  int status = 0;
-  rusage ru{};
-  while (::wait4(pid, &status, 0, &ru) < 0 && errno == EINTR) {
-  }
-  run.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-  run.peak_rss_mb = ru.ru_maxrss / 1024.0;
-  const std::string said = last_lines(log, 600);
-  if (log) std::fclose(log);
-  const std::string tail = said.empty() ? "" : fmt::format(" (TetGen printed: \"{}\")", said);
+  const ChildRun child = run_in_child([&](Writer& w) { child_main(w, plc, x, run.switches); }, o.time_limit_s, "TetGen");
+  run.seconds = child.seconds;
+  run.peak_rss_mb = child.peak_rss_mb;
+  const std::string& msg = child.message;
+  const bool timed_out = child.timed_out;
+  const std::string tail = child.printed.empty() ? "" : fmt::format(" (TetGen printed: \"{}\")", child.printed);
 
   if (timed_out)
     throw MeshingFailed(fmt::format("TetGen did not finish within the time limit of {:g} s (switches -{}); "
                                     "raise mesh.tetgen.time_limit or coarsen the mesh", o.time_limit_s, run.switches));
-  if (WIFSIGNALED(status)) {
-    const int sig = WTERMSIG(status);
+  if (child.signal != 0) {
+    const int sig = child.signal;
     // Debian's TetGen 1.5 crashes in its own error path (terminatetetgen() frees the mesh, then
     // tetrahedralize() frees it again: SIGSEGV in memorypool::~memorypool), so a thrown error code
     // usually arrives as a signal. Say what our exact check finds in the PLC instead.
@@ -303,7 +207,7 @@ TetgenRun tetgen_mesh(const Plc& plc, const TetgenExtras& x, const TetgenOptions
   }
   if (msg.size() < sizeof(std::int32_t))
     throw MeshingFailed(fmt::format("the TetGen process ended without a result (exit status {}){}",
-                                    WIFEXITED(status) ? WEXITSTATUS(status) : -1, tail));
+                                    child.exit_status, tail));
   Reader r{msg};
   const auto code = r.value<std::int32_t>();
   if (code != 0) {
