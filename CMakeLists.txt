@@ -33,6 +33,10 @@ find_package(fmt REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
 
+# CGAL Mesh_3 as the cross-validation mesher (CGAL is required anyway; this is the heavy TU).
+option(SBRM_WITH_CGAL_MESH3 "CGAL Mesh_3 backend: sbrm mesh --mesher cgal, sbrm compare" ON)
+option(SBRM_CGAL_TBB "CGAL Mesh_3 parallel meshing with TBB (mesh.cgal.parallel)" OFF)
+
 # hypre (BoomerAMG) for the pressure solves on large meshes: on where Debian's libhypre-dev is found.
 option(SBRM_WITH_HYPRE "Algebraic multigrid (hypre BoomerAMG) for the pressure solves" ON)
 if(SBRM_WITH_HYPRE)

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "apps/commands.hpp"
+#include "apps/meshers.hpp"
 #include "apps/pipeline.hpp"
 #include "apps/simulate_stage.hpp"
 #include "core/io/output_dir.hpp"
@@ -16,6 +17,10 @@
 #include "core/quality.hpp"
 #include "meshing/conformity.hpp"
 #include "meshing/plc_writers.hpp"
+#include "meshing/surface_fidelity.hpp"
+#ifdef SBRM_WITH_CGAL_MESH3
+#include "meshing/cgal_mesh3_backend.hpp"
+#endif
 #include "meshing/tetgen_backend.hpp"
 #include "meshing/wells.hpp"
 #include "solver/cvfem.hpp"
@@ -60,12 +65,130 @@ void write_quality_files(OutputDir& out, const TetMesh& mesh, const MeshQuality&
                         {{"dihedral angles", q.dihedral_hist}}}});
 }
 
+MesherRun run_tetgen(const Model& m, const Plc& plc, const PlacedWells& wells, double max_volume_scale) {
+  TetgenExtras extras;
+  extras.points = wells.extra_points;
+  extras.point_well = wells.extra_point_well;
+  if (!m.wells.empty()) {
+    const double size = m.mesh.well_size > 0 ? m.mesh.well_size : m.well_spacing();
+    extras.point_size = well_sizing(plc, wells, size, m.mesh.well_growth, m.edge_length());
+  }
+  for (const auto& r : m.regions) extras.region_max_volume.push_back(r.max_volume * max_volume_scale);
+  TetgenOptions to;
+  to.quality = m.mesh.tetgen.quality;
+  to.radius_edge = m.mesh.tetgen.radius_edge;
+  to.min_dihedral = m.mesh.tetgen.min_dihedral;
+  to.max_volume = m.mesh.tetgen.max_volume * max_volume_scale;
+  to.keep_surface = m.mesh.tetgen.keep_surface;
+  to.time_limit_s = m.mesh.tetgen.time_limit_s;
+  TetgenRun t = tetgen_mesh(plc, extras, to);
+  MesherRun r;
+  r.mesh = std::move(t.mesh);
+  r.mesh.well_names = wells.names;
+  r.mesher = "tetgen";
+  r.label = "TetGen";
+  r.options = "-" + t.switches;
+  r.seconds = t.seconds;
+  r.peak_rss_mb = t.peak_rss_mb;
+  for (const auto& nodes : wells.nodes) {
+    r.well_nodes.emplace_back();
+    for (const auto& n : nodes) r.well_nodes.back().push_back(n.point);
+  }
+  return r;
+}
+
+#ifdef SBRM_WITH_CGAL_MESH3
+MesherRun run_cgal(const Model& m, const Plc& plc, const PlacedWells& wells, const CgalMeshOptions* override_options) {
+  const CgalMeshOptions& o = override_options ? *override_options : m.mesh.cgal;
+  CgalRun c = cgal_mesh(plc, o, m.edge_length());
+  MesherRun r;
+  r.mesh = std::move(c.mesh);
+  r.mesh.well_names = wells.names;
+  r.mesher = "cgal";
+  r.label = "CGAL";
+  r.options = "Mesh_3: " + c.description;
+  r.seconds = c.seconds;
+  r.peak_rss_mb = c.peak_rss_mb;
+  r.facet_distance = c.criteria.facet_distance;
+  r.parallel = c.parallel;
+  // Mesh_3 takes no interior points: each well node goes to the nearest mesh node.
+  for (const auto& nodes : wells.nodes) {
+    r.well_nodes.emplace_back();
+    for (const auto& n : nodes) {
+      Index best = 0;
+      double d = INFINITY;
+      for (size_t i = 0; i < r.mesh.points.size(); ++i)
+        if (const double e = dot(r.mesh.points[i] - n.position, r.mesh.points[i] - n.position); e < d) {
+          d = e;
+          best = static_cast<Index>(i);
+        }
+      r.well_nodes.back().push_back(best);
+      r.well_snap_m = std::max(r.well_snap_m, std::sqrt(d));
+    }
+  }
+  for (size_t w = 0; w < r.well_nodes.size(); ++w)
+    for (Index i : r.well_nodes[w]) r.mesh.point_well[i] = static_cast<int>(w);
+  return r;
+}
+#else
+MesherRun run_cgal(const Model&, const Plc&, const PlacedWells&, const CgalMeshOptions*) {
+  throw InvalidInput("--mesher cgal: this sbrm was built without CGAL Mesh_3 (configure with -DSBRM_WITH_CGAL_MESH3=ON)");
+}
+#endif
+
+nlohmann::ordered_json mesh_json(const MesherRun& run, const Plc& plc, const MeshQuality& q, const Model& m,
+                                 const PlacedWells& wells, double& worst_rel) {
+  nlohmann::ordered_json regions = nlohmann::ordered_json::array();
+  worst_rel = 0;
+  for (const auto& rv : q.regions) {
+    const double exact = plc.region_volume[rv.id];
+    const double rel = exact > 0 ? std::abs(rv.volume - exact) / exact : 0.0;
+    worst_rel = std::max(worst_rel, rel);
+    regions.push_back({{"id", rv.id}, {"name", rv.name}, {"tets", rv.tets}, {"volume", rv.volume},
+                       {"exact_volume", exact}, {"volume_rel_error", rel}});
+  }
+  nlohmann::ordered_json jw = nlohmann::ordered_json::array();
+  for (size_t w = 0; w < wells.nodes.size(); ++w) {
+    double gap = 0;
+    for (size_t k = 1; k < run.well_nodes[w].size(); ++k)
+      gap = std::max(gap, distance(run.mesh.points[run.well_nodes[w][k - 1]], run.mesh.points[run.well_nodes[w][k]]));
+    jw.push_back({{"id", w}, {"name", m.wells[w].name},
+                  {"type", m.wells[w].kind == WellKind::Injector ? "injector" : "producer"},
+                  {"pressure_bar", m.wells[w].pressure_bar}, {"nodes", run.well_nodes[w].size()},
+                  {"max_node_spacing_m", gap}, {"spacing_m", m.well_spacing()}});
+  }
+  size_t slivers = 0;
+  for (const auto& t : q.tets) slivers += t.min_dihedral_deg() < 5.0;
+  return {{"mesher", run.mesher}, {"options", run.options}, {"nodes", run.mesh.points.size()},
+          {"tets", run.mesh.tets.size()}, {"faces", run.mesh.faces.size()}, {"regions", regions},
+          {"max_volume_rel_error", worst_rel}, {"slivers_below_5deg", slivers}, {"wells", jw},
+          {"well_crossings", run.mesher == "tetgen" ? wells.crossings : 0}, {"well_snap_max_m", run.well_snap_m},
+          {"mesher_s", run.seconds}, {"peak_rss_mb", run.peak_rss_mb}, {"parallel", run.parallel}};
+}
+
+nlohmann::ordered_json fidelity_json(const std::vector<SurfaceFidelity>& f, double facet_distance) {
+  nlohmann::ordered_json a = nlohmann::ordered_json::array();
+  double worst = 0;
+  for (const auto& s : f) {
+    a.push_back({{"name", s.name}, {"mesh_faces", s.mesh_faces}, {"mesh_to_surface_m", s.mesh_to_surface},
+                 {"surface_to_mesh_m", s.surface_to_mesh}, {"hausdorff_m", s.symmetric}, {"samples", s.samples}});
+    worst = std::max(worst, s.symmetric);
+  }
+  return {{"definition", "Hausdorff distances between each surface and the mesh faces carrying its marker, on dense "
+                         "barycentric samples of both (CGAL AABB trees)"},
+          {"facet_distance_m", facet_distance}, {"max_hausdorff_m", worst}, {"surfaces", a}};
+}
+
 int mesh(const std::string& path, const std::string& out_dir, const std::string& mesher, const char* command) {
   const auto t_start = Clock::now();
   nlohmann::ordered_json timings;
   try {
-    if (mesher != "tetgen")
-      throw InvalidInput(fmt::format("--mesher {}: only tetgen is built in (expected tetgen)", mesher));
+    if (mesher != "tetgen" && mesher != "cgal")
+      throw InvalidInput(fmt::format("--mesher {}: expected tetgen or cgal", mesher));
+#ifndef SBRM_WITH_CGAL_MESH3
+    if (mesher == "cgal")
+      throw InvalidInput("--mesher cgal: this sbrm was built without CGAL Mesh_3 (configure with -DSBRM_WITH_CGAL_MESH3=ON)");
+#endif
     auto t0 = Clock::now();
     const Model m = read_model(path);
     timings["parse_s"] = seconds_since(t0);
@@ -73,29 +196,14 @@ int mesh(const std::string& path, const std::string& out_dir, const std::string&
     if (!st.check.ok()) return report_plc_problems(m, st, command);
 
     t0 = Clock::now();
-    Plc plc = st.plc;  // the wells split its facets where they cross them
+    Plc plc = st.plc;  // the wells split its facets where they cross them (TetGen's input)
     const PlacedWells wells = place_wells(m, plc);
-    TetgenExtras extras;
-    extras.points = wells.extra_points;
-    extras.point_well = wells.extra_point_well;
-    if (!m.wells.empty()) {
-      const double size = m.mesh.well_size > 0 ? m.mesh.well_size : m.well_spacing();
-      extras.point_size = well_sizing(plc, wells, size, m.mesh.well_growth, m.edge_length());
-    }
-    for (const auto& r : m.regions) extras.region_max_volume.push_back(r.max_volume);
     timings["wells_s"] = seconds_since(t0);
-
-    TetgenOptions to;
-    to.quality = m.mesh.tetgen.quality;
-    to.radius_edge = m.mesh.tetgen.radius_edge;
-    to.min_dihedral = m.mesh.tetgen.min_dihedral;
-    to.max_volume = m.mesh.tetgen.max_volume;
-    to.keep_surface = m.mesh.tetgen.keep_surface;
-    to.time_limit_s = m.mesh.tetgen.time_limit_s;
-    TetgenRun run = tetgen_mesh(plc, extras, to);
-    timings["tetgen_s"] = run.seconds;
+    MesherRun run = mesher == "tetgen" ? run_tetgen(m, plc, wells) : run_cgal(m, st.plc, wells);
+    if (mesher == "cgal") plc = st.plc;  // CGAL meshed the PLC without the well crossings
+    timings["mesher_s"] = run.seconds;
+    timings[mesher + "_s"] = run.seconds;
     TetMesh& tm = run.mesh;
-    tm.well_names = wells.names;
     check_invariants(tm);
 
     // The mesh-file writers need only the mesh: they start now and run while the quality and
@@ -125,8 +233,9 @@ int mesh(const std::string& path, const std::string& out_dir, const std::string&
         for (size_t k = 0; k < wells.nodes[w].size(); ++k) {
           const WellNode& n = wells.nodes[w][k];
           wcsv += fmt::format("{},{},{},{},{},{:.10g},{:.10g},{:.10g},{}\n", w, m.wells[w].name,
-                              m.wells[w].kind == WellKind::Injector ? "injector" : "producer", k, n.point, n.position.x,
-                              n.position.y, n.position.z, n.surface >= 0 ? plc.surfaces[n.surface].name : "");
+                              m.wells[w].kind == WellKind::Injector ? "injector" : "producer", k, run.well_nodes[w][k],
+                              n.position.x, n.position.y, n.position.z,
+                              n.surface >= 0 ? plc.surfaces[n.surface].name : "");
         }
       write_text_file(f_wells, wcsv);
       write_surface_vtu(f_surface, st.surface, st.plc);
@@ -135,9 +244,15 @@ int mesh(const std::string& path, const std::string& out_dir, const std::string&
     t0 = Clock::now();
     const MeshQuality q = measure_quality(tm);
     timings["quality_s"] = seconds_since(t0);
+    t0 = Clock::now();
+    const std::vector<SurfaceFidelity> fidelity = mesher == "cgal" ? surface_fidelity(st.plc, tm) : std::vector<SurfaceFidelity>{};
+    if (mesher == "cgal") timings["fidelity_s"] = seconds_since(t0);
     jobs.push_back(std::async(std::launch::async, [&] { write_quality_files(out, tm, q, m.name.empty() ? "mesh" : m.name); }));
     t0 = Clock::now();
-    const Conformity conf = boundary_conformity(plc, tm, 1e-6 * norm(m.box.extent()));
+    // TetGen keeps the surfaces exactly; CGAL approximates them within its facet distance.
+    const double conf_tol = mesher == "cgal" ? run.facet_distance : 1e-6 * norm(m.box.extent());
+    const double conf_area_tol = mesher == "cgal" ? 5e-3 : 1e-9;
+    const Conformity conf = boundary_conformity(plc, tm, conf_tol);
     timings["conformity_s"] = seconds_since(t0);
     t0 = t_write;
     for (auto& j : jobs) j.get();  // rethrows a writer's error
@@ -148,45 +263,27 @@ int mesh(const std::string& path, const std::string& out_dir, const std::string&
                           (std::string_view(command) == "run" && m.simulation.end_time_s > 0);
     nlohmann::ordered_json sim;
     if (simulate) {
-      std::vector<std::vector<Index>> well_nodes(wells.nodes.size());
-      for (size_t w = 0; w < wells.nodes.size(); ++w)
-        for (const auto& n : wells.nodes[w]) well_nodes[w].push_back(n.point);
+      std::vector<std::vector<Index>> well_nodes = run.well_nodes;
+      for (auto& nodes : well_nodes) {  // snapped CGAL nodes can repeat
+        std::sort(nodes.begin(), nodes.end());
+        nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
+      }
       sim = simulate_stage(m, tm, well_nodes, out, timings);
     }
     timings["total_s"] = seconds_since(t_start);
-    // Our own meshing stages (parse, sampling, PLC, checks, wells, quality, writers) beside TetGen's call.
+    // Our own meshing stages (parse, sampling, PLC, checks, wells, quality, writers) beside the mesher's call.
     const double outside = mesh_stages_s - run.seconds;
-    timings["outside_tetgen_s"] = outside;
-    timings["outside_over_tetgen"] = run.seconds > 0 ? outside / run.seconds : 0.0;
+    timings["outside_" + mesher + "_s"] = outside;
+    timings["outside_over_" + mesher] = run.seconds > 0 ? outside / run.seconds : 0.0;
 
     nlohmann::ordered_json r;
     r["sbrm_version"] = SBRM_VERSION;
     r["command"] = command;
     r["model"] = {{"file", path}, {"name", m.name}};
     r["plc"] = plc_json(st);
-    nlohmann::ordered_json regions = nlohmann::ordered_json::array();
     double worst_rel = 0;
-    for (const auto& rv : q.regions) {
-      const double exact = st.plc.region_volume[rv.id];
-      const double rel = exact > 0 ? std::abs(rv.volume - exact) / exact : 0.0;
-      worst_rel = std::max(worst_rel, rel);
-      regions.push_back({{"id", rv.id}, {"name", rv.name}, {"tets", rv.tets}, {"volume", rv.volume},
-                         {"exact_volume", exact}, {"volume_rel_error", rel}});
-    }
-    nlohmann::ordered_json jw = nlohmann::ordered_json::array();
-    for (size_t w = 0; w < wells.nodes.size(); ++w) {
-      double gap = 0;
-      for (size_t k = 1; k < wells.nodes[w].size(); ++k)
-        gap = std::max(gap, distance(wells.nodes[w][k - 1].position, wells.nodes[w][k].position));
-      jw.push_back({{"id", w}, {"name", m.wells[w].name},
-                    {"type", m.wells[w].kind == WellKind::Injector ? "injector" : "producer"},
-                    {"pressure_bar", m.wells[w].pressure_bar}, {"nodes", wells.nodes[w].size()},
-                    {"max_node_spacing_m", gap}, {"spacing_m", m.well_spacing()}});
-    }
-    r["mesh"] = {{"mesher", "tetgen"}, {"switches", "-" + run.switches}, {"nodes", tm.points.size()},
-                 {"tets", tm.tets.size()}, {"faces", tm.faces.size()}, {"regions", regions},
-                 {"max_volume_rel_error", worst_rel}, {"wells", jw}, {"well_crossings", wells.crossings},
-                 {"tetgen_peak_rss_mb", run.peak_rss_mb}};
+    r["mesh"] = mesh_json(run, st.plc, q, m, wells, worst_rel);
+    if (!fidelity.empty()) r["surface_fidelity"] = fidelity_json(fidelity, run.facet_distance);
     r["quality"] = quality_json(q);
     if (simulate) {
       r["dual"] = sim["dual"];
@@ -197,7 +294,8 @@ int mesh(const std::string& path, const std::string& out_dir, const std::string&
     for (const auto& s : conf.surfaces)
       cs.push_back({{"name", s.name}, {"plc_area_m2", s.plc_area}, {"mesh_area_m2", s.mesh_area}, {"faces", s.faces},
                     {"faces_off_surface", s.faces_off_surface}, {"facets_uncovered", s.facets_uncovered}});
-    r["conformity"] = {{"ok", conf.ok()}, {"max_area_rel_error", conf.max_area_rel_error}, {"surfaces", cs}};
+    r["conformity"] = {{"ok", conf.ok(conf_area_tol)}, {"tolerance_m", conf_tol}, {"area_rel_tolerance", conf_area_tol},
+                       {"max_area_rel_error", conf.max_area_rel_error}, {"surfaces", cs}};
     r["timings"] = timings;
     r["files"] = {"mesh.vtu", "mesh.msh", "mesh.node", "mesh.ele", "mesh.face", "quality.csv", "quality.svg",
                   "wells.csv", "surface.vtu", "model.poly", "report.json"};
@@ -219,15 +317,21 @@ int mesh(const std::string& path, const std::string& out_dir, const std::string&
     print_plc_lines(st);
     std::cout << fmt::format("  wells     {} wells, {} nodes inside the model, {} surface crossings inserted (spacing {:g} m)\n",
                              m.wells.size(), wells.extra_points.size(), wells.crossings, m.well_spacing());
-    std::cout << fmt::format("  TetGen    -{}: {} nodes, {} tets in {:.2f} s (peak {:.0f} MiB)\n", run.switches,
+    std::cout << fmt::format("  {:<9} {}: {} nodes, {} tets in {:.2f} s (peak {:.0f} MiB)\n", run.label, run.options,
                              tm.points.size(), tm.tets.size(), run.seconds, run.peak_rss_mb);
+    if (!fidelity.empty()) {
+      double worst = 0;
+      for (const auto& f : fidelity) worst = std::max(worst, f.symmetric);
+      std::cout << fmt::format("  fidelity  worst symmetric Hausdorff distance {:.3g} m (facet_distance {:.3g} m)\n", worst,
+                               run.facet_distance);
+    }
     std::cout << fmt::format("  quality   aspect ratio max {:.3g}, {:.2f}% above 6; dihedral {:.2f}..{:.2f} deg; radius-edge max {:.3g}\n",
                              q.aspect_max, 100 * q.fraction_aspect_above_6, q.dihedral_min, q.dihedral_max, q.radius_edge_max);
     std::cout << fmt::format("  volumes   worst region volume error {:.2e} relative to the exact PLC volumes; conformity {}\n",
-                             worst_rel, conf.ok() ? "ok" : "FAILED");
-    std::cout << fmt::format("  time      {:.2f} s in all; meshing {:.2f} s, of which {:.2f} s outside TetGen ({:.0f}% of TetGen's time)\n",
-                             timings["total_s"].get<double>(), mesh_stages_s, outside,
-                             100 * timings["outside_over_tetgen"].get<double>());
+                             worst_rel, conf.ok(conf_area_tol) ? "ok" : "FAILED");
+    std::cout << fmt::format("  time      {:.2f} s in all; meshing {:.2f} s, of which {:.2f} s outside {} ({:.0f}% of its time)\n",
+                             timings["total_s"].get<double>(), mesh_stages_s, outside, run.label,
+                             100 * timings["outside_over_" + mesher].get<double>());
     std::cout << fmt::format("  wrote     {}/mesh.vtu, mesh.msh, mesh.node/.ele/.face, quality.csv/.svg, wells.csv, report.json\n", out_dir);
     return 0;
   } catch (const InvalidInput& e) {

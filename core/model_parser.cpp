@@ -675,8 +675,8 @@ class Parser {
   void read_mesh(const YAML::Node& n, MeshOptions& o) {
     const std::string obj = "mesh options";
     if (!check_map(n, obj, "mesh options",
-                   {"target_edge_length", "tolerance", "curve_sampling", "tetgen", "well_spacing", "well_size",
-                    "well_growth"}))
+                   {"target_edge_length", "tolerance", "curve_sampling", "tetgen", "cgal", "well_spacing",
+                    "well_size", "well_growth"}))
       return;
     auto positive = [&](const char* key, double& target, const char* unit) { positive_number(n, key, obj, target, unit); };
     positive("target_edge_length", o.target_edge_length, "m");
@@ -708,6 +708,39 @@ class Parser {
       if (auto v = optional_number(t, "time_limit", tobj, o.tetgen.time_limit_s); v && !(*v > 0))
         error(t["time_limit"], tobj, fmt::format("time_limit {:g} s must be positive", *v));
     }
+    if (const YAML::Node c = n["cgal"]; c.IsDefined()) read_cgal(c, o.cgal);
+  }
+
+  void read_cgal(const YAML::Node& c, CgalMeshOptions& o) {
+    const std::string obj = "mesh.cgal options";
+    if (!check_map(c, obj, "CGAL Mesh_3 options",
+                   {"facet_size", "facet_distance", "facet_angle", "cell_size", "cell_radius_edge", "edge_size", "odt",
+                    "lloyd", "perturb", "exude", "time_limit", "seed", "parallel"}))
+      return;
+    auto flag = [&](const char* key, bool& target) {
+      if (!c[key].IsDefined()) return;
+      if (auto s = choice(c[key], obj, key, {"true", "false"})) target = *s == "true";
+    };
+    for (auto [key, target] : {std::pair{"odt", &o.odt}, {"lloyd", &o.lloyd}, {"perturb", &o.perturb},
+                               {"exude", &o.exude}, {"parallel", &o.parallel}})
+      flag(key, *target);
+    auto positive = [&](const char* key, double& target, const char* unit) { positive_number(c, key, obj, target, unit); };
+    positive("facet_size", o.facet_size, "m");
+    positive("facet_distance", o.facet_distance, "m");
+    positive("cell_size", o.cell_size, "m");
+    positive("edge_size", o.edge_size, "m");
+    positive("time_limit", o.time_limit_s, "s");
+    if (auto v = optional_number(c, "facet_angle", obj, o.facet_angle); v && !(*v > 0 && *v <= 30))
+      error(c["facet_angle"], obj, fmt::format("facet_angle {:g} degrees must be in (0, 30] (Mesh_3 terminates only "
+                                               "up to 30 degrees)", *v));
+    if (auto v = optional_number(c, "cell_radius_edge", obj, o.cell_radius_edge); v && !(*v >= 2))
+      error(c["cell_radius_edge"], obj, fmt::format("cell_radius_edge {:g} must be at least 2 (Mesh_3 terminates only "
+                                                    "for bounds of 2 and more)", *v));
+    if (c["seed"].IsDefined())
+      if (auto v = integer(c["seed"], obj, "seed")) {
+        if (*v < 0) error(c["seed"], obj, fmt::format("seed {} must be at least 0", *v));
+        else o.seed = static_cast<unsigned>(*v);
+      }
   }
 
   void read_simulation(const YAML::Node& n, SimulationOptions& s) {

@@ -15,10 +15,25 @@ add_library(sbrm_meshing
   conformity.cpp
   tetgen_backend.cpp  # TetGen: the only file that includes tetgen.h
   child_process.cpp   # forked guard for the mesher calls
+  surface_fidelity.cpp  # CGAL AABB trees: Hausdorff distances mesh faces <-> surfaces
 )
 add_library(sbrm::meshing ALIAS sbrm_meshing)
 find_package(Threads REQUIRED)
 target_link_libraries(sbrm_meshing PUBLIC sbrm::core PRIVATE CGAL::CGAL Threads::Threads ${TETGEN_LIBRARY} sbrm_warnings)
 target_include_directories(sbrm_meshing PRIVATE ${TETGEN_INCLUDE_DIR})
+
+# CGAL Mesh_3: the cross-validation mesher (sbrm mesh --mesher cgal, sbrm compare), one TU.
+if(SBRM_WITH_CGAL_MESH3)
+  target_sources(sbrm_meshing PRIVATE cgal_mesh3_backend.cpp)
+  target_compile_definitions(sbrm_meshing PUBLIC SBRM_WITH_CGAL_MESH3=1)
+  set_source_files_properties(cgal_mesh3_backend.cpp PROPERTIES COMPILE_OPTIONS "-Wno-shadow;-Wno-pedantic")
+  if(SBRM_CGAL_TBB)
+    find_package(TBB)
+    if(TBB_FOUND)
+      include(CGAL_TBB_support)
+      target_link_libraries(sbrm_meshing PRIVATE CGAL::TBB_support)
+    endif()
+  endif()
+endif()
 # CGAL's own headers trip -Wshadow/-Wpedantic; keep our warnings on our code only.
-set_source_files_properties(cdt2.cpp plc_check.cpp tetgen_backend.cpp PROPERTIES COMPILE_OPTIONS "-Wno-shadow;-Wno-pedantic")
+set_source_files_properties(cdt2.cpp plc_check.cpp tetgen_backend.cpp surface_fidelity.cpp PROPERTIES COMPILE_OPTIONS "-Wno-shadow;-Wno-pedantic")
