@@ -20,6 +20,10 @@ int surface(const std::string& model_path, const std::string& patch, const std::
 /// its quality and every export. Exit 3 when the mesher fails.
 int mesh(const std::string& model_path, const std::string& out_dir, const std::string& mesher, const char* command);
 
+/// sbrm compare MODEL -o OUT: TetGen and CGAL Mesh_3 on the same PLC at matched tet counts;
+/// OUT/compare.md, compare.json, compare.svg, tetgen.vtu, cgal.vtu.
+int compare(const std::string& model_path, const std::string& out_dir);
+
 /// sbrm quality MESH [-o OUT]: measure any mesh file sbrm writes (.vtu, .msh, TetGen .node/.ele).
 int quality(const std::string& mesh_path, const std::string& out_dir);
 

@@ -5,6 +5,7 @@
 //   sbrm build data/paper/model.yaml -o out/p   curves.vtu, patches.vtu, report.json
 //   sbrm check data/broken/unknown_key.yaml     a typo, reported with its line and a suggestion
 //   sbrm surface data/curved_surface/model.yaml --patch stretched -o out/s   appendix A
+//   sbrm compare data/paper/model.yaml -o out/cmp   TetGen against CGAL Mesh_3
 //
 // Exit codes: 0 success, 1 invalid input (every problem on stderr), 2 any other failure,
 // 3 the mesher failed, 4 the simulation did not converge.
@@ -48,7 +49,12 @@ int main(int argc, char** argv) {
                                           "mesh.vtu, mesh.msh, mesh.node/.ele/.face, quality.csv/.svg, wells.csv, report.json");
   mesh->add_option("MODEL", model, "model file")->required();
   mesh->add_option("-o,--output", out, "output folder (created if missing)")->required();
-  mesh->add_option("--mesher", mesher, "tetgen (the main path)")->check(CLI::IsMember({"tetgen", "cgal"}));
+  mesh->add_option("--mesher", mesher, "tetgen (the main path) or cgal (CGAL Mesh_3, the cross-validation mesher)")
+      ->check(CLI::IsMember({"tetgen", "cgal"}));
+  auto* compare = app.add_subcommand("compare", "TetGen and CGAL Mesh_3 on the same PLC at matched tet counts, measured by "
+                                                "the same code: compare.md, compare.json, compare.svg");
+  compare->add_option("MODEL", model, "model file")->required();
+  compare->add_option("-o,--output", out, "output folder (created if missing)")->required();
   auto* simulate = app.add_subcommand("simulate", "Everything `mesh` does, then the CVFEM/IMPES waterflood: solution.pvd, "
                                                   "profile.csv, profile.svg (Buckley-Leverett cases), report.json");
   simulate->add_option("MODEL", model, "model file")->required();
@@ -73,6 +79,7 @@ int main(int argc, char** argv) {
     if (*build) return sbrm::app::build(model, out);
     if (*quality) return sbrm::app::quality(mesh_file, out);
     if (*mesh) return sbrm::app::mesh(model, out, mesher, "mesh");
+    if (*compare) return sbrm::app::compare(model, out);
     if (*run) return sbrm::app::mesh(model, out, "tetgen", "run");
     if (*simulate) return sbrm::app::mesh(model, out, "tetgen", "simulate");
     if (*surface) return sbrm::app::surface(model, patch, out, grid.empty() ? 0 : grid[0], grid.empty() ? 0 : grid[1]);

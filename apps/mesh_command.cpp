@@ -171,7 +171,8 @@ nlohmann::ordered_json fidelity_json(const std::vector<SurfaceFidelity>& f, doub
   double worst = 0;
   for (const auto& s : f) {
     a.push_back({{"name", s.name}, {"mesh_faces", s.mesh_faces}, {"mesh_to_surface_m", s.mesh_to_surface},
-                 {"surface_to_mesh_m", s.surface_to_mesh}, {"hausdorff_m", s.symmetric}, {"samples", s.samples}});
+                 {"surface_to_mesh_m", s.surface_to_mesh}, {"hausdorff_m", s.symmetric},
+                 {"where", {s.where.x, s.where.y, s.where.z}}, {"samples", s.samples}});
     worst = std::max(worst, s.symmetric);
   }
   return {{"definition", "Hausdorff distances between each surface and the mesh faces carrying its marker, on dense "

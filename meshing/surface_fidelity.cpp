@@ -20,7 +20,7 @@ using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>>;
 K::Point_3 pt(const Vec3& v) { return {v.x, v.y, v.z}; }
 
 // Largest distance from the samples of `from` to the triangles of `to` (a tree over them).
-double one_sided(const std::vector<Triangle>& from, const Tree& to, double spacing, size_t& samples) {
+double one_sided(const std::vector<Triangle>& from, const Tree& to, double spacing, size_t& samples, Vec3& where) {
   double worst2 = 0;
   for (const Triangle& t : from) {
     const double e = std::sqrt(std::max({CGAL::squared_distance(t[0], t[1]), CGAL::squared_distance(t[1], t[2]),
@@ -31,7 +31,10 @@ double one_sided(const std::vector<Triangle>& from, const Tree& to, double spaci
         const double a = static_cast<double>(i) / n, b = static_cast<double>(j) / n, c = 1 - a - b;
         const K::Point_3 p(a * t[0].x() + b * t[1].x() + c * t[2].x(), a * t[0].y() + b * t[1].y() + c * t[2].y(),
                            a * t[0].z() + b * t[1].z() + c * t[2].z());
-        worst2 = std::max(worst2, to.squared_distance(p));
+        if (const double d2 = to.squared_distance(p); d2 > worst2) {
+          worst2 = d2;
+          where = {p.x(), p.y(), p.z()};
+        }
         ++samples;
       }
   }
@@ -55,8 +58,8 @@ std::vector<SurfaceFidelity> surface_fidelity(const Plc& plc, const TetMesh& mes
     const auto& v = mesh.faces[f];
     faces[s].emplace_back(pt(mesh.points[v[0]]), pt(mesh.points[v[1]]), pt(mesh.points[v[2]]));
   }
-  // About two million samples on each side: (n+1)(n+2)/2 per triangle, n = edge / spacing.
-  if (!(spacing > 0)) spacing = std::sqrt(2 * area / 2e6);
+  // About a million samples on each side: (n+1)(n+2)/2 per triangle, n = edge / spacing.
+  if (!(spacing > 0)) spacing = std::sqrt(2 * area / 1e6);
   std::vector<SurfaceFidelity> out(ns);
   auto run = [&](size_t s) {
     SurfaceFidelity& f = out[s];
@@ -71,9 +74,11 @@ std::vector<SurfaceFidelity> surface_fidelity(const Plc& plc, const TetMesh& mes
     Tree ts(surf[s].cbegin(), surf[s].cend()), tf(faces[s].cbegin(), faces[s].cend());
     ts.accelerate_distance_queries();
     tf.accelerate_distance_queries();
-    f.mesh_to_surface = one_sided(faces[s], ts, spacing, f.samples);
-    f.surface_to_mesh = one_sided(surf[s], tf, spacing, f.samples);
+    Vec3 w1, w2;
+    f.mesh_to_surface = one_sided(faces[s], ts, spacing, f.samples, w1);
+    f.surface_to_mesh = one_sided(surf[s], tf, spacing, f.samples, w2);
     f.symmetric = std::max(f.mesh_to_surface, f.surface_to_mesh);
+    f.where = f.mesh_to_surface >= f.surface_to_mesh ? w1 : w2;
   };
   // Two threads: the surfaces alternately.
   auto half = std::async(std::launch::async, [&] {

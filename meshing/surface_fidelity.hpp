@@ -19,9 +19,10 @@ struct SurfaceFidelity {
   double surface_to_mesh = 0;  ///< max over the surface's samples of the distance to the mesh faces [m]
   double symmetric = 0;        ///< the larger of the two [m]
   size_t samples = 0;          ///< points sampled on both sides
+  Vec3 where;                  ///< the sample where the symmetric distance is reached [m]
 };
 
-/// spacing 0: chosen so that about two million points are sampled in all.
+/// spacing 0: chosen so that about a million points are sampled in all.
 std::vector<SurfaceFidelity> surface_fidelity(const Plc& plc, const TetMesh& mesh, double spacing = 0);
 
 }  // namespace sbrm
