@@ -4,7 +4,7 @@
 // sides; each patch becomes a polyhedral surface of a CGAL::Polyhedral_complex_mesh_domain_3 with
 // its two subdomain indices (region + 1; 0 = outside). Patch borders (where surfaces meet: the
 // horizon/fault intersection curves, the box edges, the surface borders) are protected as 1D
-// features by detect_borders(), so they come out as chains of mesh edges. Mesh_3 runs in a forked
+// features (detect_features(): borders and sharp edges), so they come out as chains of mesh edges. Mesh_3 runs in a forked
 // child (meshing/child_process) with a time limit: on thin wedges and nearly conformal patches it
 // can run for a very long time.
 
@@ -129,7 +129,21 @@ void mesh_and_send(PipeWriter& w, const Plc& plc, const CgalMeshOptions& o, cons
   CGAL::Random rng(o.seed);
   Patches p = make_patches(plc);
   Domain domain(p.polyhedra.begin(), p.polyhedra.end(), p.subdomains.begin(), p.subdomains.end(), &rng);
-  domain.detect_borders();
+  // Sharp edges (dihedral below 120 degrees, e.g. a box corner inside one surface) and every patch
+  // border (intersection curves, box edges, surface borders) become protected 1D features.
+  domain.detect_features(60);
+  // detect_features() renumbers the patches (split at sharp edges): map each new patch id back to
+  // its polyhedron, and so to the model surface.
+  std::vector<int> patch_surface;
+  for (size_t k = 0; k < domain.polyhedra().size(); ++k) {
+    const Polyhedron& poly = domain.polyhedra()[k];
+    const auto pid = get(CGAL::face_patch_id_t<Domain::Patch_id>(), poly);
+    for (auto f : faces(poly)) {
+      const auto id = static_cast<size_t>(get(pid, f));
+      if (patch_surface.size() <= id) patch_surface.resize(id + 1, -1);
+      patch_surface[id] = p.surface[k];
+    }
+  }
   Criteria criteria(params::edge_size = cr.edge_size, params::facet_angle = cr.facet_angle,
                     params::facet_size = cr.facet_size, params::facet_distance = cr.facet_distance,
                     params::cell_radius_edge_ratio = cr.cell_radius_edge, params::cell_size = cr.cell_size);
@@ -160,8 +174,8 @@ void mesh_and_send(PipeWriter& w, const Plc& plc, const CgalMeshOptions& o, cons
   }
   for (auto f = c3t3.facets_in_complex_begin(); f != c3t3.facets_in_complex_end(); ++f) {
     for (int k = 1; k <= 3; ++k) faces.push_back(index(f->first->vertex((f->second + k) & 3)));
-    const int patch = c3t3.surface_patch_index(*f);
-    surfaces.push_back(patch >= 1 && patch <= static_cast<int>(p.surface.size()) ? p.surface[patch - 1] : -1);
+    const auto patch = static_cast<size_t>(c3t3.surface_patch_index(*f));
+    surfaces.push_back(patch < patch_surface.size() ? patch_surface[patch] : -1);
   }
   w.value<std::int32_t>(0);
   w.value<std::int32_t>(static_cast<std::int32_t>(p.polyhedra.size()));
