@@ -63,6 +63,22 @@ foreach(model paper/model buckley_leverett/model buckley_leverett/model_fine exa
 endforeach()
 set_tests_properties(mesh.buckley_leverett.model_fine.readback PROPERTIES LABELS slow)
 
+# CGAL Mesh_3 (the cross-validation mesher) and sbrm compare: exact volumes on the box, within 0.5%
+# on the paper's model (its curved patches are approximated within the facet distance).
+if(SBRM_WITH_CGAL_MESH3)
+  foreach(case IN ITEMS "buckley_leverett/model:mesh:1e-9" "buckley_leverett/model:compare:1e-9"
+                        "paper/model:mesh:0.005" "paper/model:compare:0.005")
+    string(REPLACE ":" ";" parts ${case})
+    list(GET parts 0 model)
+    list(GET parts 1 mode)
+    list(GET parts 2 tol)
+    string(REPLACE "/" "." name ${model})
+    add_test(NAME cgal.${mode}.${name}
+             COMMAND ${SBRM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cgal_test.py $<TARGET_FILE:sbrm>
+                     ${PROJECT_SOURCE_DIR}/data/${model}.yaml ${CMAKE_CURRENT_BINARY_DIR}/cgal_${mode}_${name} ${mode} ${tol})
+  endforeach()
+endif()
+
 # Buckley-Leverett validation (paper figure 13): L1 error at most 1.0 m on the ~1 m mesh and at most
 # 0.6 m on the ~0.5 m mesh, and smaller on the finer one.
 add_test(NAME simulate.buckley_leverett.coarse
