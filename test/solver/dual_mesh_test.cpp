@@ -2,29 +2,42 @@
 
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <cmath>
+#include <map>
+#include <string>
 #include <limits>
 
 #include "meshing/curve_sampling.hpp"
 #include "meshing/surface_assembly.hpp"
 #include "meshing/tetgen_backend.hpp"
+#ifdef SBRM_WITH_CGAL_MESH3
+#include "meshing/cgal_mesh3_backend.hpp"
+#endif
 #include "solver/cvfem.hpp"
 #include "solver/impes.hpp"
 
 namespace sbrm {
 namespace {
 
-// A TetGen mesh of an example model (a real mesh with slivers, not a hand-made one).
-TetMesh example_mesh(const char* rel) {
+// A TetGen or CGAL Mesh_3 mesh of an example model (a real mesh with slivers, not a hand-made
+// one): the parameter is "tetgen:FILE" or "cgal:FILE". Meshed once per parameter.
+const TetMesh& example_mesh(const std::string& param) {
+  static std::map<std::string, TetMesh> cache;
+  if (auto it = cache.find(param); it != cache.end()) return it->second;
+  const std::string mesher = param.substr(0, param.find(':')), rel = param.substr(param.find(':') + 1);
   const Model m = read_model(std::string(SBRM_SOURCE_DIR) + "/" + rel);
   const Plc plc = build_plc(m, build_surface_mesh(m, sample_curves(m)));
-  return tetgen_mesh(plc, {}, {}).mesh;
+#ifdef SBRM_WITH_CGAL_MESH3
+  if (mesher == "cgal") return cache[param] = cgal_mesh(plc, m.mesh.cgal, m.edge_length()).mesh;
+#endif
+  return cache[param] = tetgen_mesh(plc, {}, {}).mesh;
 }
 
-class DualOnMeshes : public ::testing::TestWithParam<const char*> {};
+class DualOnMeshes : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(DualOnMeshes, ControlVolumesSumToTheMeshVolume) {
-  const TetMesh m = example_mesh(GetParam());
+  const TetMesh& m = example_mesh(GetParam());
   const DualMesh d = build_dual_mesh(m);
   double vm = 0, vc = 0;
   for (const auto& t : m.tets) vm += tet_volume(m.points[t[0]], m.points[t[1]], m.points[t[2]], m.points[t[3]]);
@@ -37,7 +50,7 @@ TEST_P(DualOnMeshes, ControlVolumesSumToTheMeshVolume) {
 TEST_P(DualOnMeshes, DualFacesCloseEveryControlVolume) {
   // Interior node: its dual-face vector areas (oriented out of it) sum to zero; boundary node:
   // they cancel its outward boundary area vectors.
-  const TetMesh m = example_mesh(GetParam());
+  const TetMesh& m = example_mesh(GetParam());
   const DualMesh d = build_dual_mesh(m);
   std::vector<Vec3> sum(m.points.size());
   std::vector<double> scale(m.points.size(), 0.0);
@@ -53,7 +66,7 @@ TEST_P(DualOnMeshes, DualFacesCloseEveryControlVolume) {
 }
 
 TEST_P(DualOnMeshes, CoefficientsEqualTheGalerkinStiffness) {
-  const TetMesh m = example_mesh(GetParam());
+  const TetMesh& m = example_mesh(GetParam());
   const DualMesh d = build_dual_mesh(m);
   Permeability k;
   for (size_t t = 0; t < m.tets.size(); ++t) {  // anisotropic, different per region
@@ -81,7 +94,7 @@ TEST_P(DualOnMeshes, CoefficientsEqualTheGalerkinStiffness) {
 TEST_P(DualOnMeshes, LinearPressureIsReproducedWithTheExactFlux) {
   // Patch test: p = a.x + b fixed on the boundary nodes; the interior nodes must take the linear
   // values and each boundary control volume must carry the exact flux (K grad p) . A_boundary.
-  const TetMesh m = example_mesh(GetParam());
+  const TetMesh& m = example_mesh(GetParam());
   const DualMesh d = build_dual_mesh(m);
   Permeability k;
   k.kh.assign(m.tets.size(), 2.0);
@@ -137,8 +150,24 @@ TEST_P(DualOnMeshes, LinearPressureIsReproducedWithTheExactFlux) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Dual, DualOnMeshes,
-                         ::testing::Values("data/examples/layered_box.yaml", "data/examples/crossing_pair.yaml"));
+std::vector<std::string> meshes() {
+  std::vector<std::string> v;
+  for (const char* mesher : {"tetgen",
+#ifdef SBRM_WITH_CGAL_MESH3
+                             "cgal"
+#endif
+       })
+    for (const char* model : {"data/examples/layered_box.yaml", "data/examples/crossing_pair.yaml"})
+      v.push_back(std::string(mesher) + ":" + model);
+  return v;
+}
+
+INSTANTIATE_TEST_SUITE_P(Dual, DualOnMeshes, ::testing::ValuesIn(meshes()), [](const auto& p) {
+  std::string n = p.param;
+  for (char& c : n)
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  return n;
+});
 
 }  // namespace
 }  // namespace sbrm
