@@ -179,6 +179,16 @@ void BM_PressureAmg(benchmark::State& state) {
     state.counters["total_s"] = setup + solve;
     state.counters["iterations"] = static_cast<double>(it);
     state.counters["residual"] = (A * x - b).norm() / b.norm();
+    // One sparse matrix-vector product, the unit of work of every iterative solver: the solve in
+    // these units says how much is the machine and how much the method.
+    Eigen::VectorXd y(A.rows());
+    t0 = std::chrono::steady_clock::now();
+    for (int k = 0; k < 20; ++k) y.noalias() = A * x;
+    benchmark::DoNotOptimize(y.data());
+    const double spmv = seconds(t0) / 20;
+    state.counters["spmv_ms"] = 1e3 * spmv;
+    state.counters["solve_in_spmv"] = solve / spmv;
+    state.counters["total_in_spmv"] = (setup + solve) / spmv;
   }
 }
 BENCHMARK(BM_PressureAmg)->Arg(0)->Arg(580)->Iterations(1)->Unit(benchmark::kSecond);
