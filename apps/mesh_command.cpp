@@ -65,6 +65,23 @@ void write_quality_files(OutputDir& out, const TetMesh& mesh, const MeshQuality&
                         {{"dihedral angles", q.dihedral_hist}}}});
 }
 
+namespace {
+
+MesherRun mesher_run(TetMesh&& mesh, const PlacedWells& wells, const char* mesher, const char* label,
+                     std::string options, double seconds, double peak_rss_mb) {
+  MesherRun r;
+  r.mesh = std::move(mesh);
+  r.mesh.well_names = wells.names;
+  r.mesher = mesher;
+  r.label = label;
+  r.options = std::move(options);
+  r.seconds = seconds;
+  r.peak_rss_mb = peak_rss_mb;
+  return r;
+}
+
+}  // namespace
+
 MesherRun run_tetgen(const Model& m, const Plc& plc, const PlacedWells& wells, double max_volume_scale) {
   TetgenExtras extras;
   extras.points = wells.extra_points;
@@ -82,14 +99,7 @@ MesherRun run_tetgen(const Model& m, const Plc& plc, const PlacedWells& wells, d
   to.keep_surface = m.mesh.tetgen.keep_surface;
   to.time_limit_s = m.mesh.tetgen.time_limit_s;
   TetgenRun t = tetgen_mesh(plc, extras, to);
-  MesherRun r;
-  r.mesh = std::move(t.mesh);
-  r.mesh.well_names = wells.names;
-  r.mesher = "tetgen";
-  r.label = "TetGen";
-  r.options = "-" + t.switches;
-  r.seconds = t.seconds;
-  r.peak_rss_mb = t.peak_rss_mb;
+  MesherRun r = mesher_run(std::move(t.mesh), wells, "tetgen", "TetGen", "-" + t.switches, t.seconds, t.peak_rss_mb);
   for (const auto& nodes : wells.nodes) {
     r.well_nodes.emplace_back();
     for (const auto& n : nodes) r.well_nodes.back().push_back(n.point);
@@ -101,14 +111,7 @@ MesherRun run_tetgen(const Model& m, const Plc& plc, const PlacedWells& wells, d
 MesherRun run_cgal(const Model& m, const Plc& plc, const PlacedWells& wells, const CgalMeshOptions* override_options) {
   const CgalMeshOptions& o = override_options ? *override_options : m.mesh.cgal;
   CgalRun c = cgal_mesh(plc, o, m.edge_length());
-  MesherRun r;
-  r.mesh = std::move(c.mesh);
-  r.mesh.well_names = wells.names;
-  r.mesher = "cgal";
-  r.label = "CGAL";
-  r.options = "Mesh_3: " + c.description;
-  r.seconds = c.seconds;
-  r.peak_rss_mb = c.peak_rss_mb;
+  MesherRun r = mesher_run(std::move(c.mesh), wells, "cgal", "CGAL", "Mesh_3: " + c.description, c.seconds, c.peak_rss_mb);
   r.facet_distance = c.criteria.facet_distance;
   r.parallel = c.parallel;
   // Mesh_3 takes no interior points: each well node goes to the nearest mesh node.
