@@ -59,9 +59,11 @@ int main(int argc, char** argv) {
                                                   "profile.csv, profile.svg (Buckley-Leverett cases), report.json");
   simulate->add_option("MODEL", model, "model file")->required();
   simulate->add_option("-o,--output", out, "output folder (created if missing)")->required();
+  simulate->add_option("--mesher", mesher, "tetgen (default) or cgal")->check(CLI::IsMember({"tetgen", "cgal"}));
   auto* run = app.add_subcommand("run", "Run every stage: mesh, and simulate when the model sets simulation.end_time");
   run->add_option("MODEL", model, "model file")->required();
   run->add_option("-o,--output", out, "output folder (created if missing)")->required();
+  run->add_option("--mesher", mesher, "tetgen (default) or cgal")->check(CLI::IsMember({"tetgen", "cgal"}));
 
   std::string mesh_file;
   auto* quality = app.add_subcommand("quality", "Measure a tet mesh written by sbrm (mesh.vtu, mesh.msh or TetGen "
@@ -80,8 +82,8 @@ int main(int argc, char** argv) {
     if (*quality) return sbrm::app::quality(mesh_file, out);
     if (*mesh) return sbrm::app::mesh(model, out, mesher, "mesh");
     if (*compare) return sbrm::app::compare(model, out);
-    if (*run) return sbrm::app::mesh(model, out, "tetgen", "run");
-    if (*simulate) return sbrm::app::mesh(model, out, "tetgen", "simulate");
+    if (*run) return sbrm::app::mesh(model, out, mesher, "run");
+    if (*simulate) return sbrm::app::mesh(model, out, mesher, "simulate");
     if (*surface) return sbrm::app::surface(model, patch, out, grid.empty() ? 0 : grid[0], grid.empty() ? 0 : grid[1]);
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";

@@ -55,6 +55,18 @@ if mode == "mesh":
     r = subprocess.run(["gmsh", os.path.join(out, "mesh.msh"), "-0", "-format", "msh41", "-o", resaved],
                        capture_output=True, text=True, timeout=300)
     assert r.returncode == 0 and os.path.isfile(resaved) and "Error" not in r.stdout + r.stderr, r.stdout + r.stderr
+    # TetGen reads the CGAL mesh's .node/.ele/.face back; sbrm quality reads mesh.vtu back unchanged
+    tg = os.path.join(work, "tetgen")
+    os.makedirs(tg)
+    for ext in ("node", "ele", "face"):
+        shutil.copy(os.path.join(out, f"mesh.{ext}"), tg)
+    r = subprocess.run(["tetgen", "-rNEFV", "mesh"], cwd=tg, capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0 and f"Input tetrahedra: {len(tets)}" in r.stdout, r.stdout[-2000:]
+    qo = os.path.join(work, "quality")
+    run("quality", os.path.join(out, "mesh.vtu"), "-o", qo)
+    qr = json.load(open(os.path.join(qo, "report.json")))
+    assert qr["quality"]["dihedral_deg"]["min"] == rep["quality"]["dihedral_deg"]["min"]
+    assert qr["mesh"]["tets"] == rep["mesh"]["tets"]
     # Every surface carries faces, at most its measured Hausdorff distance away.
     for s in rep["surface_fidelity"]["surfaces"]:
         assert s["mesh_faces"] > 0 and np.isfinite(s["hausdorff_m"]), s
