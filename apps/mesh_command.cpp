@@ -113,6 +113,11 @@ MesherRun run_cgal(const Model& m, const Plc& plc, const PlacedWells& wells, con
   CgalRun c = cgal_mesh(plc, o, m.edge_length());
   MesherRun r = mesher_run(std::move(c.mesh), wells, "cgal", "CGAL", "Mesh_3: " + c.description, c.seconds, c.peak_rss_mb);
   r.facet_distance = c.criteria.facet_distance;
+  r.restricted_facets_off_boundary = c.restricted_facets_off_boundary;
+  r.faces_labelled_by_neighbours = c.faces_labelled_by_neighbours;
+  if (c.faces_unlabelled > 0)
+    throw MeshingFailed(fmt::format("CGAL Mesh_3 left {} faces between regions that no model surface reaches; the "
+                                    "mesh does not follow the model's surfaces there", c.faces_unlabelled));
   r.parallel = c.parallel;
   // Mesh_3 takes no interior points: each well node goes to the nearest mesh node.
   for (const auto& nodes : wells.nodes) {
@@ -166,6 +171,8 @@ nlohmann::ordered_json mesh_json(const MesherRun& run, const Plc& plc, const Mes
           {"tets", run.mesh.tets.size()}, {"faces", run.mesh.faces.size()}, {"regions", regions},
           {"max_volume_rel_error", worst_rel}, {"slivers_below_5deg", slivers}, {"wells", jw},
           {"well_crossings", run.mesher == "tetgen" ? wells.crossings : 0}, {"well_snap_max_m", run.well_snap_m},
+          {"restricted_facets_off_boundary", run.restricted_facets_off_boundary},
+          {"faces_labelled_by_neighbours", run.faces_labelled_by_neighbours},
           {"mesher_s", run.seconds}, {"peak_rss_mb", run.peak_rss_mb}, {"parallel", run.parallel}};
 }
 

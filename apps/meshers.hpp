@@ -28,6 +28,7 @@ struct MesherRun {
   bool parallel = false;
   std::vector<std::vector<Index>> well_nodes;  ///< per well, per well node: the mesh node
   double well_snap_m = 0;     ///< CGAL: largest distance from a well node to the mesh node it went to
+  long restricted_facets_off_boundary = 0, faces_labelled_by_neighbours = 0;  ///< CGAL (cgal_mesh3_backend.hpp)
 };
 
 /// TetGen on the PLC with the wells inserted; max_volume_scale scales the model's -a bounds.

@@ -172,13 +172,65 @@ void mesh_and_send(PipeWriter& w, const Plc& plc, const CgalMeshOptions& o, cons
     for (int k = 0; k < 4; ++k) tets.push_back(index(c->vertex(k)));
     regions.push_back(static_cast<std::int32_t>(c3t3.subdomain_index(c)) - 1);
   }
-  for (auto f = c3t3.facets_in_complex_begin(); f != c3t3.facets_in_complex_end(); ++f) {
-    for (int k = 1; k <= 3; ++k) faces.push_back(index(f->first->vertex((f->second + k) & 3)));
-    const auto patch = static_cast<size_t>(c3t3.surface_patch_index(*f));
-    surfaces.push_back(patch < patch_surface.size() ? patch_surface[patch] : -1);
+  // The model surfaces in the mesh are the faces between cells of different subdomains (or a cell
+  // and the outside): the boundary of the cells, which the volumes and the control volumes see.
+  // Mesh_3's restricted facets (facets_in_complex) carry the patch ids, but near sharp features
+  // they need not coincide with that boundary (seen: restricted facets overlapping on a box side).
+  // So every boundary face takes its restricted facet's surface where it is one, else the surface
+  // of a neighbouring boundary face with the same two subdomains (across a shared edge).
+  using Cell = typename Tr::Cell_handle;
+  std::vector<std::array<int, 2>> sides;  // subdomains on the two sides, ordered
+  std::map<std::pair<std::int64_t, std::int64_t>, std::vector<size_t>> edge_faces;
+  size_t restricted = 0;
+  for (auto c = c3t3.cells_in_complex_begin(); c != c3t3.cells_in_complex_end(); ++c) {
+    const Cell ch = c;
+    const int si = static_cast<int>(c3t3.subdomain_index(ch));
+    for (int i = 0; i < 4; ++i) {
+      const Cell nb = ch->neighbor(i);
+      const int sn = c3t3.is_in_complex(nb) ? static_cast<int>(c3t3.subdomain_index(nb)) : 0;
+      if (si == sn || (sn != 0 && !(ch < nb))) continue;  // not a surface, or the other cell lists it
+      const size_t id = surfaces.size();
+      std::array<std::int64_t, 3> v{};
+      for (int k = 1; k <= 3; ++k) v[k - 1] = index(ch->vertex((i + k) & 3));
+      faces.insert(faces.end(), v.begin(), v.end());
+      int surface = -2;
+      if (const typename C3t3::Facet f(ch, i); c3t3.is_in_complex(f)) {
+        const auto patch = static_cast<size_t>(c3t3.surface_patch_index(f));
+        if (patch < patch_surface.size()) surface = patch_surface[patch];
+        ++restricted;
+      }
+      surfaces.push_back(surface);
+      sides.push_back({std::min(si, sn), std::max(si, sn)});
+      for (int k = 0; k < 3; ++k) edge_faces[{std::min(v[k], v[(k + 1) % 3]), std::max(v[k], v[(k + 1) % 3])}].push_back(id);
+    }
   }
+  std::vector<size_t> todo;
+  for (size_t f = 0; f < surfaces.size(); ++f)
+    if (surfaces[f] >= 0) todo.push_back(f);
+  while (!todo.empty()) {
+    const size_t f = todo.back();
+    todo.pop_back();
+    for (int k = 0; k < 3; ++k) {
+      const std::int64_t a = faces[3 * f + k], b = faces[3 * f + (k + 1) % 3];
+      for (size_t g : edge_faces[{std::min(a, b), std::max(a, b)}])
+        if (surfaces[g] == -2 && sides[g] == sides[f]) {
+          surfaces[g] = surfaces[f];
+          todo.push_back(g);
+        }
+    }
+  }
+  std::int64_t unlabelled = 0;
+  for (auto& sf : surfaces)
+    if (sf == -2) {
+      sf = -1;
+      ++unlabelled;
+    }
+  const auto in_complex = static_cast<std::int64_t>(c3t3.number_of_facets_in_complex());
   w.value<std::int32_t>(0);
   w.value<std::int32_t>(static_cast<std::int32_t>(p.polyhedra.size()));
+  w.value<std::int64_t>(in_complex - static_cast<std::int64_t>(restricted));  // restricted facets off the boundary
+  w.value<std::int64_t>(static_cast<std::int64_t>(surfaces.size() - restricted));  // boundary faces labelled by neighbours
+  w.value<std::int64_t>(unlabelled);
   w.value<std::int64_t>(static_cast<std::int64_t>(xyz.size() / 3));
   w.bytes(xyz.data(), xyz.size() * sizeof(double));
   w.value<std::int64_t>(static_cast<std::int64_t>(regions.size()));
@@ -246,6 +298,9 @@ CgalRun cgal_mesh(const Plc& plc, const CgalMeshOptions& o, double target_edge_l
     throw MeshingFailed(fmt::format("CGAL Mesh_3 failed: {}{}", text, tail));
   }
   run.patches = r.value<std::int32_t>();
+  run.restricted_facets_off_boundary = r.value<std::int64_t>();
+  run.faces_labelled_by_neighbours = r.value<std::int64_t>();
+  run.faces_unlabelled = r.value<std::int64_t>();
   TetMesh& m = run.mesh;
   const auto np = r.value<std::int64_t>();
   std::vector<double> xyz(static_cast<size_t>(3 * np));

@@ -28,6 +28,11 @@ struct CgalRun {
   double peak_rss_mb = 0;   ///< its peak resident memory [MiB]
   bool parallel = false;    ///< TBB parallel meshing was used
   int patches = 0;          ///< patches of the polyhedral complex
+  // The mesh's surface faces are the boundaries between subdomains; Mesh_3's restricted facets
+  // carry the surface ids. Where the two differ (near sharp features):
+  long restricted_facets_off_boundary = 0;  ///< restricted facets that are no subdomain boundary (dropped)
+  long faces_labelled_by_neighbours = 0;    ///< boundary faces that are no restricted facet (labelled across an edge)
+  long faces_unlabelled = 0;                ///< boundary faces no label reached (left out of the faces)
 };
 
 /// True when this build links TBB for CGAL's parallel meshing.

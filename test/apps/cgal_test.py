@@ -55,6 +55,8 @@ if mode == "mesh":
     r = subprocess.run(["gmsh", os.path.join(out, "mesh.msh"), "-0", "-format", "msh41", "-o", resaved],
                        capture_output=True, text=True, timeout=300)
     assert r.returncode == 0 and os.path.isfile(resaved) and "Error" not in r.stdout + r.stderr, r.stdout + r.stderr
+    if voltol <= 1e-9:  # a planar model: the faces must cover the surfaces exactly
+        assert rep["conformity"]["ok"], rep["conformity"]
     # TetGen reads the CGAL mesh's .node/.ele/.face back; sbrm quality reads mesh.vtu back unchanged
     tg = os.path.join(work, "tetgen")
     os.makedirs(tg)

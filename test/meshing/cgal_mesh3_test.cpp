@@ -4,6 +4,10 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <map>
+#include <set>
+
 #include "core/quality.hpp"
 #include "meshing/curve_sampling.hpp"
 #include "meshing/surface_assembly.hpp"
@@ -34,6 +38,31 @@ Plc cube() {
   return p;
 }
 
+// The faces between tets of different regions, or on the outside of the tets: computed from the
+// tets alone, to compare with the mesher's surface faces.
+std::set<std::array<Index, 3>> region_boundary(const TetMesh& m) {
+  std::map<std::array<Index, 3>, std::vector<int>> seen;
+  for (size_t t = 0; t < m.tets.size(); ++t)
+    for (int k = 0; k < 4; ++k) {
+      std::array<Index, 3> f{m.tets[t][(k + 1) % 4], m.tets[t][(k + 2) % 4], m.tets[t][(k + 3) % 4]};
+      std::sort(f.begin(), f.end());
+      seen[f].push_back(m.tet_region[t]);
+    }
+  std::set<std::array<Index, 3>> out;
+  for (const auto& [f, r] : seen)
+    if (r.size() == 1 || r[0] != r[1]) out.insert(f);
+  return out;
+}
+
+std::set<std::array<Index, 3>> surface_faces(const TetMesh& m) {
+  std::set<std::array<Index, 3>> out;
+  for (auto f : m.faces) {
+    std::sort(f.begin(), f.end());
+    EXPECT_TRUE(out.insert(f).second) << "a face listed twice";
+  }
+  return out;
+}
+
 CgalMeshOptions coarse(double h) {
   CgalMeshOptions o;
   o.facet_size = o.cell_size = h;
@@ -56,6 +85,7 @@ TEST(CgalMesh3, CubeIsMeshedWithItsExactVolumeAndMarkers) {
   ASSERT_EQ(f.size(), 1u);
   EXPECT_LT(f[0].symmetric, 1e-12);
   EXPECT_EQ(run.patches, 1);
+  EXPECT_TRUE(surface_faces(run.mesh) == region_boundary(run.mesh));
 }
 
 TEST(CgalMesh3, CrossingPairKeepsTheFourRegionsAndTheirExactVolumes) {
@@ -71,6 +101,8 @@ TEST(CgalMesh3, CrossingPairKeepsTheFourRegionsAndTheirExactVolumes) {
     EXPECT_GT(r.tets, 0u) << r.name;
     EXPECT_NEAR(r.volume, 250000.0, 1e-9 * 250000.0) << r.name;
   }
+  EXPECT_TRUE(surface_faces(run.mesh) == region_boundary(run.mesh)) << "the faces are the regions' boundaries";
+  EXPECT_EQ(run.faces_unlabelled, 0);
   for (const auto& f : surface_fidelity(plc, run.mesh)) {
     EXPECT_GT(f.mesh_faces, 0u) << f.name;
     EXPECT_LT(f.symmetric, 1e-6 * m.edge_length()) << f.name;
