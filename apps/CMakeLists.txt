@@ -1,4 +1,11 @@
-add_executable(sbrm main.cpp commands.cpp pipeline.cpp mesh_command.cpp simulate_stage.cpp)
-target_link_libraries(sbrm PRIVATE sbrm::core sbrm::meshing sbrm::solver CLI11::CLI11
-                      nlohmann_json::nlohmann_json sbrm_warnings)
+# sbrm batch's manifest, workers and summaries: a library of their own so that tests link them.
+add_library(sbrm_batch STATIC batch_manifest.cpp batch_worker.cpp batch_summary.cpp)
+target_include_directories(sbrm_batch PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(sbrm_batch PUBLIC sbrm::core sbrm::meshing nlohmann_json::nlohmann_json PRIVATE yaml-cpp fmt::fmt
+                      sbrm_warnings)
+target_compile_definitions(sbrm_batch PRIVATE SBRM_VERSION="${PROJECT_VERSION}")
+
+add_executable(sbrm main.cpp commands.cpp pipeline.cpp mesh_command.cpp simulate_stage.cpp batch.cpp)
+target_link_libraries(sbrm PRIVATE sbrm::core sbrm::meshing sbrm::solver sbrm_batch CLI11::CLI11
+                      nlohmann_json::nlohmann_json Threads::Threads sbrm_warnings)
 target_compile_definitions(sbrm PRIVATE SBRM_VERSION="${PROJECT_VERSION}")

@@ -15,6 +15,7 @@
 #include <exception>
 #include <iostream>
 
+#include "apps/batch.hpp"
 #include "apps/commands.hpp"
 
 int main(int argc, char** argv) {
@@ -63,6 +64,8 @@ int main(int argc, char** argv) {
   quality->add_option("MESH", mesh_file, "mesh file")->required();
   quality->add_option("-o,--output", out, "also write OUT/quality.csv, quality.svg, report.json");
 
+  sbrm::app::BatchCommand batch(app);  // sbrm batch MANIFEST -o OUT [-j N] [--task I | --gather | --emit-slurm]
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -75,6 +78,7 @@ int main(int argc, char** argv) {
     if (*mesh) return sbrm::app::mesh(model, out, mesher, "mesh");
     if (*run) return sbrm::app::mesh(model, out, "tetgen", "run");
     if (*simulate) return sbrm::app::mesh(model, out, "tetgen", "simulate");
+    if (batch.chosen()) return batch.run();
     if (*surface) return sbrm::app::surface(model, patch, out, grid.empty() ? 0 : grid[0], grid.empty() ? 0 : grid[1]);
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";

@@ -785,6 +785,10 @@ Model parse_model(const std::string& text, const std::string& file) {
   return m;
 }
 
+std::string nearest_name(std::string_view word, const std::vector<std::string>& candidates) {
+  return nearest(word, candidates);
+}
+
 Model read_model(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InvalidInput({{{path, 0, 0}, "", "cannot open the model file (does it exist and is it readable?)"}});

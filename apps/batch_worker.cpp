@@ -1,0 +1,267 @@
+// Worker processes of sbrm batch and the classification of how they end.
+
+#include "apps/batch_worker.hpp"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cstring>
+#include <fmt/format.h>
+#include <regex>
+#include <set>
+#include <thread>
+
+#include "meshing/tetgen_backend.hpp"
+
+namespace sbrm::app::batch {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+std::string signal_name(int sig) {
+  const char* abbrev = ::sigabbrev_np(sig);
+  return abbrev ? std::string("SIG") + abbrev : fmt::format("signal {}", sig);
+}
+
+ProcessResult run_process(const std::string& exe, const std::vector<std::string>& args, const fs::path& cwd,
+                          const fs::path& out_file, const fs::path& err_file, const ProcessLimits& limits,
+                          const std::atomic<bool>* cancel) {
+  ProcessResult r;
+  // Everything the child needs is prepared before fork(): after it, only async-signal-safe calls.
+  std::vector<std::string> argv_s;
+  argv_s.push_back(exe);
+  argv_s.insert(argv_s.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& a : argv_s) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const std::string cwd_s = cwd.string();
+  const int out_fd = ::open(out_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  const int err_fd = ::open(err_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  const int null_fd = ::open("/dev/null", O_RDONLY | O_CLOEXEC);
+  int exec_pipe[2] = {-1, -1};
+  auto close_all = [&] {
+    for (int fd : {out_fd, err_fd, null_fd, exec_pipe[0], exec_pipe[1]})
+      if (fd >= 0) ::close(fd);
+  };
+  if (out_fd < 0 || err_fd < 0 || null_fd < 0 || ::pipe2(exec_pipe, O_CLOEXEC) != 0) {
+    r.start_error = fmt::format("cannot open the worker's log files in '{}': {}", cwd_s, std::strerror(errno));
+    close_all();
+    return r;
+  }
+  rlimit as{};
+  const bool limit_memory = limits.memory_mb > 0;
+  if (limit_memory) as.rlim_cur = as.rlim_max = static_cast<rlim_t>(limits.memory_mb * 1024.0 * 1024.0);
+  const pid_t parent = ::getpid();
+  const auto t0 = Clock::now();
+  const pid_t pid = ::fork();
+  if (pid < 0) {
+    r.start_error = fmt::format("cannot start a worker process: {}", std::strerror(errno));
+    close_all();
+    return r;
+  }
+  if (pid == 0) {
+    ::setpgid(0, 0);
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (::getppid() != parent) ::_exit(127);
+    int err = 0;
+    if (limit_memory && ::setrlimit(RLIMIT_AS, &as) != 0) err = errno;
+    if (!err && ::chdir(cwd_s.c_str()) != 0) err = errno;
+    if (!err && (::dup2(null_fd, 0) < 0 || ::dup2(out_fd, 1) < 0 || ::dup2(err_fd, 2) < 0)) err = errno;
+    if (!err) {
+      ::execv(argv[0], argv.data());
+      err = errno;
+    }
+    (void)!::write(exec_pipe[1], &err, sizeof err);
+    ::_exit(127);
+  }
+  ::setpgid(pid, pid);  // also here, so that a kill right after fork() reaches the group
+  ::close(exec_pipe[1]);
+  exec_pipe[1] = -1;
+  int child_errno = 0;
+  ssize_t got;
+  while ((got = ::read(exec_pipe[0], &child_errno, sizeof child_errno)) < 0 && errno == EINTR) {
+  }
+  if (got == static_cast<ssize_t>(sizeof child_errno))
+    r.start_error = fmt::format("cannot run '{}': {}", exe, std::strerror(child_errno));
+  else
+    r.started = true;
+
+  int st = 0;
+  rusage ru{};
+  auto sleep_ms = std::chrono::milliseconds(2);
+  for (;;) {
+    const pid_t w = ::wait4(pid, &st, WNOHANG, &ru);
+    if (w == pid) break;
+    if (w < 0 && errno != EINTR) break;
+    const double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
+    const bool over = limits.time_s > 0 && elapsed >= limits.time_s;
+    const bool stop = cancel && cancel->load();
+    if (over || stop) {
+      r.timed_out = over;
+      r.cancelled = stop && !over;
+      ::killpg(pid, SIGKILL);  // the worker and every process it started (TetGen's child)
+      while (::wait4(pid, &st, 0, &ru) < 0 && errno == EINTR) {
+      }
+      break;
+    }
+    std::this_thread::sleep_for(sleep_ms);
+    sleep_ms = std::min(sleep_ms * 2, std::chrono::milliseconds(50));
+  }
+  r.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  r.max_rss_mb = ru.ru_maxrss / 1024.0;
+  if (WIFEXITED(st)) {
+    r.exited = true;
+    r.exit_code = WEXITSTATUS(st);
+  } else if (WIFSIGNALED(st)) {
+    r.signal = WTERMSIG(st);
+  }
+  close_all();
+  return r;
+}
+
+namespace {
+
+// The first "error: ..." line of a worker's stderr, without the prefix (else its first line).
+std::string first_error(const std::string& err) {
+  size_t pos = 0;
+  std::string first_line;
+  while (pos < err.size()) {
+    size_t end = err.find('\n', pos);
+    if (end == std::string::npos) end = err.size();
+    const std::string line = err.substr(pos, end - pos);
+    if (line.rfind("error: ", 0) == 0) return line.substr(7);
+    if (first_line.empty() && !line.empty()) first_line = line;
+    pos = end + 1;
+  }
+  return first_line;
+}
+
+bool says_out_of_memory(const std::string& err) {
+  for (const char* s : {"bad_alloc", "out of memory", "Cannot allocate memory", "memory exhausted"})
+    if (err.find(s) != std::string::npos) return true;
+  return false;
+}
+
+size_t count_errors(const std::string& err) {
+  size_t n = 0;
+  for (size_t pos = 0; (pos = err.find("error: ", pos)) != std::string::npos; pos += 7)
+    if (pos == 0 || err[pos - 1] == '\n') ++n;
+  return n;
+}
+
+}  // namespace
+
+Outcome classify_stage(const std::string& stage, const ProcessResult& p, const std::string& err,
+                       const nlohmann::json& report, double time_limit_s, double memory_mb) {
+  Outcome o;
+  if (!p.started) {
+    o.status = status::kFailed;
+    o.meaning = "the worker could not start";
+    o.message = p.start_error;
+    return o;
+  }
+  if (p.timed_out) {
+    o.status = status::kTimeout;
+    o.code = "time_limit";
+    o.meaning = "killed at the run's wall-time limit";
+    o.message = fmt::format("stage {} was still running at the run's time limit of {:g} s (limits.time); its "
+                            "process group was killed", stage, time_limit_s);
+    return o;
+  }
+  if (!p.exited) {
+    o.status = status::kCrashed;
+    o.code = signal_name(p.signal);
+    o.meaning = ::strsignal(p.signal);
+    o.message = fmt::format("stage {} ended with {} ({}){}", stage, o.code, o.meaning,
+                            p.signal == SIGKILL ? "; killed from outside (the system's out-of-memory killer?)" : "");
+    return o;
+  }
+  if (p.exit_code == 0) return o;
+  const std::string first = first_error(err);
+  o.message = first;
+  if (says_out_of_memory(err) && p.exit_code != 1) {
+    o.status = status::kOutOfMemory;
+    o.code = p.exit_code == 3 ? "mesher" : "";
+    o.meaning = memory_mb > 0 ? fmt::format("an allocation failed under the limit of {:g} MiB (limits.memory)", memory_mb)
+                              : "an allocation failed";
+    return o;
+  }
+  switch (p.exit_code) {
+    case 1: {
+      // The check's report says which: an invalid model file, or a valid one whose PLC fails.
+      const bool has_report = report.is_object();
+      const bool plc_failed = has_report ? report.value("valid_model", false) && report.contains("plc") &&
+                                               !report["plc"]["check"].value("ok", true)
+                                         : err.find("fails its check") != std::string::npos;
+      if (stage == "quality") {
+        o.status = status::kFailed;
+        o.meaning = "the mesh file is not readable";
+        return o;
+      }
+      if (plc_failed) {
+        o.status = status::kPlcCheckFailed;
+        std::set<std::string> kinds;
+        if (has_report)
+          for (const auto& pr : report["plc"]["check"]["problems"]) kinds.insert(pr.value("kind", ""));
+        else
+          for (std::smatch m; std::regex_search(err, m, std::regex(R"(PLC check \((\w+)\))"));) {
+            kinds.insert(m[1]);
+            break;
+          }
+        for (const auto& k : kinds) o.code += (o.code.empty() ? "" : "+") + k;
+        o.meaning = "the PLC fails its exact check (caught before meshing)";
+        if (has_report && !report["plc"]["check"]["problems"].empty())
+          o.message = report["plc"]["check"]["problems"][0].value("message", first);
+      } else {
+        o.status = status::kInvalidModel;
+        o.meaning = "the model file is invalid";
+        size_t n = count_errors(err);
+        if (has_report && report.contains("model_problems")) {
+          n = report["model_problems"].size();
+          if (n > 0) {
+            const auto& d = report["model_problems"][0];
+            o.message = fmt::format("{}:{}:{}: {}{}{}", d.value("file", ""), d.value("line", 0), d.value("column", 0),
+                                    d.value("object", ""), d.value("object", "").empty() ? "" : ": ", d.value("message", ""));
+          }
+        }
+        if (n > 1) o.message += fmt::format(" (and {} more problem{})", n - 1, n == 2 ? "" : "s");
+      }
+      return o;
+    }
+    case 3: {
+      o.status = status::kMesherError;
+      std::smatch m;
+      if (err.find("did not finish within the time limit") != std::string::npos) {
+        o.code = "time_limit";
+        o.meaning = "the mesher's own time limit (mesh.tetgen.time_limit)";
+      } else if (std::regex_search(err, m, std::regex(R"(stopped with signal (\d+))"))) {
+        o.code = signal_name(std::stoi(m[1]));
+        o.meaning = "the mesher crashed (" + std::string(::strsignal(std::stoi(m[1]))) + "), caught by its guard";
+      } else if (std::regex_search(err, m, std::regex(R"(\(code (\d+)\))"))) {
+        o.code = m[1];
+        o.meaning = tetgen_error_meaning(std::stoi(m[1]));
+      } else {
+        o.meaning = "the mesher failed";
+      }
+      return o;
+    }
+    case 4:
+      o.status = status::kNotConverged;
+      o.meaning = "the simulation did not converge";
+      return o;
+    default:
+      o.status = status::kFailed;
+      o.code = fmt::format("exit {}", p.exit_code);
+      o.meaning = p.exit_code == 2 ? "an unexpected failure of the stage" : "the stage failed";
+      return o;
+  }
+}
+
+}  // namespace sbrm::app::batch

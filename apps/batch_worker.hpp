@@ -1,0 +1,70 @@
+#pragma once
+/// \file batch_worker.hpp
+/// One worker process of `sbrm batch` and what its end means: fork + exec with its own process
+/// group (killed as a whole at the wall-time limit), an address-space limit (RLIMIT_AS), stdout
+/// and stderr into files; then the classification of the stage's end into a run status from the
+/// exit code (sbrm: 0 ok, 1 invalid input, 2 other failure, 3 mesher failed, 4 not converged),
+/// the signal, the stage's report.json and its stderr.
+
+#include <atomic>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace sbrm::app::batch {
+
+/// Run statuses, as they appear in result.json and the summaries.
+namespace status {
+inline constexpr const char* kOk = "ok";
+inline constexpr const char* kInvalidModel = "invalid_model";
+inline constexpr const char* kPlcCheckFailed = "plc_check_failed";
+inline constexpr const char* kMesherError = "mesher_error";
+inline constexpr const char* kTimeout = "timeout";
+inline constexpr const char* kOutOfMemory = "out_of_memory";
+inline constexpr const char* kCrashed = "crashed";
+inline constexpr const char* kNotConverged = "not_converged";
+inline constexpr const char* kFailed = "failed";    ///< any other failure (exit code 2, a bad mesh file, ...)
+inline constexpr const char* kMissing = "missing";  ///< no result yet (summaries only)
+}  // namespace status
+
+struct ProcessLimits {
+  double time_s = 0;     ///< wall time [s]; 0 = none
+  double memory_mb = 0;  ///< RLIMIT_AS [MiB]; 0 = none
+};
+
+struct ProcessResult {
+  bool started = false;
+  std::string start_error;  ///< why it could not start (fork or exec failed)
+  bool exited = false;      ///< ended with exit(); else by a signal
+  int exit_code = -1;
+  int signal = 0;
+  bool timed_out = false;   ///< killed (its whole process group) at the time limit
+  bool cancelled = false;   ///< killed because `cancel` was set
+  double seconds = 0;
+  double max_rss_mb = 0;    ///< the worker's own peak resident memory [MiB]
+};
+
+/// Runs `exe args...` in `cwd` with stdin from /dev/null and stdout/stderr into the files, in a
+/// new process group, dying with this thread (PR_SET_PDEATHSIG). Safe to call from several
+/// threads at once.
+ProcessResult run_process(const std::string& exe, const std::vector<std::string>& args, const std::filesystem::path& cwd,
+                          const std::filesystem::path& out_file, const std::filesystem::path& err_file,
+                          const ProcessLimits& limits, const std::atomic<bool>* cancel = nullptr);
+
+/// SIGSEGV for 11, and so on ("signal N" when unknown).
+std::string signal_name(int sig);
+
+struct Outcome {
+  std::string status = status::kOk;
+  std::string code;     ///< mesher_error: TetGen's code, SIGxxx or time_limit; plc_check_failed: the problem kinds; crashed: SIGxxx
+  std::string meaning;  ///< the code in words
+  std::string message;  ///< the first error of the stage, in the model's words
+};
+
+/// What a stage's end means. `stage` is its name in the stage table; `report` its report.json
+/// (null when it wrote none); `stderr_text` what it printed there.
+Outcome classify_stage(const std::string& stage, const ProcessResult& p, const std::string& stderr_text,
+                       const nlohmann::json& report, double time_limit_s, double memory_mb);
+
+}  // namespace sbrm::app::batch
