@@ -182,6 +182,15 @@ json execute_run(const std::string& exe, const RunSpec& r, const fs::path& runs,
     }
   }
   if (tetgen_s > 0) times["tetgen_s"] = tetgen_s;
+  json figures = figures_of(dir, r);
+  if (r.keep_reports_only) {  // keep: reports: every stage folder keeps its report.json only
+    std::vector<fs::path> drop;
+    for (const auto& sub : fs::directory_iterator(dir, ec))
+      if (sub.is_directory() && sub.path().filename() != "logs")
+        for (const auto& f : fs::directory_iterator(sub.path(), ec))
+          if (f.path().filename() != "report.json") drop.push_back(f.path());
+    for (const auto& f : drop) fs::remove_all(f, ec);
+  }
   times["total_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   json res;
@@ -191,7 +200,7 @@ json execute_run(const std::string& exe, const RunSpec& r, const fs::path& runs,
   res["code"] = outcome.code;
   res["meaning"] = outcome.meaning;
   res["message"] = outcome.message;
-  res["figures"] = figures_of(dir, r);
+  res["figures"] = figures;
   res["times"] = times;
   res["stages"] = stages;
   res["spec"] = {{"model", r.model}, {"label", r.label},

@@ -127,6 +127,7 @@ struct Entry {
   std::string name;
   std::vector<std::string> stages, meshers;
   Limits limits;
+  bool keep_reports_only = false;
   std::vector<std::pair<std::string, YAML::Node>> set;  // dotted key -> value
   // sweep only
   std::vector<Perturb> perturb;
@@ -296,6 +297,13 @@ class ManifestParser {
     if (n["stages"]) e.stages = stages(n["stages"], prefix + "stages");
     if (n["mesher"]) e.meshers = meshers(n["mesher"], prefix + "mesher");
     if (n["limits"]) limits(n["limits"], prefix + "limits", e.limits);
+    if (n["keep"]) {
+      const auto k = text(n["keep"], prefix + "keep");
+      if (k && *k != "all" && *k != "reports")
+        error(n["keep"], prefix + "keep", fmt::format("'{}' is not all | reports", *k));
+      else if (k)
+        e.keep_reports_only = *k == "reports";
+    }
   }
 
   void model_keys(const YAML::Node& n, const std::string& prefix, const fs::path& base, Entry& e) {
@@ -357,7 +365,7 @@ std::string apply_set(YAML::Node root, const std::string& key, const YAML::Node&
 Manifest ManifestParser::parse(const YAML::Node& root, const fs::path& base) {
   Manifest man;
   man.file = file_;
-  if (!check_map(root, "", "a batch manifest", {"name", "description", "stages", "mesher", "limits", "seed", "models", "sweep"}))
+  if (!check_map(root, "", "a batch manifest", {"name", "description", "stages", "mesher", "limits", "keep", "seed", "models", "sweep"}))
     return man;
   if (root["name"])
     if (auto s = text(root["name"], "name")) man.name = *s;
@@ -386,7 +394,7 @@ Manifest ManifestParser::parse(const YAML::Node& root, const fs::path& base) {
           model_keys(m, prefix, base, e);
           e.node = n;
         } else if (check_map(n, fmt::format("models[{}]", i), "a model entry",
-                             {"model", "name", "set", "stages", "mesher", "limits"})) {
+                             {"model", "name", "set", "stages", "mesher", "limits", "keep"})) {
           model_keys(n, prefix, base, e);
           common(n, prefix, e);
         }
@@ -395,7 +403,7 @@ Manifest ManifestParser::parse(const YAML::Node& root, const fs::path& base) {
     }
   }
   if (sweep && check_map(sweep, "sweep", "a sweep",
-                         {"model", "name", "set", "stages", "mesher", "limits", "perturb", "amplitudes", "variants",
+                         {"model", "name", "set", "stages", "mesher", "limits", "keep", "perturb", "amplitudes", "variants",
                           "mesh_sizes", "seed"})) {
     man.has_sweep = true;
     Entry e = defaults;
@@ -542,6 +550,7 @@ Manifest ManifestParser::parse(const YAML::Node& root, const fs::path& base) {
           r.stages = e.stages;
           r.meshers = e.meshers;
           r.limits = e.limits;
+          r.keep_reports_only = e.keep_reports_only;
           r.label = stem;
           if (!amps.empty()) {
             r.amplitude = amps[a];

@@ -47,6 +47,7 @@ struct RunSpec {
   std::vector<std::string> stages;   ///< in stage_table() order
   std::vector<std::string> meshers;
   Limits limits;
+  bool keep_reports_only = false;    ///< `keep: reports`: the mesh files are deleted once the run ends
   std::string model_text;            ///< the bytes of RUN/model.yaml
   bool generated = false;            ///< model_text was re-emitted (perturbed or overridden)
   std::string id;                    ///< content hash: 16 hex digits

@@ -20,6 +20,16 @@
 
 #include "meshing/tetgen_backend.hpp"
 
+// AddressSanitizer reserves terabytes of address space for its shadow memory, so RLIMIT_AS would
+// stop every worker of a sanitizer build: there the memory limit is not applied.
+#if defined(__SANITIZE_ADDRESS__)
+#define SBRM_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define SBRM_ASAN 1
+#endif
+#endif
+
 namespace sbrm::app::batch {
 
 namespace fs = std::filesystem;
@@ -56,7 +66,11 @@ ProcessResult run_process(const std::string& exe, const std::vector<std::string>
     return r;
   }
   rlimit as{};
+#ifdef SBRM_ASAN
+  const bool limit_memory = false;
+#else
   const bool limit_memory = limits.memory_mb > 0;
+#endif
   if (limit_memory) as.rlim_cur = as.rlim_max = static_cast<rlim_t>(limits.memory_mb * 1024.0 * 1024.0);
   const pid_t parent = ::getpid();
   const auto t0 = Clock::now();
@@ -143,10 +157,11 @@ std::string first_error(const std::string& err) {
   return first_line;
 }
 
-bool says_out_of_memory(const std::string& err) {
+bool says_out_of_memory(const std::string& err, double memory_mb) {
   for (const char* s : {"bad_alloc", "out of memory", "Cannot allocate memory", "memory exhausted"})
     if (err.find(s) != std::string::npos) return true;
-  return false;
+  // A thread that cannot get its stack under RLIMIT_AS: EAGAIN from pthread_create.
+  return memory_mb > 0 && err.find("Resource temporarily unavailable") != std::string::npos;
 }
 
 size_t count_errors(const std::string& err) {
@@ -186,7 +201,7 @@ Outcome classify_stage(const std::string& stage, const ProcessResult& p, const s
   if (p.exit_code == 0) return o;
   const std::string first = first_error(err);
   o.message = first;
-  if (says_out_of_memory(err) && p.exit_code != 1) {
+  if (says_out_of_memory(err, memory_mb) && p.exit_code != 1) {
     o.status = status::kOutOfMemory;
     o.code = p.exit_code == 3 ? "mesher" : "";
     o.meaning = memory_mb > 0 ? fmt::format("an allocation failed under the limit of {:g} MiB (limits.memory)", memory_mb)

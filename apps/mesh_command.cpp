@@ -115,6 +115,9 @@ int mesh(const std::string& path, const std::string& out_dir, const std::string&
     out.file("quality.csv");
     out.file("quality.svg");
     const auto f_wells = out.file("wells.csv"), f_surface = out.file("surface.vtu"), f_poly = out.file("model.poly");
+    // q is declared before the jobs that read it: when an exception (std::bad_alloc under a memory
+    // limit) leaves this scope, the futures' destructors wait for the writers before q is freed.
+    MeshQuality q;
     std::vector<std::future<void>> jobs;
     jobs.push_back(std::async(std::launch::async, [&] { write_mesh_vtu(f_vtu, tm, props); }));
     jobs.push_back(std::async(std::launch::async, [&] { write_msh41(f_msh, tm); }));
@@ -133,7 +136,7 @@ int mesh(const std::string& path, const std::string& out_dir, const std::string&
       write_poly(f_poly, plc);
     }));
     t0 = Clock::now();
-    const MeshQuality q = measure_quality(tm);
+    q = measure_quality(tm);
     timings["quality_s"] = seconds_since(t0);
     jobs.push_back(std::async(std::launch::async, [&] { write_quality_files(out, tm, q, m.name.empty() ? "mesh" : m.name); }));
     t0 = Clock::now();

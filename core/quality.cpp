@@ -58,7 +58,9 @@ MeshQuality measure_quality(const TetMesh& m) {
   // Per-tet measures in parallel (independent), then the summaries in one pass.
   const size_t nthreads = std::clamp<size_t>(std::thread::hardware_concurrency(), 1, 8);
   {
-    std::vector<std::thread> pool;
+    // jthreads: if starting one fails (EAGAIN under a memory limit), the started ones are joined
+    // while the exception leaves, instead of std::terminate() on a joinable std::thread.
+    std::vector<std::jthread> pool;
     for (size_t w = 0; w < nthreads; ++w)
       pool.emplace_back([&, w] {
         for (size_t t = nt * w / nthreads; t < nt * (w + 1) / nthreads; ++t) {

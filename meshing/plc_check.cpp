@@ -218,7 +218,9 @@ PlcCheckResult check_plc(const Plc& plc, double tol, size_t max_reported) {
   const size_t nthreads = std::clamp<size_t>(std::thread::hardware_concurrency(), 1, 8);
   std::vector<std::vector<std::pair<size_t, PlcProblem>>> found(nthreads);
   {
-    std::vector<std::thread> pool;
+    // jthreads: if starting one fails (EAGAIN under a memory limit), the started ones are joined
+    // while the exception leaves, instead of std::terminate() on a joinable std::thread.
+    std::vector<std::jthread> pool;
     for (size_t w = 0; w < nthreads; ++w)
       pool.emplace_back([&, w] {
         const size_t lo = candidates.size() * w / nthreads, hi = candidates.size() * (w + 1) / nthreads;

@@ -74,3 +74,23 @@ add_test(NAME simulate.buckley_leverett.fine
                  ${CMAKE_CURRENT_BINARY_DIR}/bl_coarse/out/report.json)
 set_tests_properties(simulate.buckley_leverett.fine PROPERTIES DEPENDS simulate.buckley_leverett.coarse)
 set_tests_properties(simulate.buckley_leverett.coarse simulate.buckley_leverett.fine PROPERTIES LABELS slow TIMEOUT 3000)
+
+# sbrm batch (issue #7): a mixed manifest whose statuses are known by construction, and a second
+# invocation that runs nothing; kill -9 of the driver and a resume equal to an uninterrupted run;
+# manifest errors with file:line:column and key; memory limits end as out_of_memory, never a crash
+# (RLIMIT_AS is not applied under AddressSanitizer, so not in the asan preset).
+set(batch_cases mixed resume manifest_errors)
+if(NOT SBRM_SANITIZE)
+  list(APPEND batch_cases memory_limit)
+endif()
+foreach(case IN LISTS batch_cases)
+  add_test(NAME batch.${case}
+           COMMAND ${SBRM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/batch_test.py $<TARGET_FILE:sbrm>
+                   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/batch_${case} ${case})
+  set_tests_properties(batch.${case} PROPERTIES TIMEOUT 300 LABELS batch)
+endforeach()
+
+# The batch's worker processes and their classification, on real processes.
+add_executable(sbrm_batch_tests batch_worker_test.cpp)
+target_link_libraries(sbrm_batch_tests PRIVATE sbrm_batch GTest::gmock GTest::gtest_main sbrm_warnings)
+gtest_discover_tests(sbrm_batch_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS batch)

@@ -1,0 +1,220 @@
+#!/usr/bin/python3
+"""End-to-end tests of `sbrm batch`. Every expected status follows from how the run was built (a
+good model, a broken one from data/broken/, a TetGen time limit far too short, a waterflood that
+cannot end within the run's time limit), never from a recorded output.
+Usage: batch_test.py SBRM SOURCE_DIR WORKDIR CASE
+"""
+import csv
+import json
+import os
+import re
+import shutil
+import signal
+import subprocess
+import sys
+import time
+
+import meshio
+
+sbrm, src, work, case = sys.argv[1:5]
+shutil.rmtree(work, ignore_errors=True)
+os.makedirs(work)
+TIMING = {"check_s", "mesh_s", "tetgen_s", "total_s"}
+
+
+def data(p):
+    return os.path.join(src, "data", p)
+
+
+def batch(*args, timeout=300):
+    return subprocess.run([sbrm, "batch", *args], capture_output=True, text=True, timeout=timeout)
+
+
+def write(name, text):
+    path = os.path.join(work, name)
+    open(path, "w").write(text)
+    return path
+
+
+def rows(out):
+    return list(csv.DictReader(open(os.path.join(out, "summary.csv"))))
+
+
+def without_timing(rs):
+    return [{k: v for k, v in r.items() if k not in TIMING} for r in rs]
+
+
+def result_files(out):
+    runs = os.path.join(out, "runs")
+    found = {}
+    for d in os.listdir(runs):
+        p = os.path.join(runs, d, "result.json")
+        if not d.startswith(".") and os.path.exists(p):
+            st = os.stat(p)
+            found[d] = (st.st_ino, st.st_mtime_ns)
+    return found
+
+
+def processes_in(folder):
+    """Processes whose working directory lies inside folder (a worker the batch failed to kill)."""
+    folder = os.path.realpath(folder)
+    found = []
+    for pid in os.listdir("/proc"):
+        if not pid.isdigit():
+            continue
+        try:
+            cwd = os.readlink(f"/proc/{pid}/cwd")
+        except OSError:
+            continue
+        if cwd.startswith(folder):
+            found.append((pid, cwd))
+    return found
+
+
+if case == "mixed":
+    # One run of each kind; the expected status is known by construction.
+    man = write("mixed.yaml", f"""
+name: mixed
+limits: {{time: 120}}
+models:
+  - {{model: {data('examples/layered_box.yaml')}, name: good}}
+  - {{model: {data('broken/unknown_key.yaml')}, name: typo}}
+  - {{model: {data('broken/not_yaml.yaml')}, name: not_yaml}}
+  - {{model: {data('broken/plc_patches_cross.yaml')}, name: crossing}}
+  - {{model: {data('paper/model.yaml')}, name: tetgen_too_slow, set: {{mesh.tetgen.time_limit: 0.001}}}}
+  - model: {data('buckley_leverett/model.yaml')}
+    name: flood_too_slow           # the waterflood takes minutes; the run may take 4 s
+    stages: [check, mesh, simulate]
+    limits: {{time: 4}}
+""")
+    expect = {"good": ("ok", ""), "typo": ("invalid_model", ""), "not_yaml": ("invalid_model", ""),
+              "crossing": ("plc_check_failed", "intersection"), "tetgen_too_slow": ("mesher_error", "time_limit"),
+              "flood_too_slow": ("timeout", "time_limit")}
+    out = os.path.join(work, "out")
+    t0 = time.time()
+    r = batch(man, "-o", out, "-j", "2")
+    first_s = time.time() - t0
+    assert r.returncode == 0, (r.returncode, r.stderr)
+    assert "6 distinct runs" in r.stderr and "6 to run" in r.stderr, r.stderr
+    got = {row["label"]: row for row in rows(out)}
+    assert list(got) == list(expect), list(got)
+    for label, (st, code) in expect.items():
+        assert got[label]["status"] == st, (label, got[label])
+        assert got[label]["code"] == code, (label, got[label])
+    # The messages say what is wrong, in the model's words.
+    assert "contorl_points" in got["typo"]["message"], got["typo"]["message"]
+    assert "'bottom' and 'horizon' intersect" in got["crossing"]["message"], got["crossing"]["message"]
+    assert "time limit" in got["tetgen_too_slow"]["message"], got["tetgen_too_slow"]["message"]
+    assert "simulate" in got["flood_too_slow"]["message"], got["flood_too_slow"]["message"]
+    # The killed run's processes are gone, and it took about its limit, not the waterflood's minutes.
+    assert processes_in(out) == [], processes_in(out)
+    assert 4 <= float(got["flood_too_slow"]["total_s"]) < 20, got["flood_too_slow"]["total_s"]
+    # The good run's figures are those of its mesh file, read by meshio.
+    run = os.path.join(out, "runs", got["good"]["run_id"])
+    mesh = meshio.read(os.path.join(run, "mesh.tetgen", "mesh.vtu"))
+    assert int(got["good"]["tets"]) == len(mesh.cells_dict["tetra"]), got["good"]["tets"]
+    assert int(got["good"]["nodes"]) == len(mesh.points), got["good"]["nodes"]
+    assert float(got["good"]["dihedral_min_deg"]) > 0 and float(got["good"]["aspect_ratio_max"]) >= 1.2247
+    # Each run folder is complete (result.json) and holds the model it ran: a failure reproduces
+    # with plain `sbrm check`.
+    assert not [d for d in os.listdir(os.path.join(out, "runs")) if d.startswith(".")]
+    rc = subprocess.run([sbrm, "check", "model.yaml"], cwd=os.path.join(out, "runs", got["typo"]["run_id"]),
+                        capture_output=True, text=True).returncode
+    assert rc == 1, rc
+    # summary.json agrees with the table and counts every status once.
+    s = json.load(open(os.path.join(out, "summary.json")))
+    assert s["counts"] == {"ok": 1, "invalid_model": 2, "plc_check_failed": 1, "mesher_error": 1, "timeout": 1}, s["counts"]
+    assert [t["status"] for t in s["table"]] == [got[k]["status"] for k in expect]
+    # A second invocation runs nothing new: the same result files (inode and time), the same summary.
+    before, summary = result_files(out), open(os.path.join(out, "summary.csv")).read()
+    t0 = time.time()
+    r = batch(man, "-o", out, "-j", "2")
+    assert r.returncode == 0, r.stderr
+    assert "6 with a result already, 0 to run" in r.stderr, r.stderr
+    assert result_files(out) == before
+    assert open(os.path.join(out, "summary.csv")).read() == summary
+    assert time.time() - t0 < first_s, (time.time() - t0, first_s)
+elif case == "resume":
+    # kill -9 of the driver halfway, then a rerun: the summary equals an uninterrupted batch's.
+    man = write("sweep.yaml", f"""
+name: resume
+sweep:
+  model: {data('paper/model.yaml')}
+  seed: 7
+  perturb:
+    - {{curves: [c12, c15]}}
+    - {{curves: [c13, c22], components: [z]}}
+  amplitudes: [1, 30]
+  variants: 3
+""")
+    full = os.path.join(work, "full")
+    r = batch(man, "-o", full, "-j", "1")
+    assert r.returncode == 0, r.stderr
+    ref = rows(full)
+    assert len(ref) == 6 and len({x["run_id"] for x in ref}) == 6, ref
+    out = os.path.join(work, "killed")
+    p = subprocess.Popen([sbrm, "batch", man, "-o", out, "-j", "1"], stdout=subprocess.DEVNULL,
+                         stderr=subprocess.DEVNULL)
+    deadline = time.time() + 120
+    while time.time() < deadline and len(result_files(out) if os.path.isdir(os.path.join(out, "runs")) else {}) < 2:
+        time.sleep(0.02)
+    os.kill(p.pid, signal.SIGKILL)
+    p.wait()
+    done = result_files(out)
+    assert 2 <= len(done) < 6, len(done)
+    assert not os.path.exists(os.path.join(out, "summary.csv"))
+    # Complete or absent: every run folder has its result.json; a half-done run is only a staging folder.
+    for d in os.listdir(os.path.join(out, "runs")):
+        assert d.startswith(".staging-") or d in done, d
+    time.sleep(0.5)  # the killed driver's worker dies with it (PR_SET_PDEATHSIG)
+    assert processes_in(out) == [], processes_in(out)
+    r = batch(man, "-o", out, "-j", "1")
+    assert r.returncode == 0, r.stderr
+    assert f"{len(done)} with a result already, {6 - len(done)} to run" in r.stderr, r.stderr
+    assert {k: v for k, v in result_files(out).items() if k in done} == done  # kept, not redone
+    assert not [d for d in os.listdir(os.path.join(out, "runs")) if d.startswith(".")]
+    assert without_timing(rows(out)) == without_timing(ref)
+    # The statuses are real: the unperturbed-looking 1 m variants mesh.
+    assert all(x["status"] == "ok" for x in ref if x["amplitude_m"] == "1"), ref
+elif case == "manifest_errors":
+    # Bad manifests: exit 1, every problem with the file, line and column and the key.
+    def expect_error(name, text, key, needle):
+        path = write(name, text)
+        r = batch(path, "-o", os.path.join(work, "o_" + name))
+        assert r.returncode == 1, (name, r.returncode, r.stderr)
+        lines = text.split("\n")
+        line = next(i + 1 for i, l in enumerate(lines) if key in l)
+        assert re.search(rf"{re.escape(path)}:{line}:\d+: key '[^']*'", r.stderr), (name, line, r.stderr)
+        assert needle in r.stderr, (name, r.stderr)
+        assert not os.path.exists(os.path.join(work, "o_" + name, "summary.csv"))
+    good = data('examples/layered_box.yaml')
+    expect_error("typo.yaml", f"models:\n  - model: {good}\nstagse: [check]\n", "stagse",
+                 "did you mean 'stages'?")
+    expect_error("cgal.yaml", f"mesher: cgal\nmodels: [{good}]\n", "mesher", "not built in this version")
+    expect_error("compare.yaml", f"stages: [check, compare]\nmodels: [{good}]\n", "stages",
+                 "stage 'compare' is not built in this version")
+    expect_error("curve.yaml", f"sweep:\n  model: {good}\n  perturb:\n    - curves: [h_s, h_sx]\n  amplitudes: [1]\n",
+                 "curves", "curve 'h_sx' is not in the model")
+    expect_error("missing.yaml", "models:\n  - model: no/such/model.yaml\n", "model:", "cannot open the model file")
+    expect_error("limit.yaml", f"limits: {{time: -1}}\nmodels: [{good}]\n", "limits", "expected a number > 0")
+    expect_error("needs.yaml", f"stages: [quality]\nmodels: [{good}]\n", "stages", "needs stage 'mesh'")
+    expect_error("line.yaml", f"sweep:\n  model: {good}\n  perturb:\n    - curves: [t_w]\n  amplitudes: [1]\n",
+                 "curves", "no interior control points")
+elif case == "memory_limit":
+    # A run under a memory limit it cannot mesh in ends as out_of_memory, never as a crash (before
+    # the fix of sbrm mesh, a bad_alloc while the writers ran was a use-after-free, SIGSEGV, and a
+    # thread that could not start was std::terminate, SIGABRT); a generous limit meshes.
+    entries = "".join(f"  - {{model: {data('buckley_leverett/model.yaml')}, name: m{mb}, stages: [mesh], "
+                      f"limits: {{memory: {mb}}}}}\n" for mb in (70, 80, 85, 90, 95, 100, 105, 110, 4096))
+    man = write("memory.yaml", "models:\n" + entries)
+    out = os.path.join(work, "out")
+    r = batch(man, "-o", out, "-j", "2")
+    assert r.returncode == 0, r.stderr
+    got = {x["label"]: x for x in rows(out)}
+    assert got["m70"]["status"] == "out_of_memory", got["m70"]
+    assert got["m4096"]["status"] == "ok", got["m4096"]
+    for label, x in got.items():
+        assert x["status"] in ("ok", "out_of_memory"), (label, x["status"], x["code"], x["message"])
+else:
+    sys.exit(f"unknown case {case}")
+print("ok:", case)
