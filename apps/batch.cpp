@@ -15,6 +15,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cstdlib>
 #include <fmt/format.h>
 #include <fstream>
 #include <iostream>
@@ -210,6 +211,9 @@ json execute_run(const std::string& exe, const RunSpec& r, const fs::path& runs,
                  {"generated_model", r.generated}, {"stages", r.stages}, {"meshers", r.meshers},
                  {"limits", {{"time_s", r.limits.time_s}, {"memory_mb", r.limits.memory_mb}}}};
   res["host"] = host_name();
+  if (const char* job = std::getenv("SLURM_ARRAY_JOB_ID"))  // run as a task of a Slurm array
+    res["slurm"] = {{"array_job_id", job}, {"array_task_id", std::getenv("SLURM_ARRAY_TASK_ID") ? std::getenv("SLURM_ARRAY_TASK_ID") : ""},
+                    {"job_id", std::getenv("SLURM_JOB_ID") ? std::getenv("SLURM_JOB_ID") : ""}};
   res["reproduce"] = fmt::format("cd {} && sbrm check model.yaml", final_dir.string());
   write_text_file(dir / "result.json", res.dump(2) + "\n");  // last: its presence says the run is complete
   fs::rename(dir, final_dir, ec);

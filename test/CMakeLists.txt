@@ -24,3 +24,16 @@ endif()
 if(SBRM_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+
+# The fuzz targets (test/fuzz) replayed without libFuzzer on the crash inputs they found (kept as
+# regressions once fixed) and on the example models: any compiler, part of make test.
+foreach(target model_parser plc_check)
+  add_executable(sbrm_fuzz_replay_${target} fuzz/${target}_fuzz.cpp fuzz/replay_main.cpp)
+  target_link_libraries(sbrm_fuzz_replay_${target} PRIVATE sbrm::core sbrm::meshing sbrm_warnings)
+  target_include_directories(sbrm_fuzz_replay_${target} PRIVATE ${PROJECT_SOURCE_DIR})
+endforeach()
+add_test(NAME fuzz_regression.model_parser
+         COMMAND sbrm_fuzz_replay_model_parser ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions/model_parser
+                 ${PROJECT_SOURCE_DIR}/data)
+add_test(NAME fuzz_regression.plc_check
+         COMMAND sbrm_fuzz_replay_plc_check ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions/plc_check)

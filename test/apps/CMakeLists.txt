@@ -94,3 +94,13 @@ endforeach()
 add_executable(sbrm_batch_tests batch_worker_test.cpp)
 target_link_libraries(sbrm_batch_tests PRIVATE sbrm_batch GTest::gmock GTest::gtest_main sbrm_warnings)
 gtest_discover_tests(sbrm_batch_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS batch)
+
+# sbrm batch as a Slurm job array on a one-node cluster started by scripts/slurm-local.sh (it
+# installs slurm-wlm and munge, as root): only with -DSBRM_TEST_SLURM=ON, then `ctest -L slurm`.
+option(SBRM_TEST_SLURM "Register the Slurm test (starts a local cluster; needs root)" OFF)
+if(SBRM_TEST_SLURM)
+  add_test(NAME batch.slurm
+           COMMAND ${SBRM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.py $<TARGET_FILE:sbrm> ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/batch_slurm)
+  set_tests_properties(batch.slurm PROPERTIES TIMEOUT 1200 LABELS slurm)
+endif()
