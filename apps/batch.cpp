@@ -184,6 +184,16 @@ json execute_run(const std::string& exe, const RunSpec& r, const fs::path& runs,
   }
   if (tetgen_s > 0) times["tetgen_s"] = tetgen_s;
   json figures = figures_of(dir, r);
+  if (outcome.status == status::kOk && figures.contains("volume_rel_error") && figures["volume_rel_error"].is_number() &&
+      figures["volume_rel_error"].get<double>() > kRegionVolumeTolerance) {
+    // sbrm mesh succeeded, but the mesher's region labels disagree with the PLC's exact volumes.
+    outcome.status = status::kMesherError;
+    outcome.code = "region_volumes";
+    outcome.meaning = "the mesh's region volumes differ from the exact PLC volumes: tets carry the wrong region";
+    outcome.message = fmt::format("worst region volume error {:.3g} relative to the exact PLC volumes (healthy meshes: "
+                                  "about 1e-14; the limit is {:g}); see mesh.{}/report.json, mesh.regions",
+                                  figures["volume_rel_error"].get<double>(), kRegionVolumeTolerance, r.meshers[0]);
+  }
   if (r.keep_reports_only) {  // keep: reports: every stage folder keeps its report.json only
     std::vector<fs::path> drop;
     for (const auto& sub : fs::directory_iterator(dir, ec))

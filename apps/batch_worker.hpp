@@ -28,6 +28,10 @@ inline constexpr const char* kFailed = "failed";    ///< any other failure (exit
 inline constexpr const char* kMissing = "missing";  ///< no result yet (summaries only)
 }  // namespace status
 
+/// A mesh whose region volumes differ from the exact PLC volumes by more than this (relative) has
+/// tets in the wrong region: the mesher failed silently. Healthy meshes agree to about 1e-14.
+inline constexpr double kRegionVolumeTolerance = 1e-9;
+
 struct ProcessLimits {
   double time_s = 0;     ///< wall time [s]; 0 = none
   double memory_mb = 0;  ///< RLIMIT_AS [MiB]; 0 = none

@@ -71,6 +71,51 @@ def processes_in(folder):
     return found
 
 
+def paper_regions_by_rays(folder):
+    """Region of every tet of a paper-model mesh from the first PLC surface straight above its
+    centroid (s4, s7: R2; s6, s3: R0; s5: R3; s2: R1), by the model's topology alone (not by sbrm's
+    region labels). Returns (labels from the mesh, labels by rays, tet volumes)."""
+    import numpy as np
+    lines = open(os.path.join(folder, "model.poly")).read().split("\n")
+    names = {int(l.split()[4].rstrip(":")): l.split()[5] for l in lines if l.startswith("# surface ")}
+    i = next(k for k, l in enumerate(lines) if l.startswith("# Part 1")) + 1
+    pts = np.array([[float(v) for v in lines[i + 1 + k].split()[1:4]] for k in range(int(lines[i].split()[0]))])
+    i = next(k for k, l in enumerate(lines) if l.startswith("# Part 2")) + 1
+    tri, surf = [], []
+    for f in range(int(lines[i].split()[0])):
+        surf.append(names[int(lines[i + 1 + 2 * f].split()[2])])
+        tri.append([int(x) for x in lines[i + 2 + 2 * f].split()[1:4]])
+    region_below = {"s4": 2, "s7": 2, "s6": 0, "s3": 0, "s5": 3, "s2": 1}
+    keep = np.isin(surf, list(region_below))
+    tri, surf = np.array(tri)[keep], np.array(surf)[keep]
+    a, b, c = pts[tri[:, 0]], pts[tri[:, 1]], pts[tri[:, 2]]
+    det = (b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (c[:, 0] - a[:, 0]) * (b[:, 1] - a[:, 1])
+    m = meshio.read(os.path.join(folder, "mesh.vtu"))
+    tets, mesh_label = m.cells_dict["tetra"], m.cell_data_dict["region"]["tetra"]
+    cen = m.points[tets].mean(axis=1)
+    rays = np.full(len(cen), -1)
+    lo, hi = np.minimum(np.minimum(a, b), c), np.maximum(np.maximum(a, b), c)
+    cell = 25.0  # the centroids by xy cells of 25 m, each against the triangles over its cell
+    key = np.floor(cen[:, 0] / cell).astype(int) * 100000 + np.floor(cen[:, 1] / cell).astype(int)
+    for k in np.unique(key):
+        idx = np.where(key == k)[0]
+        x0, y0 = (k // 100000) * cell, (k % 100000) * cell
+        cand = np.where((lo[:, 0] <= x0 + cell) & (hi[:, 0] >= x0) & (lo[:, 1] <= y0 + cell) & (hi[:, 1] >= y0))[0]
+        A, B, C, D = a[cand], b[cand], c[cand], det[cand]
+        p = cen[idx]
+        px, py = p[:, 0:1], p[:, 1:2]
+        l1 = ((B[:, 0] - px) * (C[:, 1] - py) - (C[:, 0] - px) * (B[:, 1] - py)) / D
+        l2 = ((C[:, 0] - px) * (A[:, 1] - py) - (A[:, 0] - px) * (C[:, 1] - py)) / D
+        l3 = 1 - l1 - l2
+        z = l1 * A[:, 2] + l2 * B[:, 2] + l3 * C[:, 2]
+        hit = (l1 >= -1e-12) & (l2 >= -1e-12) & (l3 >= -1e-12) & (z > p[:, 2:3])
+        rays[idx] = [region_below[surf[cand[j]]] for j in np.where(hit, z, np.inf).argmin(axis=1)]
+    assert (rays >= 0).all()
+    e = [m.points[tets[:, k]] - m.points[tets[:, 0]] for k in (1, 2, 3)]
+    vol = np.abs(np.einsum("ij,ij->i", e[0], np.cross(e[1], e[2]))) / 6
+    return mesh_label, rays, vol
+
+
 if case == "mixed":
     # One run of each kind; the expected status is known by construction.
     man = write("mixed.yaml", f"""
@@ -215,6 +260,30 @@ elif case == "memory_limit":
     assert got["m4096"]["status"] == "ok", got["m4096"]
     for label, x in got.items():
         assert x["status"] in ("ok", "out_of_memory"), (label, x["status"], x["code"], x["message"])
+elif case == "wrong_regions":
+    # A variant of the paper sweep that passes the PLC check and that TetGen meshes, but with tets
+    # in the wrong region (data/sweeps/regressions/): the batch must not call it ok. The truth is
+    # independent: region labels by vertical rays against the PLC; the unperturbed model is the
+    # control (ok, and every label agrees with the rays).
+    man = write("regions.yaml", f"""
+models:
+  - {{model: {data('paper/model.yaml')}, name: paper}}
+  - {{model: {data('sweeps/regressions/paper_a20_v8_wrong_regions.yaml')}, name: a20_v8}}
+""")
+    out = os.path.join(work, "out")
+    r = batch(man, "-o", out, "-j", "2")
+    assert r.returncode == 0, r.stderr
+    got = {x["label"]: x for x in rows(out)}
+    for label in got:
+        mesh_label, rays, vol = paper_regions_by_rays(os.path.join(out, "runs", got[label]["run_id"], "mesh.tetgen"))
+        wrong = mesh_label != rays
+        print(label, got[label]["status"], got[label]["code"], "tets in the wrong region:", wrong.sum(), vol[wrong].sum())
+        if wrong.sum() == 0:
+            assert got[label]["status"] == "ok", got[label]
+        else:
+            assert got[label]["status"] == "mesher_error" and got[label]["code"] == "region_volumes", got[label]
+            assert "region volume error" in got[label]["message"], got[label]["message"]
+    assert got["paper"]["status"] == "ok", got["paper"]
 else:
     sys.exit(f"unknown case {case}")
 print("ok:", case)
