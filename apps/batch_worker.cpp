@@ -10,11 +10,11 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <chrono>
 #include <cstring>
 #include <fmt/format.h>
-#include <regex>
 #include <set>
 #include <thread>
 
@@ -164,6 +164,17 @@ bool says_out_of_memory(const std::string& err, double memory_mb) {
   return memory_mb > 0 && err.find("Resource temporarily unavailable") != std::string::npos;
 }
 
+// The whole number right after `prefix` in `text` (the first occurrence), or -1.
+int number_after(const std::string& text, std::string_view prefix) {
+  const size_t at = text.find(prefix);
+  if (at == std::string::npos) return -1;
+  size_t i = at + prefix.size();
+  int v = -1;
+  while (i < text.size() && std::isdigit(static_cast<unsigned char>(text[i])) && v < 100000)
+    v = (v < 0 ? 0 : 10 * v) + (text[i++] - '0');
+  return v;
+}
+
 size_t count_errors(const std::string& err) {
   size_t n = 0;
   for (size_t pos = 0; (pos = err.find("error: ", pos)) != std::string::npos; pos += 7)
@@ -225,11 +236,8 @@ Outcome classify_stage(const std::string& stage, const ProcessResult& p, const s
         std::set<std::string> kinds;
         if (has_report)
           for (const auto& pr : report["plc"]["check"]["problems"]) kinds.insert(pr.value("kind", ""));
-        else
-          for (std::smatch m; std::regex_search(err, m, std::regex(R"(PLC check \((\w+)\))"));) {
-            kinds.insert(m[1]);
-            break;
-          }
+        else if (const size_t at = err.find("PLC check ("); at != std::string::npos)
+          kinds.insert(err.substr(at + 11, err.find(')', at) - at - 11));
         for (const auto& k : kinds) o.code += (o.code.empty() ? "" : "+") + k;
         o.meaning = "the PLC fails its exact check (caught before meshing)";
         if (has_report && !report["plc"]["check"]["problems"].empty())
@@ -252,16 +260,15 @@ Outcome classify_stage(const std::string& stage, const ProcessResult& p, const s
     }
     case 3: {
       o.status = status::kMesherError;
-      std::smatch m;
       if (err.find("did not finish within the time limit") != std::string::npos) {
         o.code = "time_limit";
         o.meaning = "the mesher's own time limit (mesh.tetgen.time_limit)";
-      } else if (std::regex_search(err, m, std::regex(R"(stopped with signal (\d+))"))) {
-        o.code = signal_name(std::stoi(m[1]));
-        o.meaning = "the mesher crashed (" + std::string(::strsignal(std::stoi(m[1]))) + "), caught by its guard";
-      } else if (std::regex_search(err, m, std::regex(R"(\(code (\d+)\))"))) {
-        o.code = m[1];
-        o.meaning = tetgen_error_meaning(std::stoi(m[1]));
+      } else if (const int sig = number_after(err, "stopped with signal "); sig > 0) {
+        o.code = signal_name(sig);
+        o.meaning = "the mesher crashed (" + std::string(::strsignal(sig)) + "), caught by its guard";
+      } else if (const int code = number_after(err, "(code "); code >= 0) {
+        o.code = std::to_string(code);
+        o.meaning = tetgen_error_meaning(code);
       } else {
         o.meaning = "the mesher failed";
       }
