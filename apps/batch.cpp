@@ -242,11 +242,12 @@ std::string clock_text(double s) {
 }
 
 // Runs `todo` (indices into m.runs) with `jobs` workers at a time; progress on stderr.
-int run_all(const Manifest& m, const std::vector<size_t>& todo, const fs::path& runs, int jobs, size_t already) {
+int run_all(const Manifest& m, const std::vector<size_t>& todo, const fs::path& runs, int jobs, size_t already,
+            size_t already_failed) {
   const std::string exe = self_exe();
   std::atomic<size_t> next{0};
   std::mutex mu;
-  size_t done = 0, failed = 0, running = 0;
+  size_t done = 0, failed = already_failed, running = 0;
   std::string error;
   const auto t0 = std::chrono::steady_clock::now();
   const bool tty = ::isatty(STDERR_FILENO);
@@ -410,9 +411,14 @@ int BatchCommand::run() const {
     }
     remove_stale_staging(runs);
     std::vector<size_t> left;
+    size_t already_failed = 0;
     for (size_t i : todo)
-      if (fs::exists(runs / m.runs[i].id / "result.json")) ++already;
-      else left.push_back(i);
+      if (const auto res = read_json(runs / m.runs[i].id / "result.json"); res.is_object()) {
+        ++already;
+        already_failed += res.value("status", "") != status::kOk;
+      } else {
+        left.push_back(i);
+      }
     std::cerr << fmt::format("sbrm batch {}: {} rows, {} distinct runs; {} with a result already, {} to run{}\n",
                              manifest_, m.runs.size(), m.distinct.size(), already, left.size(),
                              task_ >= 0 ? fmt::format(" (task {})", task_) : "");
@@ -420,7 +426,7 @@ int BatchCommand::run() const {
     sa.sa_handler = on_stop_signal;
     ::sigaction(SIGINT, &sa, nullptr);
     ::sigaction(SIGTERM, &sa, nullptr);
-    const int rc = run_all(m, left, runs, jobs_, already);
+    const int rc = run_all(m, left, runs, jobs_, already, already_failed);
     if (rc != 0) return rc;
     if (task_ >= 0) {
       const json res = read_json(runs / m.runs[todo[0]].id / "result.json");

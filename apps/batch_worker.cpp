@@ -210,6 +210,16 @@ Outcome classify_stage(const std::string& stage, const ProcessResult& p, const s
     return o;
   }
   if (p.exit_code == 0) return o;
+  // A sanitizer build's report (AddressSanitizer, LeakSanitizer, UBSan): a bug, whatever the exit code.
+  for (const char* s : {"ERROR: AddressSanitizer", "ERROR: LeakSanitizer", ": runtime error: "})
+    if (const size_t at = err.find(s); at != std::string::npos) {
+      o.status = status::kCrashed;
+      o.code = "sanitizer";
+      o.meaning = "a sanitizer found a bug in the stage";
+      const size_t from = err.rfind('\n', at) == std::string::npos ? 0 : err.rfind('\n', at) + 1;
+      o.message = err.substr(from, err.find('\n', at) - from);
+      return o;
+    }
   const std::string first = first_error(err);
   o.message = first;
   if (says_out_of_memory(err, memory_mb) && p.exit_code != 1) {

@@ -117,6 +117,10 @@ TriMesh2 constrained_delaunay(const Pslg2& g, const CdtOptions& o) {
     for (const auto& s : g.segments) cdt.insert_constraint(vh[s[0]], vh[s[1]]);
     const double sin_min = std::sin(o.min_angle_deg * std::numbers::pi / 180.0);
     Mesher mesher(cdt, Criteria(sin_min * sin_min, o.max_edge));
+    // CGAL 5.5 leaves the mesher's seeds_mark uninitialised and refine_mesh() passes it on as a
+    // bool (undefined behaviour; UBSan: "load of value 32, which is not a valid value for type
+    // 'bool'"): clear_seeds() sets it. No seeds: the whole convex hull is meshed, as before.
+    mesher.clear_seeds();
     mesher.refine_mesh();
   } catch (const Cdt::Intersection_of_constraints_exception&) {
     throw InvalidInput("constraints of the planar graph cross (CGAL: intersection of constraints)");

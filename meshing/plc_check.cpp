@@ -79,13 +79,22 @@ PlcCheckResult check_plc(const Plc& plc, double tol, size_t max_reported) {
   };
   // Duplicate points: distinct points closer than the tolerance. Hash grid with cells of 4 x the
   // tolerance: a point's tolerance ball nearly always lies in one cell, so one lookup suffices.
-  {
+  // With no tolerance (the TetGen backend's call) there is nothing to find: a cell size of 0 made
+  // v / cs infinite or NaN and its conversion to an integer undefined (UBSan, issue #7).
+  if (tol > 0) {
     struct Cell { long long i, j, k; bool operator==(const Cell& o) const { return i == o.i && j == o.j && k == o.k; } };
-    struct H { size_t operator()(const Cell& c) const { return std::hash<long long>()(c.i * 73856093LL ^ c.j * 19349663LL ^ c.k * 83492791LL); } };
+    struct H {
+      size_t operator()(const Cell& c) const {  // unsigned: wraps instead of overflowing
+        return std::hash<unsigned long long>()(static_cast<unsigned long long>(c.i) * 73856093ULL ^
+                                               static_cast<unsigned long long>(c.j) * 19349663ULL ^
+                                               static_cast<unsigned long long>(c.k) * 83492791ULL);
+      }
+    };
     const double cs = 4 * tol;
     std::unordered_multimap<Cell, Index, H> grid;
     grid.reserve(P.size());
-    auto idx = [&](double v) { return static_cast<long long>(std::floor(v / cs)); };
+    // Cell indices clamped far inside the range of long long (a tiny tolerance, huge coordinates).
+    auto idx = [&](double v) { return static_cast<long long>(std::clamp(std::floor(v / cs), -1e15, 1e15)); };
     for (size_t i = 0; i < P.size(); ++i) {
       const Vec3& p = P[i];
       for (long long ci = idx(p.x - tol); ci <= idx(p.x + tol); ++ci)
