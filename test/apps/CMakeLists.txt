@@ -79,7 +79,7 @@ set_tests_properties(simulate.buckley_leverett.coarse simulate.buckley_leverett.
 # invocation that runs nothing; kill -9 of the driver and a resume equal to an uninterrupted run;
 # manifest errors with file:line:column and key; memory limits end as out_of_memory, never a crash
 # (RLIMIT_AS is not applied under AddressSanitizer, so not in the asan preset).
-set(batch_cases mixed resume manifest_errors wrong_regions)
+set(batch_cases mixed resume manifest_errors wrong_regions sweep_expansion)
 if(NOT SBRM_SANITIZE)
   list(APPEND batch_cases memory_limit)
 endif()

@@ -284,6 +284,79 @@ models:
             assert got[label]["status"] == "mesher_error" and got[label]["code"] == "region_volumes", got[label]
             assert "region volume error" in got[label]["message"], got[label]["message"]
     assert got["paper"]["status"] == "ok", got["paper"]
+elif case == "sweep_expansion":
+    # The rows a sweep expands into and the models it writes, read back by PyYAML and compared with
+    # the source model: only the named curves' interior points move, only along the named axes, by
+    # at most the amplitude; a variant's offsets scale with the amplitude; the mesh sizes land in
+    # mesh.target_edge_length; identical content is one run.
+    import yaml
+    box = data("examples/layered_box.yaml")
+    man = write("sweep.yaml", f"""
+stages: [check]
+models:
+  - {{model: {box}, name: kept, stages: [check, mesh], keep: reports}}
+sweep:
+  model: {box}
+  name: box
+  seed: 11
+  perturb:
+    - {{curves: [h_s], components: [z]}}
+    - {{curves: [h_n, b_w]}}
+  amplitudes: [0, 1, 2]
+  variants: 2
+  mesh_sizes: [10, 5]
+""")
+    out = os.path.join(work, "out")
+    r = batch(man, "-o", out, "--gather")  # nothing has run yet: every row is missing, exit 2
+    assert r.returncode == 2 and {x["status"] for x in rows(out)} == {"missing"}, (r.returncode, r.stderr)
+    r = batch(man, "-o", out)
+    assert r.returncode == 0, r.stderr
+    rs = rows(out)
+    assert len(rs) == 1 + 3 * 2 * 2, len(rs)
+    assert [(x["amplitude_m"], x["variant"], x["mesh_size_m"]) for x in rs[1:]] == \
+        [(a, v, h) for a in ("0", "1", "2") for v in ("0", "1") for h in ("10", "5")]
+    assert len({x["run_id"] for x in rs}) == 1 + 2 + 2 * 2 * 2  # amplitude 0: one run per mesh size
+    kept = os.path.join(out, "runs", rs[0]["run_id"], "mesh.tetgen")
+    assert os.listdir(kept) == ["report.json"] and int(rs[0]["tets"]) > 0, (os.listdir(kept), rs[0])
+    src_model = yaml.safe_load(open(box))
+    curves0 = {c["name"]: c for c in src_model["curves"]}
+
+    def model_of(row):
+        return yaml.safe_load(open(os.path.join(out, "runs", row["run_id"], "model.yaml")))
+
+    def offsets(m):
+        d = {}
+        for c in m["curves"]:
+            p0 = curves0[c["name"]]["control_points"]
+            d[c["name"]] = [[float(q[k]) - float(p[k]) for k in range(3)] for p, q in zip(p0, c["control_points"])]
+        return d
+
+    by = {(x["amplitude_m"], x["variant"], x["mesh_size_m"]): x for x in rs[1:]}
+    for (a, v, h), x in by.items():
+        m = model_of(x)
+        assert m["mesh"]["target_edge_length"] == float(h), m["mesh"]
+        off = offsets(m)
+        for name, o in off.items():
+            moved = {"h_s": [2], "h_n": [0, 1, 2], "b_w": [0, 1, 2]}.get(name, [])
+            for i, p in enumerate(o):
+                for k in range(3):
+                    if k in moved and 0 < i < len(o) - 1:
+                        assert abs(p[k]) <= float(a), (name, i, k, p, a)
+                    else:
+                        assert p[k] == 0, (name, i, k, p)
+        if a != "0":
+            assert any(p[2] != 0 for p in off["h_s"][1:-1]), off["h_s"]
+    # A variant's offsets at 2 m are twice its offsets at 1 m; the two variants differ.
+    for v in ("0", "1"):
+        o1, o2 = offsets(model_of(by[("1", v, "10")])), offsets(model_of(by[("2", v, "10")]))
+        for name in ("h_s", "h_n", "b_w"):
+            for p, q in zip(o1[name], o2[name]):
+                for k in range(3):
+                    assert abs(q[k] - 2 * p[k]) < 1e-9, (name, p, q)
+    assert offsets(model_of(by[("1", "0", "10")]))["h_n"] != offsets(model_of(by[("1", "1", "10")]))["h_n"]
+    # The same manifest elsewhere: the same ids (seeded, content-hashed).
+    r = batch(man, "-o", os.path.join(work, "again"))
+    assert [x["run_id"] for x in rows(os.path.join(work, "again"))] == [x["run_id"] for x in rs]
 else:
     sys.exit(f"unknown case {case}")
 print("ok:", case)
