@@ -3,6 +3,11 @@
 # the Y-junction c12 (x 303..335, y 480..498, z 296..299), where s4 and s6 meet at a very small angle,
 # carry region R2 while they lie in R0 or R1: the region volumes differ from the exact PLC volumes by
 # 5.7e-6 relative (1e-14 on every other variant). sbrm batch reports it as mesher_error: region_volumes.
+# TetGen's program on the written model.poly does the same without -Y (-pAQ: 7 m^3 off, -pq1.8/14AQ:
+# 163 m^3; also with -T1e-16), and nothing with -pYAQ: it is TetGen's facet recovery with Steiner
+# points on these nearly tangent facets. With mesh.tetgen.keep_surface: true (-Y) sbrm meshes it with
+# exact region volumes (2e-15). sbrm's conformity check cannot see it: s4 and s6 are closer there
+# than its tolerance (1e-6 of the box diagonal), so a face moved from one to the other still counts.
 name: paper
 description: Surface-based reservoir model of the paper, four regions, Y-junctions along c12 and c15
 box:
