@@ -6,8 +6,9 @@
 # TetGen's program on the written model.poly does the same without -Y (-pAQ: 7 m^3 off, -pq1.8/14AQ:
 # 163 m^3; also with -T1e-16), and nothing with -pYAQ: it is TetGen's facet recovery with Steiner
 # points on these nearly tangent facets. With mesh.tetgen.keep_surface: true (-Y) sbrm meshes it with
-# exact region volumes (2e-15). sbrm's conformity check cannot see it: s4 and s6 are closer there
-# than its tolerance (1e-6 of the box diagonal), so a face moved from one to the other still counts.
+# exact region volumes (2e-15). The wedge R2 is nearly closed there: 1 m east of c12 at y = 489, s4
+# lies 17 micrometres above s6 (a wedge angle of about 0.001 degrees), closer than the tolerance of
+# sbrm's conformity check (1e-6 of the box diagonal, 1.2 mm), which therefore cannot see it.
 name: paper
 description: Surface-based reservoir model of the paper, four regions, Y-junctions along c12 and c15
 box:
