@@ -227,6 +227,10 @@ json execute_run(const std::string& exe, const RunSpec& r, const fs::path& runs,
   res["reproduce"] = fmt::format("cd {} && sbrm check model.yaml", final_dir.string());
   write_text_file(dir / "result.json", res.dump(2) + "\n");  // last: its presence says the run is complete
   fs::rename(dir, final_dir, ec);
+  if (ec && !fs::exists(final_dir / "result.json")) {  // a leftover without a result (removed by hand)
+    fs::remove_all(final_dir, ec);
+    fs::rename(dir, final_dir, ec);
+  }
   if (ec) {  // another driver (a Slurm task) finished the same run first: keep that one
     fs::remove_all(dir, ec);
     end = RunEnd::AlreadyDone;
