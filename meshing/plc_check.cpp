@@ -2,7 +2,10 @@
 
 #include "meshing/plc_check.hpp"
 
+#include <CGAL/Cartesian_converter.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Exact_rational.h>
+#include <CGAL/Simple_cartesian.h>
 #include <CGAL/box_intersection_d.h>
 #include <CGAL/intersections.h>
 
@@ -20,6 +23,9 @@ namespace {
 
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 using P3 = K::Point_3;
+// Exact rational constructions (no lazy, shared state: safe in the worker threads), for the one
+// construction of the check: where two crossing triangles meet, for the message.
+using QK = CGAL::Simple_cartesian<CGAL::Exact_rational>;
 using Box = CGAL::Box_intersection_d::Box_with_info_d<double, 3, Index>;
 
 P3 cg(const Vec3& p) { return {p.x, p.y, p.z}; }
@@ -204,10 +210,17 @@ PlcCheckResult check_plc(const Plc& plc, double tol, size_t max_reported) {
           else if (K::Triangle_3(A[0], A[1], A[2]).has_on(B[i])) { kind = "t_junction"; where = P[b[i]]; }
         }
         if (kind[0] == 'i') {
-          const auto r = CGAL::intersection(K::Triangle_3(A[0], A[1], A[2]), K::Triangle_3(B[0], B[1], B[2]));
+          // Constructed exactly: Epick's inexact intersection of two nearly degenerate triangles can
+          // produce NaN, which CGAL then hands to an exact predicate, and GMP aborts (SIGFPE; found
+          // by the PLC-check fuzzer, test/fuzz/regressions/plc_check/issue_7_nan_intersection).
+          const CGAL::Cartesian_converter<K, QK> exact;
+          const auto r = CGAL::intersection(exact(K::Triangle_3(A[0], A[1], A[2])), exact(K::Triangle_3(B[0], B[1], B[2])));
+          auto to_vec = [](const QK::Point_3& q) {
+            return Vec3{CGAL::to_double(q.x()), CGAL::to_double(q.y()), CGAL::to_double(q.z())};
+          };
           if (r) {
-            if (const P3* p = boost::get<P3>(&*r)) where = {p->x(), p->y(), p->z()};
-            else if (const K::Segment_3* s = boost::get<K::Segment_3>(&*r)) where = {s->source().x(), s->source().y(), s->source().z()};
+            if (const QK::Point_3* p = boost::get<QK::Point_3>(&*r)) where = to_vec(*p);
+            else if (const QK::Segment_3* s = boost::get<QK::Segment_3>(&*r)) where = to_vec(s->source());
           }
         }
       }

@@ -28,7 +28,7 @@ for target in model_parser plc_check; do
   ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     "$build/fuzz/sbrm_fuzz_$target" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=4096 \
     -print_final_stats=1 -artifact_prefix="$crashes/" "$corpus" "${seeds[@]}" 2>&1 | tee "$build/$target.log" |
-    grep -E "^(#[0-9]+.*(DONE|pulse|INITED)|stat::|==[0-9]+==ERROR|SUMMARY|Test unit written|INFO: Seed)" || true
+    grep -E "^(#[0-9]+.*(DONE|INITED)|==[0-9]+==ERROR|SUMMARY|Test unit written|artifact_prefix)"
   rc=${PIPESTATUS[0]}
   set -e
   if [ "$rc" -ne 0 ]; then
