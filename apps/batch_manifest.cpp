@@ -486,12 +486,10 @@ Manifest ManifestParser::parse(const YAML::Node& root, const fs::path& base) {
         continue;
       }
     }
-    // The curves to move: their point lists in the model (control points, or the points of a fit).
-    struct Target { YAML::Node points; std::vector<int> components; };
-    std::vector<std::vector<Target>> targets;  // per perturbation group
+    // The curves to move must be in the model, with interior points (control points, or the
+    // points of a fit) of three numbers each.
     bool bad = false;
     for (const Perturb& p : e.perturb) {
-      targets.emplace_back();
       std::vector<std::string> names;
       const YAML::Node curves = model["curves"];
       if (curves.IsSequence())
@@ -527,7 +525,6 @@ Manifest ManifestParser::parse(const YAML::Node& root, const fs::path& base) {
               bad = true;
               break;
             }
-        targets.back().push_back({pts, p.components});
       }
     }
     for (const auto& [key, value] : e.set)
@@ -602,7 +599,6 @@ Manifest ManifestParser::parse(const YAML::Node& root, const fs::path& base) {
           r.id = run_id(r);
           man.runs.push_back(std::move(r));
         }
-    (void)targets;
   }
   std::set<std::string> seen;
   for (size_t i = 0; i < man.runs.size(); ++i)
