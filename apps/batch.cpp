@@ -184,6 +184,13 @@ json execute_run(const std::string& exe, const RunSpec& r, const fs::path& runs,
   }
   if (tetgen_s > 0) times["tetgen_s"] = tetgen_s;
   json figures = figures_of(dir, r);
+  if (outcome.status == status::kOk && figures.contains("conformity_ok") && figures["conformity_ok"] == false) {
+    // sbrm mesh succeeded, but the mesh's boundary faces do not cover the PLC's facets.
+    outcome.status = status::kMesherError;
+    outcome.code = "conformity";
+    outcome.meaning = "the mesh does not conform to the PLC: its faces do not cover every facet";
+    outcome.message = fmt::format("conformity failed; see mesh.{}/report.json, conformity.surfaces", r.meshers[0]);
+  }
   if (outcome.status == status::kOk && figures.contains("volume_rel_error") && figures["volume_rel_error"].is_number() &&
       figures["volume_rel_error"].get<double>() > kRegionVolumeTolerance) {
     // sbrm mesh succeeded, but the mesher's region labels disagree with the PLC's exact volumes.
