@@ -16,6 +16,7 @@
 #include <exception>
 #include <iostream>
 
+#include "apps/batch.hpp"
 #include "apps/commands.hpp"
 
 int main(int argc, char** argv) {
@@ -71,6 +72,8 @@ int main(int argc, char** argv) {
   quality->add_option("MESH", mesh_file, "mesh file")->required();
   quality->add_option("-o,--output", out, "also write OUT/quality.csv, quality.svg, report.json");
 
+  sbrm::app::BatchCommand batch(app);  // sbrm batch MANIFEST -o OUT [-j N] [--task I | --gather | --emit-slurm]
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -84,6 +87,7 @@ int main(int argc, char** argv) {
     if (*compare) return sbrm::app::compare(model, out);
     if (*run) return sbrm::app::mesh(model, out, mesher, "run");
     if (*simulate) return sbrm::app::mesh(model, out, mesher, "simulate");
+    if (batch.chosen()) return batch.run();
     if (*surface) return sbrm::app::surface(model, patch, out, grid.empty() ? 0 : grid[0], grid.empty() ? 0 : grid[1]);
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";

@@ -2,7 +2,10 @@
 
 #include "meshing/plc_check.hpp"
 
+#include <CGAL/Cartesian_converter.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Exact_rational.h>
+#include <CGAL/Simple_cartesian.h>
 #include <CGAL/box_intersection_d.h>
 #include <CGAL/intersections.h>
 
@@ -20,6 +23,9 @@ namespace {
 
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 using P3 = K::Point_3;
+// Exact rational constructions (no lazy, shared state: safe in the worker threads), for the one
+// construction of the check: where two crossing triangles meet, for the message.
+using QK = CGAL::Simple_cartesian<CGAL::Exact_rational>;
 using Box = CGAL::Box_intersection_d::Box_with_info_d<double, 3, Index>;
 
 P3 cg(const Vec3& p) { return {p.x, p.y, p.z}; }
@@ -79,13 +85,22 @@ PlcCheckResult check_plc(const Plc& plc, double tol, size_t max_reported) {
   };
   // Duplicate points: distinct points closer than the tolerance. Hash grid with cells of 4 x the
   // tolerance: a point's tolerance ball nearly always lies in one cell, so one lookup suffices.
-  {
+  // With no tolerance (the TetGen backend's call) there is nothing to find: a cell size of 0 made
+  // v / cs infinite or NaN and its conversion to an integer undefined (UBSan, issue #7).
+  if (tol > 0) {
     struct Cell { long long i, j, k; bool operator==(const Cell& o) const { return i == o.i && j == o.j && k == o.k; } };
-    struct H { size_t operator()(const Cell& c) const { return std::hash<long long>()(c.i * 73856093LL ^ c.j * 19349663LL ^ c.k * 83492791LL); } };
+    struct H {
+      size_t operator()(const Cell& c) const {  // unsigned: wraps instead of overflowing
+        return std::hash<unsigned long long>()(static_cast<unsigned long long>(c.i) * 73856093ULL ^
+                                               static_cast<unsigned long long>(c.j) * 19349663ULL ^
+                                               static_cast<unsigned long long>(c.k) * 83492791ULL);
+      }
+    };
     const double cs = 4 * tol;
     std::unordered_multimap<Cell, Index, H> grid;
     grid.reserve(P.size());
-    auto idx = [&](double v) { return static_cast<long long>(std::floor(v / cs)); };
+    // Cell indices clamped far inside the range of long long (a tiny tolerance, huge coordinates).
+    auto idx = [&](double v) { return static_cast<long long>(std::clamp(std::floor(v / cs), -1e15, 1e15)); };
     for (size_t i = 0; i < P.size(); ++i) {
       const Vec3& p = P[i];
       for (long long ci = idx(p.x - tol); ci <= idx(p.x + tol); ++ci)
@@ -195,10 +210,17 @@ PlcCheckResult check_plc(const Plc& plc, double tol, size_t max_reported) {
           else if (K::Triangle_3(A[0], A[1], A[2]).has_on(B[i])) { kind = "t_junction"; where = P[b[i]]; }
         }
         if (kind[0] == 'i') {
-          const auto r = CGAL::intersection(K::Triangle_3(A[0], A[1], A[2]), K::Triangle_3(B[0], B[1], B[2]));
+          // Constructed exactly: Epick's inexact intersection of two nearly degenerate triangles can
+          // produce NaN, which CGAL then hands to an exact predicate, and GMP aborts (SIGFPE; found
+          // by the PLC-check fuzzer, test/fuzz/regressions/plc_check/issue_7_nan_intersection).
+          const CGAL::Cartesian_converter<K, QK> exact;
+          const auto r = CGAL::intersection(exact(K::Triangle_3(A[0], A[1], A[2])), exact(K::Triangle_3(B[0], B[1], B[2])));
+          auto to_vec = [](const QK::Point_3& q) {
+            return Vec3{CGAL::to_double(q.x()), CGAL::to_double(q.y()), CGAL::to_double(q.z())};
+          };
           if (r) {
-            if (const P3* p = boost::get<P3>(&*r)) where = {p->x(), p->y(), p->z()};
-            else if (const K::Segment_3* s = boost::get<K::Segment_3>(&*r)) where = {s->source().x(), s->source().y(), s->source().z()};
+            if (const QK::Point_3* p = boost::get<QK::Point_3>(&*r)) where = to_vec(*p);
+            else if (const QK::Segment_3* s = boost::get<QK::Segment_3>(&*r)) where = to_vec(s->source());
           }
         }
       }
@@ -218,7 +240,9 @@ PlcCheckResult check_plc(const Plc& plc, double tol, size_t max_reported) {
   const size_t nthreads = std::clamp<size_t>(std::thread::hardware_concurrency(), 1, 8);
   std::vector<std::vector<std::pair<size_t, PlcProblem>>> found(nthreads);
   {
-    std::vector<std::thread> pool;
+    // jthreads: if starting one fails (EAGAIN under a memory limit), the started ones are joined
+    // while the exception leaves, instead of std::terminate() on a joinable std::thread.
+    std::vector<std::jthread> pool;
     for (size_t w = 0; w < nthreads; ++w)
       pool.emplace_back([&, w] {
         const size_t lo = candidates.size() * w / nthreads, hi = candidates.size() * (w + 1) / nthreads;

@@ -15,7 +15,10 @@
 #include <cmath>
 #include <chrono>
 #include <cstdio>
+#include <csignal>
 #include <cstring>
+#include <new>
+#include <unistd.h>
 #include <fmt/format.h>
 
 #include "core/error.hpp"
@@ -123,7 +126,51 @@ void fill_input(tetgenio& in, const Plc& plc, const TetgenExtras& x) {
 }
 
 // In the child: mesh and send the result.
+Writer* g_child_writer = nullptr;
+
+// In the child, an allocation that fails ends the process with TetGen's own "out of memory" code:
+// TetGen's error path after a failed allocation crashes (see tetgen_mesh), so the failure is
+// reported before TetGen sees it.
+void out_of_memory() {
+  if (g_child_writer) {
+    const std::string m = tetgen_error_meaning(1);
+    g_child_writer->value<std::int32_t>(1);
+    g_child_writer->value<std::int64_t>(static_cast<std::int64_t>(m.size()));
+    g_child_writer->bytes(m.data(), m.size());
+  }
+  ::_exit(0);
+}
+
+// TetGen also allocates with malloc, whose failure the new handler does not see; its error path
+// then crashes. A crash with errno = ENOMEM (a failed allocation sets it; glibc's free keeps it)
+// is reported as TetGen's "out of memory" code; any other crash keeps its signal.
+char g_oom_message[64];
+size_t g_oom_size = 0;
+int g_oom_fd = -1;
+
+extern "C" void crash_handler(int sig) {
+  if (errno == ENOMEM && g_oom_fd >= 0) {
+    [[maybe_unused]] const ssize_t n = ::write(g_oom_fd, g_oom_message, g_oom_size);
+    ::_exit(0);
+  }
+  ::signal(sig, SIG_DFL);
+  ::raise(sig);
+}
+
 void child_main(Writer& w, const Plc& plc, const TetgenExtras& x, const std::string& switches) {
+  g_child_writer = &w;
+  std::set_new_handler(out_of_memory);
+  {
+    const std::string m = tetgen_error_meaning(1);
+    const std::int32_t code = 1;
+    const auto len = static_cast<std::int64_t>(m.size());
+    std::memcpy(g_oom_message, &code, sizeof code);
+    std::memcpy(g_oom_message + sizeof code, &len, sizeof len);
+    std::memcpy(g_oom_message + sizeof code + sizeof len, m.data(), m.size());
+    g_oom_size = sizeof code + sizeof len + m.size();
+    g_oom_fd = w.fd;
+    for (int sig : {SIGSEGV, SIGABRT, SIGBUS}) ::signal(sig, crash_handler);
+  }
   try {
     // Never destroyed: after TetGen throws, ~tetgenio may free what TetGen already freed (seen:
     // SIGSEGV during unwinding). This child process ends with _exit() either way.
