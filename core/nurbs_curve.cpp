@@ -221,6 +221,11 @@ double NurbsCurve::span_length(int /*s*/, double u0, double u1) const {
   struct Frame { double a, b, whole; int depth; };
   double total = 0;
   const double whole = rule(u0, u1);
+  // Coordinates so large that the speed overflows (a control point at 1e166 m: the model is
+  // rejected later, its curve leaves the box) give an infinite length. Without this, inf - inf
+  // never met the tolerance and every span was split to the depth cap: 2^16 rules, seconds per
+  // model (found by the model-parser fuzzer, test/fuzz/regressions/model_parser/issue_7_slow_huge_coordinate).
+  if (!std::isfinite(whole)) return whole;
   const double tol = 1e-14 * std::abs(whole);
   std::vector<Frame> stack{{u0, u1, whole, 0}};
   while (!stack.empty()) {

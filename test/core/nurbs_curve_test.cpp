@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -183,3 +184,15 @@ TEST(NurbsCurve, RejectsInconsistentDefinitions) {
 
 }  // namespace
 }  // namespace sbrm
+
+// issue #7 (fuzzer): a control point far outside any model (1e166 m) overflows the speed; the
+// length is infinite at once instead of after 2^16 subdivisions of every span (0.3 s per curve).
+TEST(NurbsCurve, OverflowingSpeedGivesInfiniteLengthQuickly) {
+  const auto t0 = std::chrono::steady_clock::now();
+  double length = 0;
+  for (int i = 0; i < 100; ++i)
+    length = sbrm::NurbsCurve(2, {{0, 0, 0}, {50, 0, 1e166}, {100, 0, 0}}).length();
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_FALSE(std::isfinite(length));
+  EXPECT_LT(seconds, 2.0) << "100 curves took " << seconds << " s";
+}
