@@ -24,6 +24,7 @@ for target in model_parser plc_check; do
   seeds=("$src/test/fuzz/regressions/$target")
   [ "$target" = model_parser ] && seeds+=("$src/data")
   echo "== $target: $seconds s"
+  touch "$build/$target.start"
   set +e
   ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     "$build/fuzz/sbrm_fuzz_$target" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=4096 \
@@ -31,11 +32,13 @@ for target in model_parser plc_check; do
     grep -E "^(#[0-9]+.*(DONE|INITED)|==[0-9]+==ERROR|SUMMARY|Test unit written|artifact_prefix)"
   rc=${PIPESTATUS[0]}
   set -e
+  slow=$(find "$crashes" -name 'slow-unit-*' -newer "$build/$target.start" | wc -l)
   if [ "$rc" -ne 0 ]; then
     echo "== $target: FAILED (exit $rc); crash inputs in $crashes, log $build/$target.log"
     status=1
   else
     echo "== $target: no crash in $seconds s (corpus $(ls "$corpus" | wc -l) inputs)"
   fi
+  if [ "$slow" -gt 0 ]; then echo "== $target: $slow slow input(s) (slow-unit-*) in $crashes: worth a look"; fi
 done
 exit $status
