@@ -150,7 +150,8 @@ models:
     assert "contorl_points" in got["typo"]["message"], got["typo"]["message"]
     assert "'bottom' and 'horizon' intersect" in got["crossing"]["message"], got["crossing"]["message"]
     assert "time limit" in got["tetgen_too_slow"]["message"], got["tetgen_too_slow"]["message"]
-    assert "simulate" in got["flood_too_slow"]["message"], got["flood_too_slow"]["message"]
+    # (killed in simulate, or already in mesh on a slow machine or under a sanitizer)
+    assert "still running at the run's time limit of 4 s" in got["flood_too_slow"]["message"], got["flood_too_slow"]
     # The killed run's processes are gone, and it took about its limit, not the waterflood's minutes.
     assert processes_in(out) == [], processes_in(out)
     assert 4 <= float(got["flood_too_slow"]["total_s"]) < 20, got["flood_too_slow"]["total_s"]
