@@ -7,11 +7,13 @@
 #   (Y-junctions): they move in x, y and z.
 #   The horizon curves on the box sides move in z only, so they stay on their side planes.
 # The box is 1000 x 500 x 600 m; the horizons lie at z 100..400, the bottom at 0..80 and the top at
-# 450..600: from about 50 m on, curves cross each other on the sides (a side's constrained
-# Delaunay triangulation cannot take them) and patches cross; from about 200 m on, curves leave
-# the box. A healthy pipeline turns every such failure into invalid_model or plc_check_failed,
-# caught before TetGen; never a mesher_error or a crash.
-# Run: build/apps/sbrm batch data/sweeps/paper-perturb.yaml -o out/sweep -j 2   (about 4 minutes)
+# 450..600. Measured (README.md): nothing fails up to 5 m; from 10 m on, curves that leave the
+# Y-junction ends together (c14 and c23, c16 and c19) cross on the sides (a side's constrained
+# Delaunay triangulation cannot take them: invalid_model); from 50 m on, patches cross and regions
+# merge (plc_check_failed); from 200 m on, every variant has curves leaving the box. A healthy
+# pipeline turns every failure into invalid_model or plc_check_failed, caught before TetGen; one
+# variant at 20 m is a mesher_error: region_volumes instead (data/sweeps/regressions/).
+# Run: build/apps/sbrm batch data/sweeps/paper-perturb.yaml -o out/sweep -j 2   (1 to 1.5 minutes)
 # Format: data/README.md, "Batch manifests".
 name: paper-perturb
 stages: [check, mesh]     # no simulate: a paper-model waterflood takes minutes
