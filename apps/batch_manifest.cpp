@@ -17,6 +17,7 @@
 
 #include "core/error.hpp"
 #include "core/model.hpp"
+#include "core/yaml_text.hpp"
 
 namespace sbrm::app::batch {
 
@@ -54,21 +55,7 @@ const std::vector<std::string> kLaterStages = {};
 
 using Keys = std::vector<std::string>;
 
-std::string join(const std::vector<std::string>& v, const char* sep = ", ") {
-  std::string s;
-  for (size_t i = 0; i < v.size(); ++i) s += (i ? sep : "") + v[i];
-  return s;
-}
-
-std::string kind_of(const YAML::Node& n) {
-  switch (n.Type()) {
-    case YAML::NodeType::Null: return "nothing (null)";
-    case YAML::NodeType::Scalar: return fmt::format("the value '{}'", n.Scalar());
-    case YAML::NodeType::Sequence: return fmt::format("a list of {} items", n.size());
-    case YAML::NodeType::Map: return "a mapping";
-    default: return "nothing";
-  }
-}
+std::string kind_of(const YAML::Node& n) { return yaml_kind(n); }
 
 // splitmix64: the seed of a variant's generator from the manifest seed and the variant.
 std::uint64_t splitmix64(std::uint64_t x) {

@@ -14,6 +14,7 @@
 
 #include "core/model.hpp"
 #include "core/nurbs_fit.hpp"
+#include "core/yaml_text.hpp"
 
 namespace sbrm {
 namespace {
@@ -52,21 +53,7 @@ std::string nearest(std::string_view word, const std::vector<std::string>& candi
   return best_d <= limit ? best : std::string();
 }
 
-std::string join(const std::vector<std::string>& v, const char* sep = ", ") {
-  std::string s;
-  for (size_t i = 0; i < v.size(); ++i) s += (i ? sep : "") + v[i];
-  return s;
-}
-
-std::string kind_of(const YAML::Node& n) {
-  switch (n.Type()) {
-    case YAML::NodeType::Null: return "nothing (null)";
-    case YAML::NodeType::Scalar: return fmt::format("the value '{}'", n.Scalar());
-    case YAML::NodeType::Sequence: return fmt::format("a list of {} items", n.size());
-    case YAML::NodeType::Map: return "a mapping";
-    default: return "nothing";
-  }
-}
+std::string kind_of(const YAML::Node& n) { return yaml_kind(n); }
 
 std::string fmt_point(const Vec3& p) { return fmt::format("({:g}, {:g}, {:g})", p.x, p.y, p.z); }
 
@@ -818,6 +805,22 @@ Model parse_model(const std::string& text, const std::string& file) {
   }
   if (!p.diags.empty()) throw InvalidInput(std::move(p.diags));
   return m;
+}
+
+std::string yaml_kind(const YAML::Node& n) {
+  switch (n.Type()) {
+    case YAML::NodeType::Null: return "nothing (null)";
+    case YAML::NodeType::Scalar: return fmt::format("the value '{}'", n.Scalar());
+    case YAML::NodeType::Sequence: return fmt::format("a list of {} items", n.size());
+    case YAML::NodeType::Map: return "a mapping";
+    default: return "nothing";
+  }
+}
+
+std::string join(const std::vector<std::string>& v, const char* sep) {
+  std::string s;
+  for (size_t i = 0; i < v.size(); ++i) s += (i ? sep : "") + v[i];
+  return s;
 }
 
 std::string nearest_name(std::string_view word, const std::vector<std::string>& candidates) {
