@@ -326,6 +326,15 @@ int mesh(const std::string& path, const std::string& out_dir, const std::string&
         std::cout << fmt::format("  Buckley-Leverett L1 error {:.4g} m (front at {:.4g} m)\n", sim["l1_error_m"].get<double>(),
                                  sim["buckley_leverett"]["front_position_m"].get<double>());
     }
+    // TetGen keeps the PLC exactly: its region volumes match the exact PLC volumes to ~1e-14 and its
+    // faces cover every facet. When they do not, the mesh is wrong somewhere (seen: tets in the
+    // wrong region where two surfaces lie micrometres apart) and the user must hear it.
+    if (mesher == "tetgen" && (worst_rel > 1e-9 || !conf.ok(conf_area_tol)))
+      std::cerr << fmt::format("warning: {}: the TetGen mesh does not reproduce the model exactly (worst region volume "
+                               "error {:.2e}, conformity {}): tets may carry the wrong region where surfaces nearly "
+                               "touch; mesh.tetgen.keep_surface: true (TetGen -Y) keeps the surfaces as they are; "
+                               "see report.json mesh.regions and conformity\n",
+                               path, worst_rel, conf.ok(conf_area_tol) ? "ok" : "failed");
     std::cout << "sbrm " << command << " " << path << " -> " << out_dir << "\n";
     print_model_line(m);
     print_plc_lines(st);

@@ -123,3 +123,16 @@ if(SBRM_TEST_SLURM)
                    ${CMAKE_CURRENT_BINARY_DIR}/batch_slurm)
   set_tests_properties(batch.slurm PROPERTIES TIMEOUT 1200 LABELS slurm)
 endif()
+
+# A TetGen mesh that misses the exact region volumes is announced (the sweep variant where TetGen
+# puts tets in the wrong region, measured against vertical rays by batch.wrong_regions); the
+# paper's own model is the control.
+add_test(NAME mesh.warns_when_tetgen_misses_the_volumes
+         COMMAND sbrm mesh ${PROJECT_SOURCE_DIR}/data/sweeps/regressions/paper_a20_v8_wrong_regions.yaml
+                 -o ${CMAKE_CURRENT_BINARY_DIR}/warn_wrong_regions)
+set_tests_properties(mesh.warns_when_tetgen_misses_the_volumes PROPERTIES
+                     PASS_REGULAR_EXPRESSION "the TetGen mesh does not reproduce the model exactly")
+add_test(NAME mesh.no_warning_on_the_paper_model
+         COMMAND sbrm mesh ${PROJECT_SOURCE_DIR}/data/paper/model.yaml -o ${CMAKE_CURRENT_BINARY_DIR}/warn_paper)
+set_tests_properties(mesh.no_warning_on_the_paper_model PROPERTIES
+                     PASS_REGULAR_EXPRESSION "conformity ok" FAIL_REGULAR_EXPRESSION "does not reproduce")
