@@ -103,11 +103,31 @@ double seconds(std::chrono::steady_clock::time_point a) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count();
 }
 
-void BM_PressureLdlt(benchmark::State& state) {
-  const Case& c = paper_case(static_cast<double>(state.range(0)));
+// The system of the benchmark's mesh (its range(0): the maximum tet volume, 0 = default).
+struct PressureSystem {
+  const Case& c;
   Eigen::SparseMatrix<double> A;
   Eigen::VectorXd b;
-  system(c, A, b);
+};
+
+PressureSystem pressure_system(const benchmark::State& state) {
+  PressureSystem s{paper_case(static_cast<double>(state.range(0))), {}, {}};
+  system(s.c, s.A, s.b);
+  s.A.makeCompressed();
+  return s;
+}
+
+// The counters every solver reports: size and the true relative residual of its solution.
+void report_solution(benchmark::State& state, const PressureSystem& s, const Eigen::VectorXd& x) {
+  state.counters["unknowns"] = static_cast<double>(s.A.rows());
+  state.counters["tets"] = static_cast<double>(s.c.mesh.tets.size());
+  state.counters["residual"] = (s.A * x - s.b).norm() / s.b.norm();
+}
+
+void BM_PressureLdlt(benchmark::State& state) {
+  const PressureSystem sys = pressure_system(state);
+  const auto& A = sys.A;
+  const auto& b = sys.b;
   for (auto _ : state) {
     auto t0 = std::chrono::steady_clock::now();
     Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
@@ -119,22 +139,19 @@ void BM_PressureLdlt(benchmark::State& state) {
     t0 = std::chrono::steady_clock::now();
     const Eigen::VectorXd x = ldlt.solve(b);
     const double solve = seconds(t0);
-    state.counters["unknowns"] = static_cast<double>(A.rows());
-    state.counters["tets"] = static_cast<double>(c.mesh.tets.size());
+    report_solution(state, sys, x);
     state.counters["analyse_s"] = analyse;
     state.counters["factor_s"] = factor;
     state.counters["solve_s"] = solve;
     state.counters["per_step_s"] = factor + solve;  // the symbolic analysis is reused across steps
-    state.counters["residual"] = (A * x - b).norm() / b.norm();
   }
 }
 BENCHMARK(BM_PressureLdlt)->Arg(0)->Arg(580)->Iterations(1)->Unit(benchmark::kSecond);
 
 void BM_PressureCgIc(benchmark::State& state) {
-  const Case& c = paper_case(static_cast<double>(state.range(0)));
-  Eigen::SparseMatrix<double> A;
-  Eigen::VectorXd b;
-  system(c, A, b);
+  const PressureSystem sys = pressure_system(state);
+  const auto& A = sys.A;
+  const auto& b = sys.b;
   for (auto _ : state) {
     auto t0 = std::chrono::steady_clock::now();
     Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper, Eigen::IncompleteCholesky<double>> cg;
@@ -144,11 +161,10 @@ void BM_PressureCgIc(benchmark::State& state) {
     t0 = std::chrono::steady_clock::now();
     const Eigen::VectorXd x = cg.solve(b);
     const double solve = seconds(t0);
-    state.counters["unknowns"] = static_cast<double>(A.rows());
+    report_solution(state, sys, x);
     state.counters["setup_s"] = setup;
     state.counters["solve_s"] = solve;
     state.counters["iterations"] = static_cast<double>(cg.iterations());
-    state.counters["residual"] = (A * x - b).norm() / b.norm();
   }
 }
 BENCHMARK(BM_PressureCgIc)->Arg(0)->Arg(580)->Iterations(1)->Unit(benchmark::kSecond);
@@ -157,11 +173,9 @@ BENCHMARK(BM_PressureCgIc)->Arg(0)->Arg(580)->Iterations(1)->Unit(benchmark::kSe
 // hypre BoomerAMG (HMIS, ext+i interpolation, l1 Gauss-Seidel) as the preconditioner of CG, as
 // sbrm's pressure solver uses it ("amg", and "auto" on large systems).
 void BM_PressureAmg(benchmark::State& state) {
-  const Case& c = paper_case(static_cast<double>(state.range(0)));
-  Eigen::SparseMatrix<double> A;
-  Eigen::VectorXd b;
-  system(c, A, b);
-  A.makeCompressed();
+  const PressureSystem sys = pressure_system(state);
+  const auto& A = sys.A;
+  const auto& b = sys.b;
   for (auto _ : state) {
     auto t0 = std::chrono::steady_clock::now();
     AmgCg amg;
@@ -172,13 +186,11 @@ void BM_PressureAmg(benchmark::State& state) {
     t0 = std::chrono::steady_clock::now();
     const size_t it = amg.solve(b.data(), x.data(), 1e-8);
     const double solve = seconds(t0);
-    state.counters["unknowns"] = static_cast<double>(A.rows());
-    state.counters["tets"] = static_cast<double>(c.mesh.tets.size());
+    report_solution(state, sys, x);
     state.counters["setup_s"] = setup;
     state.counters["solve_s"] = solve;
     state.counters["total_s"] = setup + solve;
     state.counters["iterations"] = static_cast<double>(it);
-    state.counters["residual"] = (A * x - b).norm() / b.norm();
     // One sparse matrix-vector product, the unit of work of every iterative solver: the solve in
     // these units says how much is the machine and how much the method.
     Eigen::VectorXd y(A.rows());
