@@ -12,6 +12,7 @@
 #include "meshing/curve_sampling.hpp"
 #include "meshing/surface_assembly.hpp"
 #include "meshing/surface_fidelity.hpp"
+#include "test/meshing/unit_cube_plc.hpp"
 
 namespace sbrm {
 namespace {
@@ -24,13 +25,7 @@ Plc model_plc(const Model& m) { return build_plc(m, build_surface_mesh(m, sample
 
 // The unit cube as 12 outward triangles, one surface, one region inside.
 Plc cube() {
-  Plc p;
-  p.points = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
-  p.triangles = {{0, 2, 1}, {0, 3, 2}, {4, 5, 6}, {4, 6, 7}, {0, 1, 5}, {0, 5, 4},
-                 {1, 2, 6}, {1, 6, 5}, {2, 3, 7}, {2, 7, 6}, {3, 0, 4}, {3, 4, 7}};
-  p.surfaces = {{"cube", SurfaceKind::Side, 0}};
-  p.triangle_surface.assign(12, 0);
-  for (size_t t = 0; t < 12; ++t) p.triangle_facet.push_back(static_cast<Index>(t));
+  Plc p = test::unit_cube_plc("cube");
   p.triangle_regions.assign(12, {kOutside, 0});  // outward normals: outside in front, the region behind
   p.seeds = {{0.5, 0.5, 0.5}};
   p.region_names = {"inside"};

@@ -10,6 +10,7 @@
 #include "meshing/curve_sampling.hpp"
 #include "meshing/surface_assembly.hpp"
 #include "meshing/wells.hpp"
+#include "test/meshing/unit_cube_plc.hpp"
 
 namespace sbrm {
 namespace {
@@ -23,20 +24,15 @@ Model load(const char* rel) { return read_model(std::string(SBRM_SOURCE_DIR) + "
 
 // A unit box as 12 triangles (outward) plus extra triangles given as point triples.
 Plc box_plc(const std::vector<std::array<Vec3, 3>>& extra, const std::vector<std::string>& names) {
-  Plc p;
-  p.points = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}};
-  p.triangles = {{0, 2, 1}, {0, 3, 2}, {4, 5, 6}, {4, 6, 7}, {0, 1, 5}, {0, 5, 4},
-                 {1, 2, 6}, {1, 6, 5}, {2, 3, 7}, {2, 7, 6}, {3, 0, 4}, {3, 4, 7}};
-  p.surfaces = {{"box", SurfaceKind::Side, 0}};
-  p.triangle_surface.assign(12, 0);
+  Plc p = test::unit_cube_plc("box");
   for (size_t e = 0; e < extra.size(); ++e) {
     const Index base = static_cast<Index>(p.points.size());
     for (const Vec3& v : extra[e]) p.points.push_back(v);
     p.triangles.push_back({base, base + 1, base + 2});
     p.surfaces.push_back({names[e], SurfaceKind::Patch, static_cast<Index>(e)});
     p.triangle_surface.push_back(static_cast<int>(e) + 1);
+    p.triangle_facet.push_back(static_cast<Index>(p.triangles.size()) - 1);
   }
-  for (size_t t = 0; t < p.triangles.size(); ++t) p.triangle_facet.push_back(static_cast<Index>(t));
   p.seeds = {{0.1, 0.1, 0.1}};
   p.region_names = {"inside"};
   return p;
