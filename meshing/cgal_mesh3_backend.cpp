@@ -91,7 +91,6 @@ Patches make_patches(const Plc& plc) {
       polys.push_back(f);
     }
     const auto before = polys;
-    const std::size_t n_before = pts.size();
     namespace PMP = CGAL::Polygon_mesh_processing;
     PMP::orient_polygon_soup(pts, polys);  // duplicates non-manifold vertices; may flip faces
     // Which way did the faces end up? Compare each face's normal with the PLC triangle's.
@@ -102,7 +101,6 @@ Patches make_patches(const Plc& plc) {
       const auto n1 = CGAL::normal(pos(polys[i][0]), pos(polys[i][1]), pos(polys[i][2]));
       (n0 * n1 > 0 ? same : flipped)++;
     }
-    (void)n_before;
     if (same != 0 && flipped != 0)
       throw MeshingFailed(fmt::format("the part of surface '{}' between {} and {} is not consistently orientable",
                                       plc.surface_name(key[0]), key[1] < 0 ? "outside" : plc.region_names[key[1]],

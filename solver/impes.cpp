@@ -216,13 +216,6 @@ FlowResult run_impes(const TetMesh& m, const DualMesh& d, const FlowProblem& pb,
     const double vol = tet_volume(m.points[v[0]], m.points[v[1]], m.points[v[2]], m.points[v[3]]);
     for (Index k : v) pore[k] += 0.25 * vol * pb.porosity[t];
   }
-  // Largest slope of the fractional flow on [S_iw, 1]: it bounds the explicit step.
-  double dfmax = 0;
-  for (int k = 0; k < 2000; ++k) {
-    const double s0 = pb.relperm.swi + (1 - pb.relperm.swi) * k / 2000.0, s1 = pb.relperm.swi + (1 - pb.relperm.swi) * (k + 1) / 2000.0;
-    dfmax = std::max(dfmax, (mob.fw(s1) - mob.fw(s0)) / (s1 - s0));
-  }
-  dfmax *= 1.05;  // the secant slope on a 1/2000 grid, with a margin for the true maximum
   std::vector<double>& sw = r.sw;
   sw.assign(np, pb.initial_sw);
   std::vector<double>& p = r.pressure;
@@ -269,7 +262,6 @@ FlowResult run_impes(const TetMesh& m, const DualMesh& d, const FlowProblem& pb,
     const int l = std::bit_width(static_cast<unsigned>(kb - ka + 1)) - 1;
     return std::max(table[l][ka], table[l][kb - (1 << l) + 1]);
   };
-  (void)dfmax;
   if (snapshot) snapshot({0.0, &p, &sw});
   int next_output = 1;
   double t = 0;
