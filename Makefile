@@ -8,7 +8,7 @@ JOBS  ?= $(shell nproc 2>/dev/null || echo 2)
 OUT   ?= out/paper
 CMAKE_FLAGS ?=
 
-.PHONY: all deps configure build demo test bench bench-plc clean
+.PHONY: all deps configure build demo test bench bench-plc clean format check-format
 
 all: build
 
@@ -39,3 +39,10 @@ clean:
 # Our exact PLC check against `tetgen -d` on a generated ~190k-triangle layered PLC.
 bench-plc: build
 	bash test/bench/plc_check_vs_tetgen.sh $(BUILD)
+
+# Applies .clang-format to every C++ file of ours; check-format is what .ci/run checks.
+format:
+	git ls-files '*.cpp' '*.hpp' '*.h' | xargs clang-format -i
+
+check-format:
+	@bash scripts/check-format.sh

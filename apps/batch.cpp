@@ -10,13 +10,13 @@
 
 #include "apps/batch.hpp"
 
+#include <fmt/format.h>
 #include <signal.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <chrono>
 #include <cstdlib>
-#include <fmt/format.h>
 #include <fstream>
 #include <iostream>
 #include <mutex>
@@ -148,7 +148,8 @@ json execute_run(const std::string& exe, const RunSpec& r, const fs::path& runs,
   bool stop = false;
   for (const StageDef& st : stage_table()) {
     if (stop || std::find(r.stages.begin(), r.stages.end(), st.name) == r.stages.end()) continue;
-    const std::vector<std::string> meshers = st.per_mesher ? r.meshers : std::vector<std::string>{r.meshers.front()};
+    const std::vector<std::string> meshers =
+        st.per_mesher ? r.meshers : std::vector<std::string>{r.meshers.front()};
     for (const std::string& mesher : meshers) {
       const std::string folder = stage_folder(st, mesher);
       ProcessResult p;
@@ -156,8 +157,8 @@ json execute_run(const std::string& exe, const RunSpec& r, const fs::path& runs,
         p.started = true;
         p.timed_out = true;
       } else {
-        p = run_process(exe, st.args(mesher), dir, dir / "logs" / (folder + ".out"), dir / "logs" / (folder + ".err"),
-                        {left(), r.limits.memory_mb}, &g_cancel);
+        p = run_process(exe, st.args(mesher), dir, dir / "logs" / (folder + ".out"),
+                        dir / "logs" / (folder + ".err"), {left(), r.limits.memory_mb}, &g_cancel);
       }
       if (p.cancelled) {
         fs::remove_all(dir, ec);
@@ -167,10 +168,14 @@ json execute_run(const std::string& exe, const RunSpec& r, const fs::path& runs,
       const nlohmann::json report = read_json(dir / folder / "report.json");
       const Outcome o = classify_stage(st.name, p, read_text(dir / "logs" / (folder + ".err")), report,
                                        r.limits.time_s, r.limits.memory_mb);
-      stages.push_back({{"stage", st.name}, {"mesher", st.per_mesher ? mesher : ""}, {"folder", folder},
+      stages.push_back({{"stage", st.name},
+                        {"mesher", st.per_mesher ? mesher : ""},
+                        {"folder", folder},
                         {"exit_code", p.exited ? json(p.exit_code) : json(nullptr)},
                         {"signal", p.signal ? json(signal_name(p.signal)) : json(nullptr)},
-                        {"status", o.status}, {"seconds", p.seconds}, {"max_rss_mb", p.max_rss_mb}});
+                        {"status", o.status},
+                        {"seconds", p.seconds},
+                        {"max_rss_mb", p.max_rss_mb}});
       const std::string tkey = std::string(st.name) + "_s";
       times[tkey] = times.value(tkey, 0.0) + p.seconds;
       if (report.is_object() && report.contains("timings") && report["timings"].contains("tetgen_s"))
@@ -187,12 +192,14 @@ json execute_run(const std::string& exe, const RunSpec& r, const fs::path& runs,
   // TetGen keeps the surfaces exactly, so a volume or conformity mismatch is a mesher error; CGAL
   // Mesh_3 approximates curved surfaces (its figures are in the summary, not a failure).
   const bool exact_mesher = !r.meshers.empty() && r.meshers[0] == "tetgen";
-  if (exact_mesher && outcome.status == status::kOk && figures.contains("conformity_ok") && figures["conformity_ok"] == false) {
+  if (exact_mesher && outcome.status == status::kOk && figures.contains("conformity_ok") &&
+      figures["conformity_ok"] == false) {
     // sbrm mesh succeeded, but the mesh's boundary faces do not cover the PLC's facets.
     outcome.status = status::kMesherError;
     outcome.code = "conformity";
     outcome.meaning = "the mesh does not conform to the PLC: its faces do not cover every facet";
-    outcome.message = fmt::format("conformity failed; see mesh.{}/report.json, conformity.surfaces", r.meshers[0]);
+    outcome.message =
+        fmt::format("conformity failed; see mesh.{}/report.json, conformity.surfaces", r.meshers[0]);
   }
   if (exact_mesher && outcome.status == status::kOk && figures.contains("volume_rel_error") &&
       figures["volume_rel_error"].is_number() &&
@@ -200,10 +207,12 @@ json execute_run(const std::string& exe, const RunSpec& r, const fs::path& runs,
     // sbrm mesh succeeded, but the mesher's region labels disagree with the PLC's exact volumes.
     outcome.status = status::kMesherError;
     outcome.code = "region_volumes";
-    outcome.meaning = "the mesh's region volumes differ from the exact PLC volumes: tets carry the wrong region";
-    outcome.message = fmt::format("worst region volume error {:.3g} relative to the exact PLC volumes (healthy meshes: "
-                                  "about 1e-14; the limit is {:g}); see mesh.{}/report.json, mesh.regions",
-                                  figures["volume_rel_error"].get<double>(), kRegionVolumeTolerance, r.meshers[0]);
+    outcome.meaning =
+        "the mesh's region volumes differ from the exact PLC volumes: tets carry the wrong region";
+    outcome.message = fmt::format(
+        "worst region volume error {:.3g} relative to the exact PLC volumes (healthy meshes: "
+        "about 1e-14; the limit is {:g}); see mesh.{}/report.json, mesh.regions",
+        figures["volume_rel_error"].get<double>(), kRegionVolumeTolerance, r.meshers[0]);
   }
   if (r.keep_reports_only) {  // keep: reports: every stage folder keeps its report.json only
     std::vector<fs::path> drop;
@@ -225,16 +234,21 @@ json execute_run(const std::string& exe, const RunSpec& r, const fs::path& runs,
   res["figures"] = figures;
   res["times"] = times;
   res["stages"] = stages;
-  res["spec"] = {{"model", r.model}, {"label", r.label},
+  res["spec"] = {{"model", r.model},
+                 {"label", r.label},
                  {"amplitude_m", r.amplitude ? json(*r.amplitude) : json(nullptr)},
                  {"variant", r.variant ? json(*r.variant) : json(nullptr)},
                  {"mesh_size_m", r.mesh_size ? json(*r.mesh_size) : json(nullptr)},
-                 {"generated_model", r.generated}, {"stages", r.stages}, {"meshers", r.meshers},
+                 {"generated_model", r.generated},
+                 {"stages", r.stages},
+                 {"meshers", r.meshers},
                  {"limits", {{"time_s", r.limits.time_s}, {"memory_mb", r.limits.memory_mb}}}};
   res["host"] = host_name();
   if (const char* job = std::getenv("SLURM_ARRAY_JOB_ID"))  // run as a task of a Slurm array
-    res["slurm"] = {{"array_job_id", job}, {"array_task_id", std::getenv("SLURM_ARRAY_TASK_ID") ? std::getenv("SLURM_ARRAY_TASK_ID") : ""},
-                    {"job_id", std::getenv("SLURM_JOB_ID") ? std::getenv("SLURM_JOB_ID") : ""}};
+    res["slurm"] = {
+        {"array_job_id", job},
+        {"array_task_id", std::getenv("SLURM_ARRAY_TASK_ID") ? std::getenv("SLURM_ARRAY_TASK_ID") : ""},
+        {"job_id", std::getenv("SLURM_JOB_ID") ? std::getenv("SLURM_JOB_ID") : ""}};
   res["reproduce"] = fmt::format("cd {} && sbrm check model.yaml", final_dir.string());
   write_text_file(dir / "result.json", res.dump(2) + "\n");  // last: its presence says the run is complete
   fs::rename(dir, final_dir, ec);
@@ -253,12 +267,13 @@ json execute_run(const std::string& exe, const RunSpec& r, const fs::path& runs,
 
 std::string clock_text(double s) {
   const long t = std::lround(s);
-  return t >= 3600 ? fmt::format("{}:{:02}:{:02}", t / 3600, t / 60 % 60, t % 60) : fmt::format("{}:{:02}", t / 60, t % 60);
+  return t >= 3600 ? fmt::format("{}:{:02}:{:02}", t / 3600, t / 60 % 60, t % 60)
+                   : fmt::format("{}:{:02}", t / 60, t % 60);
 }
 
 // Runs `todo` (indices into m.runs) with `jobs` workers at a time; progress on stderr.
-int run_all(const Manifest& m, const std::vector<size_t>& todo, const fs::path& runs, int jobs, size_t already,
-            size_t already_failed) {
+int run_all(const Manifest& m, const std::vector<size_t>& todo, const fs::path& runs, int jobs,
+            size_t already, size_t already_failed) {
   const std::string exe = self_exe();
   std::atomic<size_t> next{0};
   std::mutex mu;
@@ -270,7 +285,8 @@ int run_all(const Manifest& m, const std::vector<size_t>& todo, const fs::path& 
     const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const size_t left = todo.size() - done - running;
     std::string eta = "";
-    if (done > 0 && !final) eta = fmt::format(", about {} to go", clock_text(el / done * (left + running * 0.5)));
+    if (done > 0 && !final)
+      eta = fmt::format(", about {} to go", clock_text(el / done * (left + running * 0.5)));
     std::cerr << fmt::format("{}sbrm batch: {}/{} done ({} failed), {} running, {} left{}; {} elapsed{}{}",
                              tty ? "\r" : "", done + already, todo.size() + already, failed, running, left,
                              already ? fmt::format(" ({} done before)", already) : "", clock_text(el), eta,
@@ -312,7 +328,8 @@ int run_all(const Manifest& m, const std::vector<size_t>& todo, const fs::path& 
       std::lock_guard lk(mu);
       if (done + (error.empty() ? 0 : todo.size()) >= todo.size() || (g_cancel.load() && running == 0)) break;
       const auto now = std::chrono::steady_clock::now();
-      if (tty ? now - last > std::chrono::milliseconds(500) : (done != last_done && now - last > std::chrono::seconds(5))) {
+      if (tty ? now - last > std::chrono::milliseconds(500)
+              : (done != last_done && now - last > std::chrono::seconds(5))) {
         progress(false);
         last = now;
         last_done = done;
@@ -347,17 +364,20 @@ int emit_slurm(const Manifest& m, const fs::path& out, int jobs) {
     time_s = std::max(time_s, m.runs[i].limits.time_s);
     memory_mb = std::max(memory_mb, m.runs[i].limits.memory_mb);
   }
-  const std::string exe = shell_quote(self_exe()), man = shell_quote(fs::absolute(m.file).lexically_normal().string()),
+  const std::string exe = shell_quote(self_exe()),
+                    man = shell_quote(fs::absolute(m.file).lexically_normal().string()),
                     o = shell_quote(fs::absolute(out).lexically_normal().string());
   const std::string name = m.name.empty() ? fs::path(m.file).stem().string() : m.name;
   const long minutes = std::lround(std::ceil(time_s * 1.1 / 60.0)) + 1;
   std::string s = "#!/bin/bash\n";
-  s += fmt::format("# Written by `sbrm batch {} -o {} --emit-slurm`: one array task per distinct run ({} runs).\n",
-                   m.file, out.string(), m.distinct.size());
+  s += fmt::format(
+      "# Written by `sbrm batch {} -o {} --emit-slurm`: one array task per distinct run ({} runs).\n", m.file,
+      out.string(), m.distinct.size());
   s += "# Submit: sbatch --parsable THIS; then, when it is done: sbrm batch MANIFEST -o OUT --gather\n";
   s += "# (or submit gather.sbatch with --dependency=afterany:JOBID).\n";
   s += fmt::format("#SBATCH --job-name=sbrm-{}\n", name);
-  s += fmt::format("#SBATCH --array=0-{}{}\n", m.distinct.size() - 1, jobs > 1 ? fmt::format("%{}", jobs) : "");
+  s += fmt::format("#SBATCH --array=0-{}{}\n", m.distinct.size() - 1,
+                   jobs > 1 ? fmt::format("%{}", jobs) : "");
   s += fmt::format("#SBATCH --output={}/task-%a.out\n", fs::absolute(dir).lexically_normal().string());
   s += fmt::format("#SBATCH --error={}/task-%a.err\n", fs::absolute(dir).lexically_normal().string());
   s += "#SBATCH --ntasks=1\n#SBATCH --cpus-per-task=1\n";
@@ -367,7 +387,8 @@ int emit_slurm(const Manifest& m, const fs::path& out, int jobs) {
   s += fmt::format("exec {} batch {} -o {} --task \"$SLURM_ARRAY_TASK_ID\"\n", exe, man, o);
   write_text_file(dir / "batch.sbatch", s);
   std::string g = "#!/bin/bash\n";
-  g += "# Written by sbrm batch --emit-slurm: builds OUT/summary.csv and summary.json from the task folders.\n";
+  g += "# Written by sbrm batch --emit-slurm: builds OUT/summary.csv and summary.json from the task "
+       "folders.\n";
   g += fmt::format("#SBATCH --job-name=sbrm-{}-gather\n", name);
   g += fmt::format("#SBATCH --output={}/gather.out\n", fs::absolute(dir).lexically_normal().string());
   g += "#SBATCH --ntasks=1\n#SBATCH --cpus-per-task=1\n#SBATCH --time=10\n";
@@ -376,26 +397,34 @@ int emit_slurm(const Manifest& m, const fs::path& out, int jobs) {
   write_text_file(dir / "gather.sbatch", g);
   std::cout << fmt::format("sbrm batch {}: {} distinct runs as a Slurm array\n", m.file, m.distinct.size());
   std::cout << fmt::format("  wrote     {}/batch.sbatch, {}/gather.sbatch\n", dir.string(), dir.string());
-  std::cout << fmt::format("  submit    JOB=$(sbatch --parsable {}/batch.sbatch) && sbatch --dependency=afterany:$JOB "
-                           "{}/gather.sbatch\n", dir.string(), dir.string());
+  std::cout << fmt::format(
+      "  submit    JOB=$(sbatch --parsable {}/batch.sbatch) && sbatch --dependency=afterany:$JOB "
+      "{}/gather.sbatch\n",
+      dir.string(), dir.string());
   return 0;
 }
 
 }  // namespace
 
 BatchCommand::BatchCommand(CLI::App& app) {
-  cmd_ = app.add_subcommand("batch", "Run many models or a perturbation sweep (a manifest), each run in its own worker "
-                                     "process with time and memory limits; resumable; OUT/summary.csv, summary.json");
-  cmd_->add_option("MANIFEST", manifest_, "batch manifest (YAML; data/README.md, Batch manifests)")->required();
-  cmd_->add_option("-o,--output", out_, "output folder: OUT/runs/ID/ per run, OUT/summary.csv, OUT/summary.json")
+  cmd_ =
+      app.add_subcommand("batch",
+                         "Run many models or a perturbation sweep (a manifest), each run in its own worker "
+                         "process with time and memory limits; resumable; OUT/summary.csv, summary.json");
+  cmd_->add_option("MANIFEST", manifest_, "batch manifest (YAML; data/README.md, Batch manifests)")
+      ->required();
+  cmd_->add_option("-o,--output", out_,
+                   "output folder: OUT/runs/ID/ per run, OUT/summary.csv, OUT/summary.json")
       ->required();
   cmd_->add_option("-j,--jobs", jobs_, "runs at a time (with --emit-slurm: array tasks at a time)")
       ->check(CLI::PositiveNumber);
   auto* t = cmd_->add_option("--task", task_, "run only distinct run I (0-based; a Slurm array task)")
                 ->check(CLI::NonNegativeNumber);
-  auto* g = cmd_->add_flag("--gather", gather_, "only build the summaries from OUT/runs (after a Slurm array)");
-  auto* e = cmd_->add_flag("--emit-slurm", emit_slurm_, "write OUT/slurm/batch.sbatch (an array, a task per run) and "
-                                                        "OUT/slurm/gather.sbatch");
+  auto* g =
+      cmd_->add_flag("--gather", gather_, "only build the summaries from OUT/runs (after a Slurm array)");
+  auto* e = cmd_->add_flag("--emit-slurm", emit_slurm_,
+                           "write OUT/slurm/batch.sbatch (an array, a task per run) and "
+                           "OUT/slurm/gather.sbatch");
   t->excludes(g)->excludes(e);
   g->excludes(e);
 }
@@ -418,8 +447,8 @@ int BatchCommand::run() const {
     size_t already = 0;
     if (task_ >= 0) {
       if (static_cast<size_t>(task_) >= m.distinct.size())
-        throw InvalidInput(fmt::format("--task {}: the manifest {} has {} distinct runs (tasks 0..{})", task_, manifest_,
-                                       m.distinct.size(), m.distinct.size() - 1));
+        throw InvalidInput(fmt::format("--task {}: the manifest {} has {} distinct runs (tasks 0..{})", task_,
+                                       manifest_, m.distinct.size(), m.distinct.size() - 1));
       todo.push_back(m.distinct[task_]);
     } else {
       todo = m.distinct;
@@ -434,10 +463,11 @@ int BatchCommand::run() const {
       } else {
         left.push_back(i);
       }
-    std::cerr << fmt::format("sbrm batch {}: {} rows, {} distinct runs; {} with a result already, {} to run{}\n",
-                             manifest_, m.runs.size(), m.distinct.size(), already, left.size(),
-                             task_ >= 0 ? fmt::format(" (task {})", task_) : "");
-    struct sigaction sa{};
+    std::cerr << fmt::format(
+        "sbrm batch {}: {} rows, {} distinct runs; {} with a result already, {} to run{}\n", manifest_,
+        m.runs.size(), m.distinct.size(), already, left.size(),
+        task_ >= 0 ? fmt::format(" (task {})", task_) : "");
+    struct sigaction sa {};
     sa.sa_handler = on_stop_signal;
     ::sigaction(SIGINT, &sa, nullptr);
     ::sigaction(SIGTERM, &sa, nullptr);

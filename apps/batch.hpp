@@ -6,7 +6,6 @@
 /// OUT/summary.csv and OUT/summary.json; the same manifest as a Slurm job array.
 
 #include <CLI/CLI.hpp>
-
 #include <string>
 
 namespace sbrm::app {

@@ -3,12 +3,12 @@
 
 #include "apps/batch_manifest.hpp"
 
+#include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fmt/format.h>
 #include <fstream>
 #include <map>
 #include <random>
@@ -30,7 +30,9 @@ namespace {
 // model.yaml. `compare` meshes with both meshers itself (sbrm compare), so it runs once.
 const StageDef kStages[] = {
     {"check", false, nullptr,
-     [](const std::string&) { return std::vector<std::string>{"check", "model.yaml", "-o", "check"}; }},
+     [](const std::string&) {
+       return std::vector<std::string>{"check", "model.yaml", "-o", "check"};
+     }},
     {"mesh", true, nullptr,
      [](const std::string& m) {
        return std::vector<std::string>{"mesh", "model.yaml", "-o", "mesh." + m, "--mesher", m};
@@ -40,9 +42,13 @@ const StageDef kStages[] = {
        return std::vector<std::string>{"quality", "mesh." + m + "/mesh.vtu", "-o", "quality." + m};
      }},
     {"compare", false, nullptr,
-     [](const std::string&) { return std::vector<std::string>{"compare", "model.yaml", "-o", "compare"}; }},
+     [](const std::string&) {
+       return std::vector<std::string>{"compare", "model.yaml", "-o", "compare"};
+     }},
     {"simulate", false, nullptr,
-     [](const std::string&) { return std::vector<std::string>{"simulate", "model.yaml", "-o", "simulate"}; }},
+     [](const std::string&) {
+       return std::vector<std::string>{"simulate", "model.yaml", "-o", "simulate"};
+     }},
 };
 #ifdef SBRM_WITH_CGAL_MESH3
 constexpr std::string_view kMeshers[] = {"tetgen", "cgal"};
@@ -67,9 +73,7 @@ std::uint64_t splitmix64(std::uint64_t x) {
 
 // A uniform number in [-1, 1) from 53 random bits (the same on every platform, unlike
 // std::uniform_real_distribution).
-double symmetric_unit(std::mt19937_64& g) {
-  return 2.0 * static_cast<double>(g() >> 11) * 0x1.0p-53 - 1.0;
-}
+double symmetric_unit(std::mt19937_64& g) { return 2.0 * static_cast<double>(g() >> 11) * 0x1.0p-53 - 1.0; }
 
 std::optional<double> scalar_number(const std::string& s) {
   auto parse = [](const std::string& t, double& out) {
@@ -92,7 +96,8 @@ void flow_numeric_lists(YAML::Node n) {
   } else if (n.IsSequence()) {
     bool flat = true;
     for (const auto& c : n)
-      if (!c.IsScalar() && !(c.IsSequence() && std::all_of(c.begin(), c.end(), [](const YAML::Node& e) { return e.IsScalar(); })))
+      if (!c.IsScalar() && !(c.IsSequence() && std::all_of(c.begin(), c.end(),
+                                                           [](const YAML::Node& e) { return e.IsScalar(); })))
         flat = false;
     if (flat) {
       n.SetStyle(YAML::EmitterStyle::Flow);
@@ -113,8 +118,8 @@ struct Perturb {
 // What one manifest entry (models[i] or the sweep) says.
 struct Entry {
   YAML::Node node;
-  std::string model;           // as written
-  fs::path model_path;         // resolved against the manifest's folder
+  std::string model;    // as written
+  fs::path model_path;  // resolved against the manifest's folder
   std::string name;
   std::vector<std::string> stages, meshers;
   Limits limits;
@@ -142,7 +147,8 @@ class ManifestParser {
 
   bool check_map(const YAML::Node& n, const std::string& key, const std::string& what, const Keys& keys) {
     if (!n.IsMap()) {
-      error(n, key, fmt::format("expected {} (a mapping with keys {}), found {}", what, join(keys), kind_of(n)));
+      error(n, key,
+            fmt::format("expected {} (a mapping with keys {}), found {}", what, join(keys), kind_of(n)));
       return false;
     }
     std::set<std::string> seen;
@@ -156,8 +162,9 @@ class ManifestParser {
       if (std::find(keys.begin(), keys.end(), k) != keys.end()) continue;
       const std::string near = nearest_name(k, keys);
       error(it->first, full,
-            near.empty() ? fmt::format("unknown key '{}' (valid keys: {})", k, join(keys))
-                         : fmt::format("unknown key '{}'; did you mean '{}'? (valid keys: {})", k, near, join(keys)));
+            near.empty()
+                ? fmt::format("unknown key '{}' (valid keys: {})", k, join(keys))
+                : fmt::format("unknown key '{}'; did you mean '{}'? (valid keys: {})", k, near, join(keys)));
     }
     return true;
   }
@@ -174,7 +181,8 @@ class ManifestParser {
   std::optional<double> number_at_least(const YAML::Node& n, const std::string& key, double lo, bool strict) {
     auto v = number(n, key);
     if (v && (strict ? !(*v > lo) : !(*v >= lo))) {
-      error(n, key, fmt::format("{:g} is out of range; expected a number {} {:g}", *v, strict ? ">" : ">=", lo));
+      error(n, key,
+            fmt::format("{:g} is out of range; expected a number {} {:g}", *v, strict ? ">" : ">=", lo));
       return std::nullopt;
     }
     return v;
@@ -225,11 +233,13 @@ class ManifestParser {
         else
           names.push_back(*s);
       } else if (std::find(kLaterStages.begin(), kLaterStages.end(), *s) != kLaterStages.end()) {
-        error(c, key, fmt::format("stage '{}' is not built in this version of sbrm (built: {})", *s, join(valid)));
+        error(c, key,
+              fmt::format("stage '{}' is not built in this version of sbrm (built: {})", *s, join(valid)));
       } else {
         const std::string near = nearest_name(*s, valid);
-        error(c, key, fmt::format("unknown stage '{}'{}; expected some of {}", *s,
-                                  near.empty() ? "" : fmt::format(" (did you mean '{}'?)", near), join(valid)));
+        error(c, key,
+              fmt::format("unknown stage '{}'{}; expected some of {}", *s,
+                          near.empty() ? "" : fmt::format(" (did you mean '{}'?)", near), join(valid)));
       }
     }
     if (!n.IsSequence() || n.size() == 0) {
@@ -256,20 +266,24 @@ class ManifestParser {
     if (*s == "both") {
       for (const auto& m : all)
         if (std::find(built.begin(), built.end(), m) == built.end()) {
-          error(n, key, fmt::format("mesher 'both' needs '{}', which is not built in this version of sbrm (built: {})",
-                                    m, join(built)));
+          error(
+              n, key,
+              fmt::format("mesher 'both' needs '{}', which is not built in this version of sbrm (built: {})",
+                          m, join(built)));
           return {};
         }
       return all;
     }
     if (std::find(built.begin(), built.end(), *s) != built.end()) return {*s};
     if (std::find(all.begin(), all.end(), *s) != all.end()) {
-      error(n, key, fmt::format("mesher '{}' is not built in this version of sbrm (built: {})", *s, join(built)));
+      error(n, key,
+            fmt::format("mesher '{}' is not built in this version of sbrm (built: {})", *s, join(built)));
       return {};
     }
     const std::string near = nearest_name(*s, all);
-    error(n, key, fmt::format("unknown mesher '{}'{}; expected {} or both", *s,
-                              near.empty() ? "" : fmt::format(" (did you mean '{}'?)", near), join(all, ", ")));
+    error(n, key,
+          fmt::format("unknown mesher '{}'{}; expected {} or both", *s,
+                      near.empty() ? "" : fmt::format(" (did you mean '{}'?)", near), join(all, ", ")));
     return {};
   }
 
@@ -301,24 +315,29 @@ class ManifestParser {
     e.node = n;
     const YAML::Node m = n["model"];
     if (!m.IsDefined() || m.IsNull()) {
-      error(n, prefix + "model", "missing required key 'model' (the model file, relative to the manifest's folder)");
+      error(n, prefix + "model",
+            "missing required key 'model' (the model file, relative to the manifest's folder)");
     } else if (auto s = text(m, prefix + "model")) {
       e.model = *s;
       e.model_path = fs::path(*s).is_absolute() ? fs::path(*s) : base / *s;
       if (!fs::is_regular_file(e.model_path))
-        error(m, prefix + "model", fmt::format("cannot open the model file '{}' (resolved to '{}')", *s, e.model_path.string()));
+        error(m, prefix + "model",
+              fmt::format("cannot open the model file '{}' (resolved to '{}')", *s, e.model_path.string()));
     }
     if (n["name"])
       if (auto s = text(n["name"], prefix + "name")) e.name = *s;
     if (const YAML::Node s = n["set"]; s) {
       if (!s.IsMap() || s.size() == 0)
-        error(s, prefix + "set", fmt::format("expected a mapping of model keys (dotted, e.g. mesh.tetgen.time_limit) to "
-                                             "values, found {}", kind_of(s)));
+        error(s, prefix + "set",
+              fmt::format("expected a mapping of model keys (dotted, e.g. mesh.tetgen.time_limit) to "
+                          "values, found {}",
+                          kind_of(s)));
       else
         for (auto it = s.begin(); it != s.end(); ++it) {
           const std::string k = it->first.Scalar();
           if (k.empty() || k.front() == '.' || k.back() == '.' || k.find("..") != std::string::npos)
-            error(it->first, prefix + "set", fmt::format("'{}' is not a dotted model key such as mesh.target_edge_length", k));
+            error(it->first, prefix + "set",
+                  fmt::format("'{}' is not a dotted model key such as mesh.target_edge_length", k));
           else
             e.set.emplace_back(k, it->second);
         }
@@ -356,7 +375,8 @@ std::string apply_set(YAML::Node root, const std::string& key, const YAML::Node&
 Manifest ManifestParser::parse(const YAML::Node& root, const fs::path& base) {
   Manifest man;
   man.file = file_;
-  if (!check_map(root, "", "a batch manifest", {"name", "description", "stages", "mesher", "limits", "keep", "seed", "models", "sweep"}))
+  if (!check_map(root, "", "a batch manifest",
+                 {"name", "description", "stages", "mesher", "limits", "keep", "seed", "models", "sweep"}))
     return man;
   if (root["name"])
     if (auto s = text(root["name"], "name")) man.name = *s;
@@ -365,15 +385,19 @@ Manifest ManifestParser::parse(const YAML::Node& root, const fs::path& base) {
   defaults.meshers = {"tetgen"};
   common(root, "", defaults);
   if (root["seed"])
-    if (auto v = number_at_least(root["seed"], "seed", 0, false)) defaults.seed = static_cast<std::uint64_t>(*v);
+    if (auto v = number_at_least(root["seed"], "seed", 0, false))
+      defaults.seed = static_cast<std::uint64_t>(*v);
 
   std::vector<Entry> entries;
   const YAML::Node models = root["models"], sweep = root["sweep"];
-  if (!models && !sweep) error(root, "", "expected 'models' (a list of model entries), 'sweep' (one model and its "
-                                         "perturbations) or both");
+  if (!models && !sweep)
+    error(root, "",
+          "expected 'models' (a list of model entries), 'sweep' (one model and its "
+          "perturbations) or both");
   if (models) {
     if (!models.IsSequence() || models.size() == 0) {
-      error(models, "models", fmt::format("expected a non-empty list of model entries, found {}", kind_of(models)));
+      error(models, "models",
+            fmt::format("expected a non-empty list of model entries, found {}", kind_of(models)));
     } else {
       for (size_t i = 0; i < models.size(); ++i) {
         const YAML::Node n = models[i];
@@ -394,34 +418,40 @@ Manifest ManifestParser::parse(const YAML::Node& root, const fs::path& base) {
     }
   }
   if (sweep && check_map(sweep, "sweep", "a sweep",
-                         {"model", "name", "set", "stages", "mesher", "limits", "keep", "perturb", "amplitudes", "variants",
-                          "mesh_sizes", "seed"})) {
+                         {"model", "name", "set", "stages", "mesher", "limits", "keep", "perturb",
+                          "amplitudes", "variants", "mesh_sizes", "seed"})) {
     man.has_sweep = true;
     Entry e = defaults;
     model_keys(sweep, "sweep.", base, e);
     common(sweep, "sweep.", e);
     if (sweep["seed"])
-      if (auto v = number_at_least(sweep["seed"], "sweep.seed", 0, false)) e.seed = static_cast<std::uint64_t>(*v);
+      if (auto v = number_at_least(sweep["seed"], "sweep.seed", 0, false))
+        e.seed = static_cast<std::uint64_t>(*v);
     if (sweep["variants"]) {
       auto v = number_at_least(sweep["variants"], "sweep.variants", 1, false);
-      if (v && *v != std::floor(*v)) error(sweep["variants"], "sweep.variants", "expected a whole number >= 1");
+      if (v && *v != std::floor(*v))
+        error(sweep["variants"], "sweep.variants", "expected a whole number >= 1");
       if (v) e.variants = static_cast<int>(*v);
     }
     if (sweep["mesh_sizes"]) e.mesh_sizes = number_list(sweep["mesh_sizes"], "sweep.mesh_sizes", 0, true);
     const YAML::Node pert = sweep["perturb"];
     if (pert) {
       if (!pert.IsSequence() || pert.size() == 0) {
-        error(pert, "sweep.perturb", fmt::format("expected a list of {{curves: [...], components: [x, y, z]}}, found {}",
-                                                 kind_of(pert)));
+        error(pert, "sweep.perturb",
+              fmt::format("expected a list of {{curves: [...], components: [x, y, z]}}, found {}",
+                          kind_of(pert)));
       } else {
         for (size_t i = 0; i < pert.size(); ++i) {
           const std::string key = fmt::format("sweep.perturb[{}]", i);
           if (!check_map(pert[i], key, "a perturbation", {"curves", "components"})) continue;
           Perturb p;
           const YAML::Node cs = pert[i]["curves"];
-          if (!cs) error(pert[i], key + ".curves", "missing required key 'curves' (the names of the curves to move)");
+          if (!cs)
+            error(pert[i], key + ".curves",
+                  "missing required key 'curves' (the names of the curves to move)");
           else if (!cs.IsSequence() || cs.size() == 0)
-            error(cs, key + ".curves", fmt::format("expected a non-empty list of curve names, found {}", kind_of(cs)));
+            error(cs, key + ".curves",
+                  fmt::format("expected a non-empty list of curve names, found {}", kind_of(cs)));
           else
             for (const auto& c : cs)
               if (auto s = text(c, key + ".curves")) {
@@ -431,8 +461,11 @@ Manifest ManifestParser::parse(const YAML::Node& root, const fs::path& base) {
           if (const YAML::Node comp = pert[i]["components"]; comp) {
             for (const auto& s : text_list(comp, key + ".components")) {
               const int c = s == "x" ? 0 : s == "y" ? 1 : s == "z" ? 2 : -1;
-              if (c < 0) error(comp, key + ".components", fmt::format("'{}' is not a component; expected some of x, y, z", s));
-              else if (std::find(p.components.begin(), p.components.end(), c) == p.components.end()) p.components.push_back(c);
+              if (c < 0)
+                error(comp, key + ".components",
+                      fmt::format("'{}' is not a component; expected some of x, y, z", s));
+              else if (std::find(p.components.begin(), p.components.end(), c) == p.components.end())
+                p.components.push_back(c);
             }
           } else {
             p.components = {0, 1, 2};
@@ -443,10 +476,13 @@ Manifest ManifestParser::parse(const YAML::Node& root, const fs::path& base) {
       }
     }
     if (!sweep["amplitudes"]) {
-      if (!e.perturb.empty()) error(sweep, "sweep.amplitudes", "missing required key 'amplitudes' (a list of amplitudes in metres)");
+      if (!e.perturb.empty())
+        error(sweep, "sweep.amplitudes",
+              "missing required key 'amplitudes' (a list of amplitudes in metres)");
     } else {
       e.amplitudes = number_list(sweep["amplitudes"], "sweep.amplitudes", 0, false);
-      if (e.perturb.empty()) error(sweep["amplitudes"], "sweep.amplitudes", "amplitudes need 'perturb' (which curves move)");
+      if (e.perturb.empty())
+        error(sweep["amplitudes"], "sweep.amplitudes", "amplitudes need 'perturb' (which curves move)");
     }
     entries.push_back(std::move(e));
   }
@@ -467,13 +503,17 @@ Manifest ManifestParser::parse(const YAML::Node& root, const fs::path& base) {
       try {
         model = YAML::Load(original);
       } catch (const YAML::Exception& ex) {
-        error(e.node["model"], is_sweep ? "sweep.model" : "model",
-              fmt::format("the model file '{}' is not valid YAML ({}), so it cannot be perturbed or overridden", e.model, ex.msg));
+        error(
+            e.node["model"], is_sweep ? "sweep.model" : "model",
+            fmt::format("the model file '{}' is not valid YAML ({}), so it cannot be perturbed or overridden",
+                        e.model, ex.msg));
         continue;
       }
       if (!model.IsMap()) {
-        error(e.node["model"], is_sweep ? "sweep.model" : "model",
-              fmt::format("the model file '{}' is not a YAML mapping, so it cannot be perturbed or overridden", e.model));
+        error(
+            e.node["model"], is_sweep ? "sweep.model" : "model",
+            fmt::format("the model file '{}' is not a YAML mapping, so it cannot be perturbed or overridden",
+                        e.model));
         continue;
       }
     }
@@ -503,16 +543,20 @@ Manifest ManifestParser::parse(const YAML::Node& root, const fs::path& base) {
         if (!pts.IsDefined() && found["fit"].IsMap()) pts.reset(found["fit"]["points"]);
         if (!pts.IsSequence() || pts.size() < 3) {
           error(p.curve_nodes[k], "sweep.perturb.curves",
-                fmt::format("curve '{}' has no interior control points (or fit points) to move: only its two ends, "
-                            "where it meets other curves, which stay fixed", p.curves[k]));
+                fmt::format(
+                    "curve '{}' has no interior control points (or fit points) to move: only its two ends, "
+                    "where it meets other curves, which stay fixed",
+                    p.curves[k]));
           bad = true;
           continue;
         }
         for (size_t i = 1; i + 1 < pts.size(); ++i)
           for (int c : p.components)
-            if (!pts[i].IsSequence() || pts[i].size() != 3 || !pts[i][c].IsScalar() || !scalar_number(pts[i][c].Scalar())) {
+            if (!pts[i].IsSequence() || pts[i].size() != 3 || !pts[i][c].IsScalar() ||
+                !scalar_number(pts[i][c].Scalar())) {
               error(p.curve_nodes[k], "sweep.perturb.curves",
-                    fmt::format("curve '{}': point {} is not a list of three numbers, so it cannot be moved", p.curves[k], i));
+                    fmt::format("curve '{}': point {} is not a list of three numbers, so it cannot be moved",
+                                p.curves[k], i));
               bad = true;
               break;
             }
@@ -581,9 +625,10 @@ Manifest ManifestParser::parse(const YAML::Node& root, const fs::path& base) {
             flow_numeric_lists(m);
             YAML::Emitter out;
             out << m;
-            r.model_text = "# Written by sbrm batch: a perturbed or overridden model (see ../../summary.json).\n"
-                           "# Reproduce a failure with `sbrm check model.yaml` in this folder.\n" +
-                           std::string(out.c_str()) + "\n";
+            r.model_text =
+                "# Written by sbrm batch: a perturbed or overridden model (see ../../summary.json).\n"
+                "# Reproduce a failure with `sbrm check model.yaml` in this folder.\n" +
+                std::string(out.c_str()) + "\n";
             r.generated = true;
           }
           r.index = man.runs.size();
@@ -619,24 +664,29 @@ std::string run_id(const RunSpec& r) {
   for (const auto& s : r.stages) options += " " + s;
   options += "\nmeshers";
   for (const auto& m : r.meshers) options += " " + m;
-  options += fmt::format("\ntime_s {}\nmemory_mb {}\nmodel {}\n", r.limits.time_s, r.limits.memory_mb, r.model_text.size());
+  options += fmt::format("\ntime_s {}\nmemory_mb {}\nmodel {}\n", r.limits.time_s, r.limits.memory_mb,
+                         r.model_text.size());
   return fmt::format("{:016x}", fnv1a64(r.model_text, fnv1a64(options)));
 }
 
 Manifest read_manifest(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InvalidInput({{{path, 0, 0}, "", "cannot open the manifest (does it exist and is it readable?)"}});
+  if (!in)
+    throw InvalidInput({{{path, 0, 0}, "", "cannot open the manifest (does it exist and is it readable?)"}});
   std::ostringstream ss;
   ss << in.rdbuf();
   const std::string text = ss.str();
   if (text.find_first_not_of(" \t\r\n") == std::string::npos)
-    throw InvalidInput({{{path, 0, 0}, "", "the manifest is empty; expected a YAML mapping with 'models' or 'sweep' "
-                                           "(see data/README.md, Batch manifests)"}});
+    throw InvalidInput({{{path, 0, 0},
+                         "",
+                         "the manifest is empty; expected a YAML mapping with 'models' or 'sweep' "
+                         "(see data/README.md, Batch manifests)"}});
   YAML::Node root;
   try {
     root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    throw InvalidInput({{{path, e.mark.line + 1, e.mark.column + 1}, "",
+    throw InvalidInput({{{path, e.mark.line + 1, e.mark.column + 1},
+                         "",
                          fmt::format("the manifest is not valid YAML: {}", e.msg)}});
   }
   ManifestParser p(path);
@@ -644,7 +694,8 @@ Manifest read_manifest(const std::string& path) {
   try {
     m = p.parse(root, fs::path(path).parent_path());
   } catch (const YAML::Exception& e) {
-    p.diags.push_back({{path, e.mark.line + 1, e.mark.column + 1}, "", fmt::format("unreadable entry: {}", e.msg)});
+    p.diags.push_back(
+        {{path, e.mark.line + 1, e.mark.column + 1}, "", fmt::format("unreadable entry: {}", e.msg)});
   }
   if (!p.diags.empty()) throw InvalidInput(std::move(p.diags));
   return m;

@@ -18,9 +18,9 @@ namespace sbrm::app::batch {
 /// A stage of a run: one sbrm subcommand in its own worker process. Adding a subcommand to the
 /// batch (`compare`, `mesh --mesher cgal`) is one entry of stage_table() or built_meshers().
 struct StageDef {
-  const char* name;       ///< name in the manifest's `stages` list
-  bool per_mesher;        ///< runs once per mesher (folder NAME.MESHER), else once (folder NAME)
-  const char* needs;      ///< a stage that must run before it (nullptr: none)
+  const char* name;   ///< name in the manifest's `stages` list
+  bool per_mesher;    ///< runs once per mesher (folder NAME.MESHER), else once (folder NAME)
+  const char* needs;  ///< a stage that must run before it (nullptr: none)
   /// The worker's arguments after the program name; paths are relative to the run folder.
   std::vector<std::string> (*args)(const std::string& mesher);
 };
@@ -33,31 +33,31 @@ std::span<const std::string_view> built_meshers();
 std::string stage_folder(const StageDef& s, const std::string& mesher);
 
 struct Limits {
-  double time_s = 3600;      ///< wall time of one run, all its stages [s]
-  double memory_mb = 8192;   ///< address space of each worker process (RLIMIT_AS) [MiB]; 0 = none
+  double time_s = 3600;     ///< wall time of one run, all its stages [s]
+  double memory_mb = 8192;  ///< address space of each worker process (RLIMIT_AS) [MiB]; 0 = none
 };
 
 struct RunSpec {
-  size_t index = 0;                  ///< row in the manifest's order
-  std::string label;                 ///< the entry's name, with amplitude/variant/size for sweeps
-  std::string model;                 ///< the model file as the manifest names it
-  std::optional<double> amplitude;   ///< sweep: perturbation amplitude [m]
-  std::optional<int> variant;        ///< sweep: variant (seed of the random offsets)
-  std::optional<double> mesh_size;   ///< sweep: mesh.target_edge_length [m]
-  std::vector<std::string> stages;   ///< in stage_table() order
+  size_t index = 0;                 ///< row in the manifest's order
+  std::string label;                ///< the entry's name, with amplitude/variant/size for sweeps
+  std::string model;                ///< the model file as the manifest names it
+  std::optional<double> amplitude;  ///< sweep: perturbation amplitude [m]
+  std::optional<int> variant;       ///< sweep: variant (seed of the random offsets)
+  std::optional<double> mesh_size;  ///< sweep: mesh.target_edge_length [m]
+  std::vector<std::string> stages;  ///< in stage_table() order
   std::vector<std::string> meshers;
   Limits limits;
-  bool keep_reports_only = false;    ///< `keep: reports`: the mesh files are deleted once the run ends
-  std::string model_text;            ///< the bytes of RUN/model.yaml
-  bool generated = false;            ///< model_text was re-emitted (perturbed or overridden)
-  std::string id;                    ///< content hash: 16 hex digits
+  bool keep_reports_only = false;  ///< `keep: reports`: the mesh files are deleted once the run ends
+  std::string model_text;          ///< the bytes of RUN/model.yaml
+  bool generated = false;          ///< model_text was re-emitted (perturbed or overridden)
+  std::string id;                  ///< content hash: 16 hex digits
 };
 
 struct Manifest {
-  std::string file;                  ///< as given on the command line
+  std::string file;  ///< as given on the command line
   std::string name;
   bool has_sweep = false;
-  std::vector<RunSpec> runs;         ///< one per summary row, in manifest order
+  std::vector<RunSpec> runs;  ///< one per summary row, in manifest order
   /// Indices into runs of the distinct runs (first row of each id), in manifest order: the
   /// units of work (`--task i` runs distinct[i]).
   std::vector<size_t> distinct;

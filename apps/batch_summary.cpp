@@ -2,9 +2,10 @@
 
 #include "apps/batch_summary.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -20,16 +21,39 @@ using json = nlohmann::ordered_json;
 namespace {
 
 // Summary columns: the row's spec, the result, the figures, then the wall times.
-const char* const kColumns[] = {"index", "label", "run_id", "model", "amplitude_m", "variant", "mesh_size_m", "mesher",
-                                "stages", "status", "code", "meaning", "message", "plc_triangles", "nodes", "tets",
-                                "aspect_ratio_max", "fraction_aspect_above_6", "dihedral_min_deg", "dihedral_max_deg",
-                                "radius_edge_max", "volume_rel_error", "mass_balance_rel", "check_s", "mesh_s",
-                                "tetgen_s", "total_s"};
+const char* const kColumns[] = {"index",
+                                "label",
+                                "run_id",
+                                "model",
+                                "amplitude_m",
+                                "variant",
+                                "mesh_size_m",
+                                "mesher",
+                                "stages",
+                                "status",
+                                "code",
+                                "meaning",
+                                "message",
+                                "plc_triangles",
+                                "nodes",
+                                "tets",
+                                "aspect_ratio_max",
+                                "fraction_aspect_above_6",
+                                "dihedral_min_deg",
+                                "dihedral_max_deg",
+                                "radius_edge_max",
+                                "volume_rel_error",
+                                "mass_balance_rel",
+                                "check_s",
+                                "mesh_s",
+                                "tetgen_s",
+                                "total_s"};
 
 // Statuses in the order the roll-up lists them.
-const char* const kStatusOrder[] = {status::kOk, status::kInvalidModel, status::kPlcCheckFailed, status::kMesherError,
-                                    status::kTimeout, status::kOutOfMemory, status::kCrashed, status::kNotConverged,
-                                    status::kFailed, status::kMissing};
+const char* const kStatusOrder[] = {status::kOk,          status::kInvalidModel, status::kPlcCheckFailed,
+                                    status::kMesherError, status::kTimeout,      status::kOutOfMemory,
+                                    status::kCrashed,     status::kNotConverged, status::kFailed,
+                                    status::kMissing};
 
 json read_json(const fs::path& p) {
   std::ifstream in(p);
@@ -44,9 +68,12 @@ json read_json(const fs::path& p) {
 std::string csv_field(const json& v) {
   std::string s;
   if (v.is_null()) return "";
-  if (v.is_string()) s = v.get<std::string>();
-  else if (v.is_number_float()) s = fmt::format("{:.10g}", v.get<double>());
-  else s = v.dump();
+  if (v.is_string())
+    s = v.get<std::string>();
+  else if (v.is_number_float())
+    s = fmt::format("{:.10g}", v.get<double>());
+  else
+    s = v.dump();
   if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
   std::string q = "\"";
   for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
@@ -62,11 +89,18 @@ std::string join(const std::vector<std::string>& v, const char* sep) {
 json distribution(std::vector<double> v) {
   if (v.empty()) return nullptr;
   std::sort(v.begin(), v.end());
-  auto q = [&](double f) { return v[static_cast<size_t>(std::lround(f * static_cast<double>(v.size() - 1)))]; };
+  auto q = [&](double f) {
+    return v[static_cast<size_t>(std::lround(f * static_cast<double>(v.size() - 1)))];
+  };
   double sum = 0;
   for (double x : v) sum += x;
-  return {{"runs", v.size()}, {"min", v.front()}, {"p10", q(0.1)}, {"median", q(0.5)}, {"p90", q(0.9)},
-          {"max", v.back()}, {"mean", sum / static_cast<double>(v.size())}};
+  return {{"runs", v.size()},
+          {"min", v.front()},
+          {"p10", q(0.1)},
+          {"median", q(0.5)},
+          {"p90", q(0.9)},
+          {"max", v.back()},
+          {"mean", sum / static_cast<double>(v.size())}};
 }
 
 void write_atomic(const fs::path& path, const std::string& text) {
@@ -165,8 +199,9 @@ json write_summaries(const Manifest& m, const fs::path& out) {
         if (!reasons.count(why)) reason_order.push_back(why);
         ++reasons[why];
       }
-      std::sort(reason_order.begin(), reason_order.end(),
-                [&](const std::string& x, const std::string& y) { return reasons[x] != reasons[y] ? reasons[x] > reasons[y] : x < y; });
+      std::sort(reason_order.begin(), reason_order.end(), [&](const std::string& x, const std::string& y) {
+        return reasons[x] != reasons[y] ? reasons[x] > reasons[y] : x < y;
+      });
       json rs = json::array();
       for (const auto& w : reason_order) rs.push_back({{"reason", w}, {"runs", reasons[w]}});
       e["runs"] = n;
@@ -198,24 +233,27 @@ std::string summary_text(const json& s, const fs::path& out) {
   std::string t = fmt::format("sbrm batch {}: {} rows, {} distinct runs\n", s["manifest"].get<std::string>(),
                               s["rows"].get<size_t>(), s["distinct_runs"].get<size_t>());
   std::string c;
-  for (const auto& [k, v] : s["counts"].items()) c += fmt::format("{}{} {}", c.empty() ? "" : ", ", k, v.get<size_t>());
+  for (const auto& [k, v] : s["counts"].items())
+    c += fmt::format("{}{} {}", c.empty() ? "" : ", ", k, v.get<size_t>());
   t += "  status    " + c + "\n";
   if (s["quality"].contains("tets")) {
     const json& q = s["quality"];
-    t += fmt::format("  meshes    {} meshed runs: tets {:g}..{:g} (median {:g}); aspect ratio max {:.3g}..{:.3g}; "
-                     "smallest dihedral {:.3g}..{:.3g} deg\n",
-                     q["tets"]["runs"].get<size_t>(), q["tets"]["min"].get<double>(), q["tets"]["max"].get<double>(),
-                     q["tets"]["median"].get<double>(), q["aspect_ratio_max"]["min"].get<double>(),
-                     q["aspect_ratio_max"]["max"].get<double>(), q["dihedral_min_deg"]["min"].get<double>(),
-                     q["dihedral_min_deg"]["max"].get<double>());
+    t += fmt::format(
+        "  meshes    {} meshed runs: tets {:g}..{:g} (median {:g}); aspect ratio max {:.3g}..{:.3g}; "
+        "smallest dihedral {:.3g}..{:.3g} deg\n",
+        q["tets"]["runs"].get<size_t>(), q["tets"]["min"].get<double>(), q["tets"]["max"].get<double>(),
+        q["tets"]["median"].get<double>(), q["aspect_ratio_max"]["min"].get<double>(),
+        q["aspect_ratio_max"]["max"].get<double>(), q["dihedral_min_deg"]["min"].get<double>(),
+        q["dihedral_min_deg"]["max"].get<double>());
   }
   if (s.contains("sweep")) {
     for (const json& a : s["sweep"]["per_amplitude"]) {
       std::string why;
       for (const json& r : a["reasons"])
-        why += fmt::format("{}{} x{}", why.empty() ? "" : ", ", r["reason"].get<std::string>(), r["runs"].get<size_t>());
-      t += fmt::format("  a={:<7g} {} of {} failed{}{}\n", a["amplitude_m"].get<double>(), a["failed"].get<size_t>(),
-                       a["runs"].get<size_t>(), why.empty() ? "" : ": ", why);
+        why += fmt::format("{}{} x{}", why.empty() ? "" : ", ", r["reason"].get<std::string>(),
+                           r["runs"].get<size_t>());
+      t += fmt::format("  a={:<7g} {} of {} failed{}{}\n", a["amplitude_m"].get<double>(),
+                       a["failed"].get<size_t>(), a["runs"].get<size_t>(), why.empty() ? "" : ": ", why);
     }
   }
   t += fmt::format("  wrote     {}/summary.csv, summary.json\n", out.string());

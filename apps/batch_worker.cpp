@@ -3,6 +3,7 @@
 #include "apps/batch_worker.hpp"
 
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <signal.h>
 #include <sys/prctl.h>
 #include <sys/resource.h>
@@ -14,7 +15,6 @@
 #include <cerrno>
 #include <chrono>
 #include <cstring>
-#include <fmt/format.h>
 #include <set>
 #include <thread>
 
@@ -61,7 +61,8 @@ ProcessResult run_process(const std::string& exe, const std::vector<std::string>
       if (fd >= 0) ::close(fd);
   };
   if (out_fd < 0 || err_fd < 0 || null_fd < 0 || ::pipe2(exec_pipe, O_CLOEXEC) != 0) {
-    r.start_error = fmt::format("cannot open the worker's log files in '{}': {}", cwd_s, std::strerror(errno));
+    r.start_error =
+        fmt::format("cannot open the worker's log files in '{}': {}", cwd_s, std::strerror(errno));
     close_all();
     return r;
   }
@@ -133,7 +134,8 @@ ProcessResult run_process(const std::string& exe, const std::vector<std::string>
   // killed) goes too, and the run ends only when the group is gone (at most 5 s: a zombie whose
   // new parent does not reap it would otherwise hold the batch).
   ::killpg(pid, SIGKILL);
-  for (int k = 0; k < 1000 && ::killpg(pid, 0) == 0; ++k) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  for (int k = 0; k < 1000 && ::killpg(pid, 0) == 0; ++k)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
   r.max_rss_mb = ru.ru_maxrss / 1024.0;
   if (WIFEXITED(st)) {
     r.exited = true;
@@ -202,16 +204,19 @@ Outcome classify_stage(const std::string& stage, const ProcessResult& p, const s
     o.status = status::kTimeout;
     o.code = "time_limit";
     o.meaning = "killed at the run's wall-time limit";
-    o.message = fmt::format("stage {} was still running at the run's time limit of {:g} s (limits.time); its "
-                            "process group was killed", stage, time_limit_s);
+    o.message = fmt::format(
+        "stage {} was still running at the run's time limit of {:g} s (limits.time); its "
+        "process group was killed",
+        stage, time_limit_s);
     return o;
   }
   if (!p.exited) {
     o.status = status::kCrashed;
     o.code = signal_name(p.signal);
     o.meaning = ::strsignal(p.signal);
-    o.message = fmt::format("stage {} ended with {} ({}){}", stage, o.code, o.meaning,
-                            p.signal == SIGKILL ? "; killed from outside (the system's out-of-memory killer?)" : "");
+    o.message =
+        fmt::format("stage {} ended with {} ({}){}", stage, o.code, o.meaning,
+                    p.signal == SIGKILL ? "; killed from outside (the system's out-of-memory killer?)" : "");
     return o;
   }
   if (p.exit_code == 0) return o;
@@ -230,8 +235,10 @@ Outcome classify_stage(const std::string& stage, const ProcessResult& p, const s
   if (says_out_of_memory(err, memory_mb) && p.exit_code != 1) {
     o.status = status::kOutOfMemory;
     o.code = p.exit_code == 3 ? "mesher" : "";
-    o.meaning = memory_mb > 0 ? fmt::format("an allocation failed under the limit of {:g} MiB (limits.memory)", memory_mb)
-                              : "an allocation failed";
+    o.meaning =
+        memory_mb > 0
+            ? fmt::format("an allocation failed under the limit of {:g} MiB (limits.memory)", memory_mb)
+            : "an allocation failed";
     return o;
   }
   switch (p.exit_code) {
@@ -265,8 +272,9 @@ Outcome classify_stage(const std::string& stage, const ProcessResult& p, const s
           n = report["model_problems"].size();
           if (n > 0) {
             const auto& d = report["model_problems"][0];
-            o.message = fmt::format("{}:{}:{}: {}{}{}", d.value("file", ""), d.value("line", 0), d.value("column", 0),
-                                    d.value("object", ""), d.value("object", "").empty() ? "" : ": ", d.value("message", ""));
+            o.message = fmt::format("{}:{}:{}: {}{}{}", d.value("file", ""), d.value("line", 0),
+                                    d.value("column", 0), d.value("object", ""),
+                                    d.value("object", "").empty() ? "" : ": ", d.value("message", ""));
           }
         }
         if (n > 1) o.message += fmt::format(" (and {} more problem{})", n - 1, n == 2 ? "" : "s");

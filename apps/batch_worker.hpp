@@ -43,25 +43,27 @@ struct ProcessResult {
   bool exited = false;      ///< ended with exit(); else by a signal
   int exit_code = -1;
   int signal = 0;
-  bool timed_out = false;   ///< killed (its whole process group) at the time limit
-  bool cancelled = false;   ///< killed because `cancel` was set
+  bool timed_out = false;  ///< killed (its whole process group) at the time limit
+  bool cancelled = false;  ///< killed because `cancel` was set
   double seconds = 0;
-  double max_rss_mb = 0;    ///< the worker's own peak resident memory [MiB]
+  double max_rss_mb = 0;  ///< the worker's own peak resident memory [MiB]
 };
 
 /// Runs `exe args...` in `cwd` with stdin from /dev/null and stdout/stderr into the files, in a
 /// new process group, dying with this thread (PR_SET_PDEATHSIG). Safe to call from several
 /// threads at once.
-ProcessResult run_process(const std::string& exe, const std::vector<std::string>& args, const std::filesystem::path& cwd,
-                          const std::filesystem::path& out_file, const std::filesystem::path& err_file,
-                          const ProcessLimits& limits, const std::atomic<bool>* cancel = nullptr);
+ProcessResult run_process(const std::string& exe, const std::vector<std::string>& args,
+                          const std::filesystem::path& cwd, const std::filesystem::path& out_file,
+                          const std::filesystem::path& err_file, const ProcessLimits& limits,
+                          const std::atomic<bool>* cancel = nullptr);
 
 /// SIGSEGV for 11, and so on ("signal N" when unknown).
 std::string signal_name(int sig);
 
 struct Outcome {
   std::string status = status::kOk;
-  std::string code;     ///< mesher_error: TetGen's code, SIGxxx or time_limit; plc_check_failed: the problem kinds; crashed: SIGxxx
+  std::string code;     ///< mesher_error: TetGen's code, SIGxxx or time_limit; plc_check_failed: the problem
+                        ///< kinds; crashed: SIGxxx
   std::string meaning;  ///< the code in words
   std::string message;  ///< the first error of the stage, in the model's words
 };

@@ -1,11 +1,12 @@
 #include "apps/commands.hpp"
-#include "apps/pipeline.hpp"
+
+#include <fmt/format.h>
 
 #include <chrono>
-#include <fmt/format.h>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "apps/pipeline.hpp"
 #include "core/histogram.hpp"
 #include "core/io/output_dir.hpp"
 #include "core/io/vtu_writer.hpp"
@@ -18,7 +19,6 @@
 #include "meshing/surface_assembly.hpp"
 
 namespace sbrm::app {
-
 
 int check(const std::string& path, const std::string& out_dir) {
   // With -o, OUT/report.json is written whatever the verdict: a complete report of the check.
@@ -52,7 +52,10 @@ int check(const std::string& path, const std::string& out_dir) {
     r["valid_model"] = false;
     auto& d = r["model_problems"] = nlohmann::ordered_json::array();
     for (const auto& p : e.diagnostics())
-      d.push_back({{"file", p.where.file}, {"line", p.where.line}, {"column", p.where.column}, {"object", p.object},
+      d.push_back({{"file", p.where.file},
+                   {"line", p.where.line},
+                   {"column", p.where.column},
+                   {"object", p.object},
                    {"message", p.message}});
     write_report(r);
     return report_invalid(e, path, "check");
@@ -118,20 +121,28 @@ int build(const std::string& path, const std::string& out_dir) {
     r["sbrm_version"] = SBRM_VERSION;
     r["command"] = "build";
     r["model"] = {{"file", path}, {"name", m.name}};
-    r["box"] = {{"x", {m.box.min.x, m.box.max.x}}, {"y", {m.box.min.y, m.box.max.y}}, {"z", {m.box.min.z, m.box.max.z}}};
-    r["counts"] = {{"curves", m.curves.size()},         {"patches", m.patches.size()},
-                   {"regions", m.regions.size()},       {"wells", m.wells.size()},
-                   {"curve_points", cv.points.size()},  {"curve_segments", cv.num_cells()},
-                   {"patch_points", pv.points.size()},  {"patch_quads", quads}};
-    r["mesh_options"] = {{"target_edge_length_m", m.edge_length()},
-                         {"tolerance_m", m.mesh.tolerance},
-                         {"curve_sampling", m.mesh.sampling == CurveSamplingRule::ArcLength ? "arc_length" : "parameter"}};
+    r["box"] = {{"x", {m.box.min.x, m.box.max.x}},
+                {"y", {m.box.min.y, m.box.max.y}},
+                {"z", {m.box.min.z, m.box.max.z}}};
+    r["counts"] = {{"curves", m.curves.size()},        {"patches", m.patches.size()},
+                   {"regions", m.regions.size()},      {"wells", m.wells.size()},
+                   {"curve_points", cv.points.size()}, {"curve_segments", cv.num_cells()},
+                   {"patch_points", pv.points.size()}, {"patch_quads", quads}};
+    r["mesh_options"] = {
+        {"target_edge_length_m", m.edge_length()},
+        {"tolerance_m", m.mesh.tolerance},
+        {"curve_sampling", m.mesh.sampling == CurveSamplingRule::ArcLength ? "arc_length" : "parameter"}};
     auto& jc = r["curves"] = nlohmann::ordered_json::array();
     for (size_t c = 0; c < m.curves.size(); ++c) {
       const auto& cd = m.curves[c];
-      jc.push_back({{"id", c}, {"name", cd.name}, {"degree", cd.curve.degree()},
-                    {"control_points", cd.curve.num_control_points()}, {"rational", cd.curve.is_rational()},
-                    {"source", cd.source}, {"length_m", cd.curve.length()}, {"samples", s.curves[c].points.size()}});
+      jc.push_back({{"id", c},
+                    {"name", cd.name},
+                    {"degree", cd.curve.degree()},
+                    {"control_points", cd.curve.num_control_points()},
+                    {"rational", cd.curve.is_rational()},
+                    {"source", cd.source},
+                    {"length_m", cd.curve.length()},
+                    {"samples", s.curves[c].points.size()}});
     }
     auto& jp = r["patches"] = nlohmann::ordered_json::array();
     for (size_t p = 0; p < m.patches.size(); ++p) {
@@ -141,8 +152,13 @@ int build(const std::string& path, const std::string& out_dir) {
         names.push_back(m.curves[pd.curves[e]].name);
         rev.push_back(pd.patch.reversed(e));
       }
-      jp.push_back({{"id", p}, {"name", pd.name}, {"role", pd.role}, {"curves", names}, {"reversed", rev},
-                    {"grid", {grids[p].nu, grids[p].nv}}, {"quads", grids[p].num_quads()},
+      jp.push_back({{"id", p},
+                    {"name", pd.name},
+                    {"role", pd.role},
+                    {"curves", names},
+                    {"reversed", rev},
+                    {"grid", {grids[p].nu, grids[p].nv}},
+                    {"quads", grids[p].num_quads()},
                     {"max_corner_gap_m", pd.patch.orientation().max_gap()}});
     }
     r["plc"] = plc_json(st);
@@ -153,15 +169,18 @@ int build(const std::string& path, const std::string& out_dir) {
 
     std::cout << "sbrm build " << path << " -> " << out_dir << "\n";
     print_model_line(m);
-    std::cout << fmt::format("  curves    {} sample points, {} segments (target edge length {:g} m, {})\n",
-                             cv.points.size(), cv.num_cells(), m.edge_length(),
-                             m.mesh.sampling == CurveSamplingRule::ArcLength ? "along arc length" : "uniform in parameter");
+    std::cout << fmt::format(
+        "  curves    {} sample points, {} segments (target edge length {:g} m, {})\n", cv.points.size(),
+        cv.num_cells(), m.edge_length(),
+        m.mesh.sampling == CurveSamplingRule::ArcLength ? "along arc length" : "uniform in parameter");
     std::string grid_list;
     for (size_t p = 0; p < grids.size(); ++p)
       grid_list += fmt::format("{}{} {}x{}", p ? ", " : "", m.patches[p].name, grids[p].nu, grids[p].nv);
-    std::cout << fmt::format("  patches   {} quads on {} grid points: {}\n", quads, pv.points.size(), grid_list);
+    std::cout << fmt::format("  patches   {} quads on {} grid points: {}\n", quads, pv.points.size(),
+                             grid_list);
     print_plc_lines(st);
-    std::cout << fmt::format("  wrote     {}/curves.vtu, patches.vtu, surface.vtu, model.poly, report.json\n", out_dir);
+    std::cout << fmt::format("  wrote     {}/curves.vtu, patches.vtu, surface.vtu, model.poly, report.json\n",
+                             out_dir);
     std::cout << fmt::format("  time      {:.3f} s\n", seconds_since(t_start));
     return 0;
   } catch (const InvalidInput& e) {
@@ -169,7 +188,8 @@ int build(const std::string& path, const std::string& out_dir) {
   }
 }
 
-int surface(const std::string& path, const std::string& patch_name, const std::string& out_dir, int gu, int gv) {
+int surface(const std::string& path, const std::string& patch_name, const std::string& out_dir, int gu,
+            int gv) {
   const auto t_start = Clock::now();
   try {
     const Model m = read_model(path);
@@ -182,7 +202,8 @@ int surface(const std::string& path, const std::string& patch_name, const std::s
     if (pi == kNone) {
       std::string list;
       for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
-      throw InvalidInput({{{path, 0, 0}, fmt::format("patch '{}'", patch_name),
+      throw InvalidInput({{{path, 0, 0},
+                           fmt::format("patch '{}'", patch_name),
                            fmt::format("no such patch; expected one of: {}", list)}});
     }
     const PatchDef& pd = m.patches[pi];
@@ -205,11 +226,16 @@ int surface(const std::string& path, const std::string& patch_name, const std::s
     r["aspect_ratio_definition"] = "circumradius / (2 inradius) = abc / (8 (s-a)(s-b)(s-c)); 1 = equilateral";
     const std::vector<double> edges = linear_edges(1.0, 5.0, 40);
     std::vector<HistogramSeries> series;
-    struct Kind { SurfaceCoordinates c; const char* name; };
-    for (const Kind k : {Kind{SurfaceCoordinates::Parametric, "parametric"}, Kind{SurfaceCoordinates::Distance, "distance"}}) {
+    struct Kind {
+      SurfaceCoordinates c;
+      const char* name;
+    };
+    for (const Kind k : {Kind{SurfaceCoordinates::Parametric, "parametric"},
+                         Kind{SurfaceCoordinates::Distance, "distance"}}) {
       const CurvedSurfaceMesh sm = mesh_curved_patch(pd.patch, k.c, o);
       std::vector<double> ar;
-      for (const auto& t : sm.triangles) ar.push_back(triangle_aspect_ratio(sm.points[t[0]], sm.points[t[1]], sm.points[t[2]]));
+      for (const auto& t : sm.triangles)
+        ar.push_back(triangle_aspect_ratio(sm.points[t[0]], sm.points[t[1]], sm.points[t[2]]));
       VtuMesh v;
       v.points = sm.points;
       std::vector<double> c2;
@@ -225,24 +251,29 @@ int surface(const std::string& path, const std::string& patch_name, const std::s
         mx = std::max(mx, a);
       }
       Histogram h = make_histogram(ar, edges);
-      r[k.name] = {{"points", sm.points.size()}, {"triangles", sm.triangles.size()},
+      r[k.name] = {{"points", sm.points.size()},
+                   {"triangles", sm.triangles.size()},
                    {"fraction_below_2", ar.empty() ? 0.0 : static_cast<double>(below2) / ar.size()},
-                   {"aspect_ratio_max", mx}, {"aspect_ratio_mean", ar.empty() ? 0.0 : sum / ar.size()},
+                   {"aspect_ratio_max", mx},
+                   {"aspect_ratio_mean", ar.empty() ? 0.0 : sum / ar.size()},
                    {"histogram", {{"edges", h.edges}, {"counts", h.counts}}}};
       series.push_back({k.name, std::move(h)});
     }
     std::string csv = "bin_lo,bin_hi,parametric,distance\n";
     for (size_t b = 0; b + 1 < edges.size(); ++b)
-      csv += fmt::format("{:g},{:g},{},{}\n", edges[b], edges[b + 1], series[0].h.counts[b], series[1].h.counts[b]);
+      csv += fmt::format("{:g},{:g},{},{}\n", edges[b], edges[b + 1], series[0].h.counts[b],
+                         series[1].h.counts[b]);
     write_text_file(out.file("aspect_ratio.csv"), csv);
-    write_text_file(out.file("aspect_ratio.json"),
-                    nlohmann::ordered_json{{"parametric", r["parametric"]}, {"distance", r["distance"]}}.dump(2) + "\n");
-    write_histogram_svg(out.file("aspect_ratio.svg"),
-                        fmt::format("Triangle aspect ratio on patch {} ({}x{} grid)", patch_name, o.grid_u, o.grid_v),
-                        "aspect ratio (circumradius / 2 inradius)", series);
+    write_text_file(
+        out.file("aspect_ratio.json"),
+        nlohmann::ordered_json{{"parametric", r["parametric"]}, {"distance", r["distance"]}}.dump(2) + "\n");
+    write_histogram_svg(
+        out.file("aspect_ratio.svg"),
+        fmt::format("Triangle aspect ratio on patch {} ({}x{} grid)", patch_name, o.grid_u, o.grid_v),
+        "aspect ratio (circumradius / 2 inradius)", series);
     r["timings"] = {{"total_s", seconds_since(t_start)}};
-    r["files"] = {"surface_parametric.vtu", "surface_distance.vtu", "aspect_ratio.csv", "aspect_ratio.json",
-                  "aspect_ratio.svg", "report.json"};
+    r["files"] = {"surface_parametric.vtu", "surface_distance.vtu", "aspect_ratio.csv",
+                  "aspect_ratio.json",      "aspect_ratio.svg",     "report.json"};
     write_text_file(out.file("report.json"), r.dump(2) + "\n");
     out.commit();
     std::cout << "sbrm surface " << path << " --patch " << patch_name << " -> " << out_dir << "\n";
@@ -250,7 +281,10 @@ int surface(const std::string& path, const std::string& patch_name, const std::s
       std::cout << fmt::format("  {:<10} {} triangles, {:.1f}% with aspect ratio below 2, max {:.3g}\n", k,
                                r[k]["triangles"].get<size_t>(), 100 * r[k]["fraction_below_2"].get<double>(),
                                r[k]["aspect_ratio_max"].get<double>());
-    std::cout << fmt::format("  wrote      {}/surface_parametric.vtu, surface_distance.vtu, aspect_ratio.csv/.json/.svg, report.json\n", out_dir);
+    std::cout << fmt::format(
+        "  wrote      {}/surface_parametric.vtu, surface_distance.vtu, aspect_ratio.csv/.json/.svg, "
+        "report.json\n",
+        out_dir);
     return 0;
   } catch (const InvalidInput& e) {
     return report_invalid(e, path, "surface");

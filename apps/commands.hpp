@@ -8,7 +8,8 @@
 namespace sbrm::app {
 
 /// sbrm check MODEL [-o OUT]: read and validate the model and check its PLC; report every
-/// problem (with -o also in OUT/report.json: valid_model, model_problems[], plc.check.ok, plc.check.problems[]).
+/// problem (with -o also in OUT/report.json: valid_model, model_problems[], plc.check.ok,
+/// plc.check.problems[]).
 int check(const std::string& model_path, const std::string& out_dir);
 /// sbrm build MODEL -o OUT: curves.vtu, patches.vtu, report.json.
 int build(const std::string& model_path, const std::string& out_dir);
@@ -18,7 +19,8 @@ int surface(const std::string& model_path, const std::string& patch, const std::
 
 /// sbrm mesh MODEL -o OUT [--mesher tetgen] (and sbrm run, with command = "run"): the volume mesh,
 /// its quality and every export. Exit 3 when the mesher fails.
-int mesh(const std::string& model_path, const std::string& out_dir, const std::string& mesher, const char* command);
+int mesh(const std::string& model_path, const std::string& out_dir, const std::string& mesher,
+         const char* command);
 
 /// sbrm compare MODEL -o OUT: TetGen and CGAL Mesh_3 on the same PLC at matched tet counts;
 /// OUT/compare.md, compare.json, compare.svg, tetgen.vtu, cgal.vtu.

@@ -11,7 +11,6 @@
 // 3 the mesher failed, 4 the simulation did not converge.
 
 #include <CLI/CLI.hpp>
-
 #include <cstdio>
 #include <exception>
 #include <iostream>
@@ -26,53 +25,68 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", SBRM_VERSION);
   std::string model, out;
 
-  auto* check = app.add_subcommand("check", "Read and validate a model file (YAML or JSON); report every problem");
+  auto* check =
+      app.add_subcommand("check", "Read and validate a model file (YAML or JSON); report every problem");
   check->add_option("MODEL", model, "model file")->required();
   check->add_option("-o,--output", out, "also write OUT/report.json (whatever the verdict)");
 
-  auto* build = app.add_subcommand("build", "Validate, sample the curves once, build the Coons patch grids; "
-                                            "write OUT/curves.vtu, OUT/patches.vtu, OUT/report.json");
+  auto* build = app.add_subcommand("build",
+                                   "Validate, sample the curves once, build the Coons patch grids; "
+                                   "write OUT/curves.vtu, OUT/patches.vtu, OUT/report.json");
   build->add_option("MODEL", model, "model file")->required();
   build->add_option("-o,--output", out, "output folder (created if missing)")->required();
 
   std::string patch;
   std::vector<int> grid;
   auto* surface = app.add_subcommand(
-      "surface", "Mesh one curved Coons patch with constrained Delaunay in parametric and in distance coordinates "
-                 "(paper appendix A); write both meshes and their triangle aspect-ratio histograms");
+      "surface",
+      "Mesh one curved Coons patch with constrained Delaunay in parametric and in distance coordinates "
+      "(paper appendix A); write both meshes and their triangle aspect-ratio histograms");
   surface->add_option("MODEL", model, "model file")->required();
   surface->add_option("--patch", patch, "name of the patch")->required();
-  surface->add_option("--grid", grid, "structured grid M N (default: the patch's grid, else 61 21)")->expected(2);
+  surface->add_option("--grid", grid, "structured grid M N (default: the patch's grid, else 61 21)")
+      ->expected(2);
   surface->add_option("-o,--output", out, "output folder (created if missing)")->required();
 
   std::string mesher = "tetgen";
-  auto* mesh = app.add_subcommand("mesh", "Validate, build and check the PLC, place the wells, mesh with TetGen; write "
-                                          "mesh.vtu, mesh.msh, mesh.node/.ele/.face, quality.csv/.svg, wells.csv, report.json");
+  auto* mesh = app.add_subcommand(
+      "mesh",
+      "Validate, build and check the PLC, place the wells, mesh with TetGen; write "
+      "mesh.vtu, mesh.msh, mesh.node/.ele/.face, quality.csv/.svg, wells.csv, report.json");
   mesh->add_option("MODEL", model, "model file")->required();
   mesh->add_option("-o,--output", out, "output folder (created if missing)")->required();
-  mesh->add_option("--mesher", mesher, "tetgen (the main path) or cgal (CGAL Mesh_3, the cross-validation mesher)")
+  mesh->add_option("--mesher", mesher,
+                   "tetgen (the main path) or cgal (CGAL Mesh_3, the cross-validation mesher)")
       ->check(CLI::IsMember({"tetgen", "cgal"}));
-  auto* compare = app.add_subcommand("compare", "TetGen and CGAL Mesh_3 on the same PLC at matched tet counts, measured by "
-                                                "the same code: compare.md, compare.json, compare.svg");
+  auto* compare =
+      app.add_subcommand("compare",
+                         "TetGen and CGAL Mesh_3 on the same PLC at matched tet counts, measured by "
+                         "the same code: compare.md, compare.json, compare.svg");
   compare->add_option("MODEL", model, "model file")->required();
   compare->add_option("-o,--output", out, "output folder (created if missing)")->required();
-  auto* simulate = app.add_subcommand("simulate", "Everything `mesh` does, then the CVFEM/IMPES waterflood: solution.pvd, "
-                                                  "profile.csv, profile.svg (Buckley-Leverett cases), report.json");
+  auto* simulate =
+      app.add_subcommand("simulate",
+                         "Everything `mesh` does, then the CVFEM/IMPES waterflood: solution.pvd, "
+                         "profile.csv, profile.svg (Buckley-Leverett cases), report.json");
   simulate->add_option("MODEL", model, "model file")->required();
   simulate->add_option("-o,--output", out, "output folder (created if missing)")->required();
-  simulate->add_option("--mesher", mesher, "tetgen (default) or cgal")->check(CLI::IsMember({"tetgen", "cgal"}));
-  auto* run = app.add_subcommand("run", "Run every stage: mesh, and simulate when the model sets simulation.end_time");
+  simulate->add_option("--mesher", mesher, "tetgen (default) or cgal")
+      ->check(CLI::IsMember({"tetgen", "cgal"}));
+  auto* run = app.add_subcommand(
+      "run", "Run every stage: mesh, and simulate when the model sets simulation.end_time");
   run->add_option("MODEL", model, "model file")->required();
   run->add_option("-o,--output", out, "output folder (created if missing)")->required();
   run->add_option("--mesher", mesher, "tetgen (default) or cgal")->check(CLI::IsMember({"tetgen", "cgal"}));
 
   std::string mesh_file;
-  auto* quality = app.add_subcommand("quality", "Measure a tet mesh written by sbrm (mesh.vtu, mesh.msh or TetGen "
-                                                "mesh.node/.ele): aspect ratio, dihedral angles, radius-edge, volumes");
+  auto* quality = app.add_subcommand("quality",
+                                     "Measure a tet mesh written by sbrm (mesh.vtu, mesh.msh or TetGen "
+                                     "mesh.node/.ele): aspect ratio, dihedral angles, radius-edge, volumes");
   quality->add_option("MESH", mesh_file, "mesh file")->required();
   quality->add_option("-o,--output", out, "also write OUT/quality.csv, quality.svg, report.json");
 
-  sbrm::app::BatchCommand batch(app);  // sbrm batch MANIFEST -o OUT [-j N] [--task I | --gather | --emit-slurm]
+  sbrm::app::BatchCommand batch(
+      app);  // sbrm batch MANIFEST -o OUT [-j N] [--task I | --gather | --emit-slurm]
 
   try {
     app.parse(argc, argv);
@@ -88,7 +102,8 @@ int main(int argc, char** argv) {
     if (*run) return sbrm::app::mesh(model, out, mesher, "run");
     if (*simulate) return sbrm::app::mesh(model, out, mesher, "simulate");
     if (batch.chosen()) return batch.run();
-    if (*surface) return sbrm::app::surface(model, patch, out, grid.empty() ? 0 : grid[0], grid.empty() ? 0 : grid[1]);
+    if (*surface)
+      return sbrm::app::surface(model, patch, out, grid.empty() ? 0 : grid[0], grid.empty() ? 0 : grid[1]);
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 2;

@@ -27,14 +27,17 @@ struct MesherRun {
   double facet_distance = 0;  ///< CGAL's surface approximation bound [m]; 0 for TetGen (exact)
   bool parallel = false;
   std::vector<std::vector<Index>> well_nodes;  ///< per well, per well node: the mesh node
-  double well_snap_m = 0;     ///< CGAL: largest distance from a well node to the mesh node it went to
-  long restricted_facets_off_boundary = 0, faces_labelled_by_neighbours = 0;  ///< CGAL (cgal_mesh3_backend.hpp)
+  double well_snap_m = 0;  ///< CGAL: largest distance from a well node to the mesh node it went to
+  long restricted_facets_off_boundary = 0,
+       faces_labelled_by_neighbours = 0;  ///< CGAL (cgal_mesh3_backend.hpp)
 };
 
 /// TetGen on the PLC with the wells inserted; max_volume_scale scales the model's -a bounds.
-MesherRun run_tetgen(const Model& m, const Plc& plc_with_wells, const PlacedWells& wells, double max_volume_scale = 1.0);
+MesherRun run_tetgen(const Model& m, const Plc& plc_with_wells, const PlacedWells& wells,
+                     double max_volume_scale = 1.0);
 /// CGAL Mesh_3 on the PLC (wells go to the nearest mesh nodes); options default to the model's.
-MesherRun run_cgal(const Model& m, const Plc& plc, const PlacedWells& wells, const CgalMeshOptions* options = nullptr);
+MesherRun run_cgal(const Model& m, const Plc& plc, const PlacedWells& wells,
+                   const CgalMeshOptions* options = nullptr);
 
 nlohmann::ordered_json quality_json(const MeshQuality& q);
 /// report.json's "mesh": counts, region volumes against the exact PLC volumes, slivers, wells, time, memory.

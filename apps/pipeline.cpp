@@ -1,6 +1,7 @@
 #include "apps/pipeline.hpp"
 
 #include <fmt/format.h>
+
 #include <iostream>
 
 namespace sbrm::app {
@@ -79,14 +80,19 @@ nlohmann::ordered_json plc_json(const SurfaceStages& st) {
   std::vector<size_t> count(plc.surfaces.size(), 0);
   for (int s : plc.triangle_surface) ++count[s];
   for (size_t s = 0; s < plc.surfaces.size(); ++s)
-    surf.push_back({{"id", s}, {"name", plc.surfaces[s].name},
+    surf.push_back({{"id", s},
+                    {"name", plc.surfaces[s].name},
                     {"kind", plc.surfaces[s].kind == SurfaceKind::Patch ? "patch" : "side"},
-                    {"marker", s + 1}, {"triangles", count[s]}});
+                    {"marker", s + 1},
+                    {"triangles", count[s]}});
   auto& reg = j["regions"] = nlohmann::ordered_json::array();
   double sum = 0;
   for (size_t r = 0; r < plc.seeds.size(); ++r) {
-    reg.push_back({{"id", r}, {"name", plc.region_names[r]}, {"attribute", r + 1},
-                   {"seed", {plc.seeds[r].x, plc.seeds[r].y, plc.seeds[r].z}}, {"volume_m3", plc.region_volume[r]}});
+    reg.push_back({{"id", r},
+                   {"name", plc.region_names[r]},
+                   {"attribute", r + 1},
+                   {"seed", {plc.seeds[r].x, plc.seeds[r].y, plc.seeds[r].z}},
+                   {"volume_m3", plc.region_volume[r]}});
     sum += plc.region_volume[r];
   }
   j["enclosed_volume_m3"] = plc.enclosed_volume;
@@ -94,28 +100,34 @@ nlohmann::ordered_json plc_json(const SurfaceStages& st) {
   j["cells"] = plc.num_cells;
   auto probs = nlohmann::ordered_json::array();
   for (const auto& p : st.check.problems)
-    probs.push_back({{"kind", p.kind}, {"message", p.message}, {"where", {p.where.x, p.where.y, p.where.z}},
+    probs.push_back({{"kind", p.kind},
+                     {"message", p.message},
+                     {"where", {p.where.x, p.where.y, p.where.z}},
                      {"surfaces", p.surfaces}});
-  j["check"] = {{"ok", st.check.ok()}, {"pairs_tested", st.check.pairs_tested},
-                {"phase_s", {{"points", st.check.points_s}, {"broad", st.check.broad_s}, {"narrow", st.check.narrow_s}}},
+  j["check"] = {{"ok", st.check.ok()},
+                {"pairs_tested", st.check.pairs_tested},
+                {"phase_s",
+                 {{"points", st.check.points_s}, {"broad", st.check.broad_s}, {"narrow", st.check.narrow_s}}},
                 {"problems", probs}};
   return j;
 }
 
 void print_plc_lines(const SurfaceStages& st) {
   const Plc& plc = st.plc;
-  std::cout << fmt::format("  surface   {} quads on patches, {} triangles on the 4 sides ({} Steiner points inside the sides)\n",
-                           st.surface.quads.size(), st.surface.tris.size(), st.surface.num_steiner_side_points);
-  std::cout << fmt::format("  PLC       {} points, {} triangles, {} junction edges (3+ facets), quad non-planarity max {:.3g}\n",
-                           plc.points.size(), plc.triangles.size(), plc.num_nonmanifold_edges, plc.max_quad_nonplanarity);
+  std::cout << fmt::format(
+      "  surface   {} quads on patches, {} triangles on the 4 sides ({} Steiner points inside the sides)\n",
+      st.surface.quads.size(), st.surface.tris.size(), st.surface.num_steiner_side_points);
+  std::cout << fmt::format(
+      "  PLC       {} points, {} triangles, {} junction edges (3+ facets), quad non-planarity max {:.3g}\n",
+      plc.points.size(), plc.triangles.size(), plc.num_nonmanifold_edges, plc.max_quad_nonplanarity);
   std::string regions;
   for (size_t r = 0; r < plc.seeds.size(); ++r)
     regions += fmt::format("{}{} {:.6g} m^3", r ? ", " : "", plc.region_names[r], plc.region_volume[r]);
   std::cout << fmt::format("  regions   {}; enclosed {:.9g} m^3\n", regions, plc.enclosed_volume);
-  std::cout << fmt::format("  check     {} ({} candidate facet pairs tested exactly)\n",
-                           st.check.ok() ? "ok: no open edges, no self-intersections, one seed per cell" : "FAILED",
-                           st.check.pairs_tested);
+  std::cout << fmt::format(
+      "  check     {} ({} candidate facet pairs tested exactly)\n",
+      st.check.ok() ? "ok: no open edges, no self-intersections, one seed per cell" : "FAILED",
+      st.check.pairs_tested);
 }
-
 
 }  // namespace sbrm::app

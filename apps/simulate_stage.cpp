@@ -1,12 +1,14 @@
 // The simulation stage of sbrm simulate / run: boundary conditions from the model, the dual
 // mesh, IMPES, and the outputs (solution.pvd + VTUs, profile.csv/.svg, report entries).
 
-#include <cmath>
+#include "apps/simulate_stage.hpp"
+
 #include <fmt/format.h>
 #include <fmt/os.h>
+
+#include <cmath>
 #include <limits>
 
-#include "apps/simulate_stage.hpp"
 #include "core/error.hpp"
 #include "core/io/vtu_writer.hpp"
 #include "solver/buckley_leverett.hpp"
@@ -21,12 +23,14 @@ constexpr double kBar = 1e5;                  // Pa
 constexpr double kCentiPoise = 1e-3;          // Pa s
 }  // namespace
 
-nlohmann::ordered_json simulate_stage(const Model& m, const TetMesh& tm, const std::vector<std::vector<Index>>& well_nodes,
-                                      OutputDir& out, nlohmann::ordered_json& timings) {
+nlohmann::ordered_json simulate_stage(const Model& m, const TetMesh& tm,
+                                      const std::vector<std::vector<Index>>& well_nodes, OutputDir& out,
+                                      nlohmann::ordered_json& timings) {
   const SimulationOptions& so = m.simulation;
   if (!(so.end_time_s > 0))
-    throw InvalidInput({{so.where.file.empty() ? SourceLocation{m.file, 0, 0} : so.where, "simulation options",
-                         "no simulated time: expected simulation.end_time in seconds"}});
+    throw InvalidInput(
+        {{so.where.file.empty() ? SourceLocation{m.file, 0, 0} : so.where, "simulation options",
+          "no simulated time: expected simulation.end_time in seconds"}});
   auto t0 = Clock::now();
   const DualMesh dual = build_dual_mesh(tm);
   timings["dual_mesh_s"] = seconds_since(t0);
@@ -90,7 +94,8 @@ nlohmann::ordered_json simulate_stage(const Model& m, const TetMesh& tm, const s
     std::vector<double> u;
     for (const Vec3& x : tet_velocities(tm, pb, *s.pressure, *s.sw)) u.insert(u.end(), {x.x, x.y, x.z});
     v.cell_fields.push_back(real_field("velocity_m_per_s", std::move(u), 3));
-    v.cell_fields.push_back(int_field("region", std::vector<std::int32_t>(tm.tet_region.begin(), tm.tet_region.end())));
+    v.cell_fields.push_back(
+        int_field("region", std::vector<std::int32_t>(tm.tet_region.begin(), tm.tet_region.end())));
     write_vtu(out.file(name), v);
     written.emplace_back(s.time, name);
   };
@@ -102,7 +107,8 @@ nlohmann::ordered_json simulate_stage(const Model& m, const TetMesh& tm, const s
   {
     auto pvd = fmt::output_file(out.file("solution.pvd").string());
     pvd.print("<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n  <Collection>\n");
-    for (const auto& [time, name] : written) pvd.print("    <DataSet timestep=\"{}\" file=\"{}\"/>\n", time, name);
+    for (const auto& [time, name] : written)
+      pvd.print("    <DataSet timestep=\"{}\" file=\"{}\"/>\n", time, name);
     pvd.print("  </Collection>\n</VTKFile>\n");
     pvd.close();
   }
@@ -111,8 +117,8 @@ nlohmann::ordered_json simulate_stage(const Model& m, const TetMesh& tm, const s
     fmt::memory_buffer b;
     fmt::format_to(std::back_inserter(b), "x_m,y_m,z_m,cv_volume_m3,sw\n");
     for (size_t i = 0; i < np; ++i)
-      fmt::format_to(std::back_inserter(b), "{},{},{},{},{}\n", tm.points[i].x, tm.points[i].y, tm.points[i].z,
-                     dual.cv_volume[i], fr.sw[i]);
+      fmt::format_to(std::back_inserter(b), "{},{},{},{},{}\n", tm.points[i].x, tm.points[i].y,
+                     tm.points[i].z, dual.cv_volume[i], fr.sw[i]);
     write_text_file(out.file("profile.csv"), fmt::to_string(b));
   }
   nlohmann::ordered_json j;
@@ -128,7 +134,12 @@ nlohmann::ordered_json simulate_stage(const Model& m, const TetMesh& tm, const s
   j["pressure_solver"] = fr.solver;
   j["pressure_residual_max"] = fr.max_pressure_residual;
   j["pressure_iterations_max"] = fr.max_solver_iterations;
-  j["dirichlet_nodes"] = {{"wells", [&] { size_t n = 0; for (const auto& w : well_nodes) n += w.size(); return n; }()},
+  j["dirichlet_nodes"] = {{"wells",
+                           [&] {
+                             size_t n = 0;
+                             for (const auto& w : well_nodes) n += w.size();
+                             return n;
+                           }()},
                           {"outlet", outlet_nodes}};
   j["inflow"] = {{"nodes", inflow_nodes}, {"area_m2", inflow_area}};
   nlohmann::ordered_json dj;
@@ -159,35 +170,50 @@ nlohmann::ordered_json simulate_stage(const Model& m, const TetMesh& tm, const s
       l1 += dual.cv_volume[i] * std::abs(fr.sw[i] - bl.saturation(tm.points[i].x - m.box.min.x, fr.time));
     l1 /= area;
     j["l1_error_m"] = l1;
-    j["buckley_leverett"] = {{"front_saturation", bl.front_saturation()}, {"front_position_m", bl.front_position(fr.time)},
+    j["buckley_leverett"] = {{"front_saturation", bl.front_saturation()},
+                             {"front_position_m", bl.front_position(fr.time)},
                              {"cross_section_m2", area}};
     // profile.svg: numerical saturation at every node against the analytical profile.
     const double W = 640, H = 400, L = 60, R = 20, T = 40, B = 50, xlen = m.box.max.x - m.box.min.x;
     auto X = [&](double x) { return L + (x - m.box.min.x) / xlen * (W - L - R); };
     auto Y = [&](double s) { return H - B - s * (H - T - B); };
     auto svg = fmt::output_file(out.file("profile.svg").string());
-    svg.print("<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{}\" height=\"{}\" font-family=\"sans-serif\" font-size=\"12\">\n", W, H);
+    svg.print(
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{}\" height=\"{}\" font-family=\"sans-serif\" "
+        "font-size=\"12\">\n",
+        W, H);
     svg.print("<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n");
-    svg.print("<text x=\"{}\" y=\"22\" text-anchor=\"middle\" font-size=\"14\">Sw at t = {:g} s against Buckley-Leverett "
-              "(L1 error {:.3g} m)</text>\n", W / 2, fr.time, l1);
-    svg.print("<line x1=\"{}\" y1=\"{}\" x2=\"{}\" y2=\"{}\" stroke=\"black\"/><line x1=\"{}\" y1=\"{}\" x2=\"{}\" y2=\"{}\" stroke=\"black\"/>\n",
-              L, H - B, W - R, H - B, L, T, L, H - B);
+    svg.print(
+        "<text x=\"{}\" y=\"22\" text-anchor=\"middle\" font-size=\"14\">Sw at t = {:g} s against "
+        "Buckley-Leverett "
+        "(L1 error {:.3g} m)</text>\n",
+        W / 2, fr.time, l1);
+    svg.print(
+        "<line x1=\"{}\" y1=\"{}\" x2=\"{}\" y2=\"{}\" stroke=\"black\"/><line x1=\"{}\" y1=\"{}\" x2=\"{}\" "
+        "y2=\"{}\" stroke=\"black\"/>\n",
+        L, H - B, W - R, H - B, L, T, L, H - B);
     for (int k = 0; k <= 5; ++k) {
-      svg.print("<text x=\"{:.1f}\" y=\"{}\" text-anchor=\"middle\">{:g}</text>\n", X(m.box.min.x + xlen * k / 5), H - B + 16, xlen * k / 5);
-      svg.print("<text x=\"{}\" y=\"{:.1f}\" text-anchor=\"end\">{:g}</text>\n", L - 6, Y(k / 5.0) + 4, k / 5.0);
+      svg.print("<text x=\"{:.1f}\" y=\"{}\" text-anchor=\"middle\">{:g}</text>\n",
+                X(m.box.min.x + xlen * k / 5), H - B + 16, xlen * k / 5);
+      svg.print("<text x=\"{}\" y=\"{:.1f}\" text-anchor=\"end\">{:g}</text>\n", L - 6, Y(k / 5.0) + 4,
+                k / 5.0);
     }
     svg.print("<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">x [m]</text>\n", (L + W - R) / 2, H - 12);
     const size_t stride = std::max<size_t>(1, np / 4000);
     for (size_t i = 0; i < np; i += stride)
-      svg.print("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"1.2\" fill=\"#1f77b4\"/>\n", X(tm.points[i].x), Y(fr.sw[i]));
+      svg.print("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"1.2\" fill=\"#1f77b4\"/>\n", X(tm.points[i].x),
+                Y(fr.sw[i]));
     std::string path;
     for (int k = 0; k <= 1000; ++k) {
       const double x = xlen * k / 1000;
-      path += fmt::format("{}{:.1f},{:.1f}", k ? " L" : "M", X(m.box.min.x + x), Y(bl.saturation(x, fr.time)));
+      path +=
+          fmt::format("{}{:.1f},{:.1f}", k ? " L" : "M", X(m.box.min.x + x), Y(bl.saturation(x, fr.time)));
     }
     svg.print("<path d=\"{}\" fill=\"none\" stroke=\"#d62728\" stroke-width=\"2\"/>\n", path);
-    svg.print("<text x=\"{}\" y=\"{}\" fill=\"#d62728\">analytical (Welge)</text><text x=\"{}\" y=\"{}\" fill=\"#1f77b4\">CVFEM nodes</text>\n",
-              W - 200, T + 14, W - 200, T + 30);
+    svg.print(
+        "<text x=\"{}\" y=\"{}\" fill=\"#d62728\">analytical (Welge)</text><text x=\"{}\" y=\"{}\" "
+        "fill=\"#1f77b4\">CVFEM nodes</text>\n",
+        W - 200, T + 14, W - 200, T + 30);
     svg.print("</svg>\n");
     svg.close();
   }

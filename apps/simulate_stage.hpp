@@ -14,7 +14,8 @@ namespace sbrm::app {
 
 /// Runs the simulation on the mesh; writes solution.pvd (+ VTUs), profile.csv and, for a
 /// Buckley-Leverett case, profile.svg into `out`; returns the report's "simulation" section.
-nlohmann::ordered_json simulate_stage(const Model& m, const TetMesh& tm, const std::vector<std::vector<Index>>& well_nodes,
-                                      OutputDir& out, nlohmann::ordered_json& timings);
+nlohmann::ordered_json simulate_stage(const Model& m, const TetMesh& tm,
+                                      const std::vector<std::vector<Index>>& well_nodes, OutputDir& out,
+                                      nlohmann::ordered_json& timings);
 
 }  // namespace sbrm::app

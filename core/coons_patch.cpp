@@ -1,7 +1,8 @@
 #include "core/coons_patch.hpp"
 
-#include <algorithm>
 #include <fmt/format.h>
+
+#include <algorithm>
 
 #include "core/error.hpp"
 
@@ -37,8 +38,8 @@ PatchOrientation orient_patch(const std::array<const NurbsCurve*, 4>& c) {
     for (int k = 0; k < 4; ++k) {
       const auto& a = kCornerEdges[k][0];
       const auto& b = kCornerEdges[k][1];
-      o.gap[k] = distance(curve_end(*c[a[0]], o.reversed[a[0]], a[1]),
-                          curve_end(*c[b[0]], o.reversed[b[0]], b[1]));
+      o.gap[k] =
+          distance(curve_end(*c[a[0]], o.reversed[a[0]], a[1]), curve_end(*c[b[0]], o.reversed[b[0]], b[1]));
     }
     if (best_gap < 0 || o.max_gap() < best_gap) {
       best = o;
@@ -48,8 +49,7 @@ PatchOrientation orient_patch(const std::array<const NurbsCurve*, 4>& c) {
   return best;
 }
 
-CoonsPatch::CoonsPatch(std::array<NurbsCurve, 4> curves, double tolerance,
-                       std::array<std::string, 4> names)
+CoonsPatch::CoonsPatch(std::array<NurbsCurve, 4> curves, double tolerance, std::array<std::string, 4> names)
     : curves_(std::move(curves)) {
   orient_ = orient_patch({&curves_[0], &curves_[1], &curves_[2], &curves_[3]});
   if (orient_.max_gap() > tolerance) {
@@ -62,11 +62,12 @@ CoonsPatch::CoonsPatch(std::array<NurbsCurve, 4> curves, double tolerance,
       const Vec3 pb = curve_end(curves_[b[0]], orient_.reversed[b[0]], b[1]);
       msg += fmt::format(
           " corner {}: '{}' ends at ({:g}, {:g}, {:g}) but '{}' at ({:g}, {:g}, {:g}), a gap of {:.6g} m;",
-          corner_name(k), names[a[0]], pa.x, pa.y, pa.z, names[b[0]], pb.x, pb.y, pb.z,
-          orient_.gap[k]);
+          corner_name(k), names[a[0]], pa.x, pa.y, pa.z, names[b[0]], pb.x, pb.y, pb.z, orient_.gap[k]);
     }
-    msg += fmt::format(" expected gaps of at most {:g} m (mesh.tolerance). The curves are read in the "
-                       "order (v=0, v=1, u=0, u=1)", tolerance);
+    msg += fmt::format(
+        " expected gaps of at most {:g} m (mesh.tolerance). The curves are read in the "
+        "order (v=0, v=1, u=0, u=1)",
+        tolerance);
     throw InvalidInput(msg);
   }
   corners_[kCorner00] = edge_point(kEdgeV0, 0.0);
@@ -125,8 +126,8 @@ EdgeSamples CoonsPatch::uniform_samples(int e, int n) const {
 }
 
 StructuredGrid CoonsPatch::grid(int nu, int nv) const {
-  return grid({uniform_samples(kEdgeV0, nu), uniform_samples(kEdgeV1, nu),
-               uniform_samples(kEdgeU0, nv), uniform_samples(kEdgeU1, nv)});
+  return grid({uniform_samples(kEdgeV0, nu), uniform_samples(kEdgeV1, nu), uniform_samples(kEdgeU0, nv),
+               uniform_samples(kEdgeU1, nv)});
 }
 
 StructuredGrid CoonsPatch::grid(const std::array<EdgeSamples, 4>& e) const {
@@ -134,11 +135,11 @@ StructuredGrid CoonsPatch::grid(const std::array<EdgeSamples, 4>& e) const {
   const int nv = static_cast<int>(e[kEdgeU0].points.size());
   SBRM_REQUIRE(nu >= 2 && nv >= 2, "a patch grid needs at least 2 x 2 points, got " << nu << " x " << nv);
   SBRM_REQUIRE(static_cast<int>(e[kEdgeV1].points.size()) == nu,
-               "opposite edges v=0 and v=1 need equal sample counts, got "
-                   << nu << " and " << e[kEdgeV1].points.size());
+               "opposite edges v=0 and v=1 need equal sample counts, got " << nu << " and "
+                                                                           << e[kEdgeV1].points.size());
   SBRM_REQUIRE(static_cast<int>(e[kEdgeU1].points.size()) == nv,
-               "opposite edges u=0 and u=1 need equal sample counts, got "
-                   << nv << " and " << e[kEdgeU1].points.size());
+               "opposite edges u=0 and u=1 need equal sample counts, got " << nv << " and "
+                                                                           << e[kEdgeU1].points.size());
   for (int k = 0; k < 4; ++k)
     SBRM_REQUIRE(e[k].t.size() == e[k].points.size(), "edge " << k << ": t and points differ in size");
   StructuredGrid g;

@@ -35,8 +35,8 @@ struct StructuredGrid {
 
 /// How the four curves of a patch meet: the orientation that matches the corners best.
 struct PatchOrientation {
-  std::array<bool, 4> reversed{};   ///< per edge: curve runs against the patch direction
-  std::array<double, 4> gap{};      ///< per corner: distance between the two curve ends [m]
+  std::array<bool, 4> reversed{};  ///< per edge: curve runs against the patch direction
+  std::array<double, 4> gap{};     ///< per corner: distance between the two curve ends [m]
   double max_gap() const;
 };
 

@@ -26,8 +26,8 @@ struct SourceLocation {
 /// One problem of an input: where, which object ("curve 'c3'"), what is wrong and what was expected.
 struct Diagnostic {
   SourceLocation where;
-  std::string object;   ///< e.g. "curve 'top_north'", "patch 'H1_west'"; may be empty
-  std::string message;  ///< what is wrong and what was expected
+  std::string object;       ///< e.g. "curve 'top_north'", "patch 'H1_west'"; may be empty
+  std::string message;      ///< what is wrong and what was expected
   std::string str() const;  ///< "file:line:col: curve 'c3': message"
 };
 
@@ -57,22 +57,21 @@ class NotConverged : public Error {
 }  // namespace sbrm
 
 /// Always-on check: throws sbrm::Error with the streamed message and the failed condition.
-#define SBRM_CHECK(cond, msg)                                                          \
-  do {                                                                                 \
-    if (!(cond)) {                                                                     \
-      std::ostringstream sbrm_check_os_;                                               \
-      sbrm_check_os_ << msg << " [check '" #cond "' failed at " << __FILE__ << ":"     \
-                     << __LINE__ << "]";                                               \
-      throw ::sbrm::Error(sbrm_check_os_.str());                                       \
-    }                                                                                  \
+#define SBRM_CHECK(cond, msg)                                                                          \
+  do {                                                                                                 \
+    if (!(cond)) {                                                                                     \
+      std::ostringstream sbrm_check_os_;                                                               \
+      sbrm_check_os_ << msg << " [check '" #cond "' failed at " << __FILE__ << ":" << __LINE__ << "]"; \
+      throw ::sbrm::Error(sbrm_check_os_.str());                                                       \
+    }                                                                                                  \
   } while (false)
 
 /// Check of a caller's argument: throws sbrm::InvalidInput with the streamed message.
-#define SBRM_REQUIRE(cond, msg)                 \
-  do {                                          \
-    if (!(cond)) {                              \
-      std::ostringstream sbrm_req_os_;          \
-      sbrm_req_os_ << msg;                      \
+#define SBRM_REQUIRE(cond, msg)                       \
+  do {                                                \
+    if (!(cond)) {                                    \
+      std::ostringstream sbrm_req_os_;                \
+      sbrm_req_os_ << msg;                            \
       throw ::sbrm::InvalidInput(sbrm_req_os_.str()); \
-    }                                           \
+    }                                                 \
   } while (false)

@@ -32,8 +32,8 @@ struct HistogramPanel {
 };
 
 /// Overlaid histograms as fractions of each series' total, with axis labels; one panel.
-void write_histogram_svg(const std::filesystem::path& path, const std::string& title, const std::string& xlabel,
-                         const std::vector<HistogramSeries>& series);
+void write_histogram_svg(const std::filesystem::path& path, const std::string& title,
+                         const std::string& xlabel, const std::vector<HistogramSeries>& series);
 /// Several panels stacked vertically in one SVG.
 void write_histogram_svg(const std::filesystem::path& path, const std::vector<HistogramPanel>& panels);
 

@@ -16,8 +16,6 @@ double Model::edge_length() const {
   return std::max(e.x, e.y) / 20.0;
 }
 
-double Model::well_spacing() const {
-  return mesh.well_spacing > 0 ? mesh.well_spacing : 0.5 * edge_length();
-}
+double Model::well_spacing() const { return mesh.well_spacing > 0 ? mesh.well_spacing : 0.5 * edge_length(); }
 
 }  // namespace sbrm

@@ -18,16 +18,16 @@ namespace sbrm {
 struct CurveDef {
   std::string name;
   NurbsCurve curve;
-  std::string source;      ///< "control_points", "fit:interpolate" or "fit:least_squares"
+  std::string source;  ///< "control_points", "fit:interpolate" or "fit:least_squares"
   SourceLocation where;
 };
 
 struct PatchDef {
   std::string name;
-  std::array<Index, 4> curves{};      ///< curve indices in the order (v=0, v=1, u=0, u=1)
-  std::string role;                   ///< top | bottom | horizon | fault | other
+  std::array<Index, 4> curves{};           ///< curve indices in the order (v=0, v=1, u=0, u=1)
+  std::string role;                        ///< top | bottom | horizon | fault | other
   std::optional<std::array<int, 2>> grid;  ///< points along u and v, if the file fixes them
-  CoonsPatch patch;                   ///< built and corner-checked by the parser
+  CoonsPatch patch;                        ///< built and corner-checked by the parser
   SourceLocation where;
 };
 
@@ -46,9 +46,9 @@ enum class WellKind { Injector, Producer };
 struct WellDef {
   std::string name;
   WellKind kind = WellKind::Producer;
-  std::vector<Vec3> polyline;         ///< trajectory as a polyline, or
-  std::optional<NurbsCurve> curve;    ///< trajectory as a NURBS curve
-  double pressure_bar = 0;            ///< Dirichlet bottom-hole pressure [bar]
+  std::vector<Vec3> polyline;       ///< trajectory as a polyline, or
+  std::optional<NurbsCurve> curve;  ///< trajectory as a NURBS curve
+  double pressure_bar = 0;          ///< Dirichlet bottom-hole pressure [bar]
   SourceLocation where;
 };
 
@@ -56,27 +56,27 @@ enum class CurveSamplingRule { ArcLength, Parameter };
 
 /// Options of the TetGen run (switches in meshing/tetgen_backend.cpp).
 struct TetgenMeshOptions {
-  bool quality = true;         ///< -q
-  double radius_edge = 1.5;    ///< -q<r>: maximum radius-edge ratio (> 1)
-  double min_dihedral = 10;    ///< -q<r>/<d>: minimum dihedral angle [degrees]
-  double max_volume = 0;       ///< -a<V>: global maximum tet volume [m^3]; 0 = none
-  bool keep_surface = false;   ///< -Y: no Steiner points on the surfaces
-  double time_limit_s = 600;   ///< stop TetGen after this long [s]
+  bool quality = true;        ///< -q
+  double radius_edge = 1.5;   ///< -q<r>: maximum radius-edge ratio (> 1)
+  double min_dihedral = 10;   ///< -q<r>/<d>: minimum dihedral angle [degrees]
+  double max_volume = 0;      ///< -a<V>: global maximum tet volume [m^3]; 0 = none
+  bool keep_surface = false;  ///< -Y: no Steiner points on the surfaces
+  double time_limit_s = 600;  ///< stop TetGen after this long [s]
 };
 
 /// CGAL Mesh_3 criteria and optimisers (the cross-validation mesher). Sizes of 0 mean "derived
 /// from the target edge length": facet and cell size = target edge length, facet distance = 1/20 of it.
 struct CgalMeshOptions {
-  double facet_size = 0;       ///< [m] upper bound of the surface Delaunay balls' radii
-  double facet_distance = 0;   ///< [m] upper bound of the distance from facet circumcentres to the surface
-  double facet_angle = 25;     ///< [degrees] lower bound of the surface triangles' angles (<= 30)
-  double cell_size = 0;        ///< [m] upper bound of the tets' circumradii
-  double cell_radius_edge = 3; ///< upper bound of the tets' radius-edge ratio (>= 2 guaranteed)
-  double edge_size = 0;        ///< [m] protecting balls along the features; 0 = facet size
+  double facet_size = 0;        ///< [m] upper bound of the surface Delaunay balls' radii
+  double facet_distance = 0;    ///< [m] upper bound of the distance from facet circumcentres to the surface
+  double facet_angle = 25;      ///< [degrees] lower bound of the surface triangles' angles (<= 30)
+  double cell_size = 0;         ///< [m] upper bound of the tets' circumradii
+  double cell_radius_edge = 3;  ///< upper bound of the tets' radius-edge ratio (>= 2 guaranteed)
+  double edge_size = 0;         ///< [m] protecting balls along the features; 0 = facet size
   bool odt = false, lloyd = false, perturb = true, exude = true;  ///< optimisers (CGAL's defaults)
-  double time_limit_s = 600;   ///< stop the CGAL run after this long [s]
-  unsigned seed = 0;           ///< CGAL's random generator: the same seed repeats a run exactly
-  bool parallel = false;       ///< TBB parallel meshing where built (the result then varies between runs)
+  double time_limit_s = 600;                                      ///< stop the CGAL run after this long [s]
+  unsigned seed = 0;      ///< CGAL's random generator: the same seed repeats a run exactly
+  bool parallel = false;  ///< TBB parallel meshing where built (the result then varies between runs)
 };
 
 struct MeshOptions {
@@ -85,34 +85,34 @@ struct MeshOptions {
   CurveSamplingRule sampling = CurveSamplingRule::ArcLength;  ///< where curve samples go
   TetgenMeshOptions tetgen;
   CgalMeshOptions cgal;
-  double well_spacing = 0;        ///< node spacing along wells [m]; 0 = target edge length / 2
-  double well_size = 0;           ///< target edge length at the wells [m]; 0 = the well spacing
-  double well_growth = 0.5;       ///< growth of the target edge length per metre away from a well [-]
+  double well_spacing = 0;   ///< node spacing along wells [m]; 0 = target edge length / 2
+  double well_size = 0;      ///< target edge length at the wells [m]; 0 = the well spacing
+  double well_growth = 0.5;  ///< growth of the target edge length per metre away from a well [-]
 };
 
 struct SimulationOptions {
-  double end_time_s = 0;            ///< simulated time [s]; 0 = not set
-  double viscosity_water_cp = 1.0;  ///< [cP]
-  double viscosity_oil_cp = 1.0;    ///< [cP]
-  double swi = 0.2;                 ///< irreducible water saturation S_iw [-]
-  double brooks_corey_lambda = 2.0; ///< pore-size index; 2 gives the paper's eqs. (8)-(9) [-]
-  double initial_sw = 0.2;          ///< initial water saturation [-] (default: swi)
-  bool fixed_pressure = false;      ///< solve pressure once and keep it (the paper's model run)
-  std::string inflow_surface;       ///< surface through which water enters at inflow_velocity; "" = none
-  double inflow_velocity = 0;       ///< Darcy velocity of the inflow [m/s]
-  std::string outlet_surface;       ///< surface held at outlet_pressure_bar; "" = none
-  double outlet_pressure_bar = 0;   ///< [bar]
-  double cfl = 0.9;                 ///< fraction of the stable explicit step taken, (0, 1]
-  int outputs = 10;                 ///< solution snapshots written (solution.pvd), >= 1
-  std::string linear_solver = "auto"; ///< pressure solver: auto | amg | cg | ldlt (see solver/impes.hpp)
-  SourceLocation where;             ///< the simulation block in the file
+  double end_time_s = 0;               ///< simulated time [s]; 0 = not set
+  double viscosity_water_cp = 1.0;     ///< [cP]
+  double viscosity_oil_cp = 1.0;       ///< [cP]
+  double swi = 0.2;                    ///< irreducible water saturation S_iw [-]
+  double brooks_corey_lambda = 2.0;    ///< pore-size index; 2 gives the paper's eqs. (8)-(9) [-]
+  double initial_sw = 0.2;             ///< initial water saturation [-] (default: swi)
+  bool fixed_pressure = false;         ///< solve pressure once and keep it (the paper's model run)
+  std::string inflow_surface;          ///< surface through which water enters at inflow_velocity; "" = none
+  double inflow_velocity = 0;          ///< Darcy velocity of the inflow [m/s]
+  std::string outlet_surface;          ///< surface held at outlet_pressure_bar; "" = none
+  double outlet_pressure_bar = 0;      ///< [bar]
+  double cfl = 0.9;                    ///< fraction of the stable explicit step taken, (0, 1]
+  int outputs = 10;                    ///< solution snapshots written (solution.pvd), >= 1
+  std::string linear_solver = "auto";  ///< pressure solver: auto | amg | cg | ldlt (see solver/impes.hpp)
+  SourceLocation where;                ///< the simulation block in the file
 };
 
 struct Model {
-  std::string file;         ///< the file it was read from
+  std::string file;  ///< the file it was read from
   std::string name;
   std::string description;
-  BBox3 box;                ///< the vertical sides are x = min.x, max.x, y = min.y, max.y [m]
+  BBox3 box;  ///< the vertical sides are x = min.x, max.x, y = min.y, max.y [m]
   std::vector<CurveDef> curves;
   std::vector<PatchDef> patches;
   std::vector<RegionDef> regions;

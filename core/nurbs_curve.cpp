@@ -52,12 +52,11 @@ NurbsCurve::NurbsCurve(int degree, std::vector<Vec3> control_points, std::vector
   const int n = static_cast<int>(ctrl_.size());
   SBRM_REQUIRE(p_ >= 1 && p_ <= kMaxDegree,
                "degree " << p_ << " is not supported (expected 1.." << kMaxDegree << ")");
-  SBRM_REQUIRE(n >= p_ + 1, "degree " << p_ << " needs at least " << p_ + 1
-                                      << " control points, got " << n);
+  SBRM_REQUIRE(n >= p_ + 1, "degree " << p_ << " needs at least " << p_ + 1 << " control points, got " << n);
   for (const Vec3& c : ctrl_) SBRM_REQUIRE(is_finite(c), "control point is not finite");
   if (w_.empty()) w_.assign(n, 1.0);
-  SBRM_REQUIRE(static_cast<int>(w_.size()) == n,
-               w_.size() << " weights given for " << n << " control points");
+  SBRM_REQUIRE(static_cast<int>(w_.size()) == n, w_.size()
+                                                     << " weights given for " << n << " control points");
   rational_ = false;
   for (double w : w_) {
     SBRM_REQUIRE(std::isfinite(w) && w > 0, "weight " << w << " is not positive");
@@ -75,8 +74,7 @@ NurbsCurve::NurbsCurve(int degree, std::vector<Vec3> control_points, std::vector
   SBRM_REQUIRE(u_max() > u_min(), "knot vector spans an empty parameter range");
 
   hw_.resize(n);
-  for (int i = 0; i < n; ++i)
-    hw_[i] = {w_[i] * ctrl_[i].x, w_[i] * ctrl_[i].y, w_[i] * ctrl_[i].z, w_[i]};
+  for (int i = 0; i < n; ++i) hw_[i] = {w_[i] * ctrl_[i].x, w_[i] * ctrl_[i].y, w_[i] * ctrl_[i].z, w_[i]};
 
   for (int i = p_; i < n; ++i)
     if (knots_[i + 1] > knots_[i]) span_start_.push_back(i);
@@ -218,13 +216,17 @@ double NurbsCurve::span_length(int /*s*/, double u0, double u1) const {
     for (size_t i = 0; i < gl.x.size(); ++i) sum += gl.w[i] * speed(c + h * gl.x[i]);
     return sum * h;
   };
-  struct Frame { double a, b, whole; int depth; };
+  struct Frame {
+    double a, b, whole;
+    int depth;
+  };
   double total = 0;
   const double whole = rule(u0, u1);
   // Coordinates so large that the speed overflows (a control point at 1e166 m: the model is
   // rejected later, its curve leaves the box) give an infinite length. Without this, inf - inf
   // never met the tolerance and every span was split to the depth cap: 2^16 rules, seconds per
-  // model (found by the model-parser fuzzer, test/fuzz/regressions/model_parser/issue_7_slow_huge_coordinate).
+  // model (found by the model-parser fuzzer,
+  // test/fuzz/regressions/model_parser/issue_7_slow_huge_coordinate).
   if (!std::isfinite(whole)) return whole;
   const double tol = 1e-14 * std::abs(whole);
   std::vector<Frame> stack{{u0, u1, whole, 0}};
@@ -260,8 +262,8 @@ double NurbsCurve::arc_length(double u0, double u1) const {
 double NurbsCurve::param_at_length(double s) const {
   if (s <= 0) return u_min();
   if (s >= total_length_) return u_max();
-  const int sp = static_cast<int>(std::upper_bound(cum_length_.begin(), cum_length_.end(), s) -
-                                  cum_length_.begin()) - 1;
+  const int sp =
+      static_cast<int>(std::upper_bound(cum_length_.begin(), cum_length_.end(), s) - cum_length_.begin()) - 1;
   const int span = std::clamp(sp, 0, num_spans() - 1);
   double lo = knots_[span_start_[span]], hi = knots_[span_start_[span] + 1];
   const double target = s - cum_length_[span];
@@ -269,7 +271,10 @@ double NurbsCurve::param_at_length(double s) const {
   double u = lo + (hi - lo) * target / std::max(cum_length_[span + 1] - cum_length_[span], 1e-300);
   for (int it = 0; it < 100; ++it) {
     const double g = span_length(span, a, u) - target;
-    if (g > 0) hi = u; else lo = u;
+    if (g > 0)
+      hi = u;
+    else
+      lo = u;
     const double sp_u = speed(u);
     double next = sp_u > 0 ? u - g / sp_u : 0.5 * (lo + hi);
     if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
@@ -326,7 +331,10 @@ CurveProjection NurbsCurve::closest_point(const Vec3& p) const {
     const Vec3 r = d[0] - p;
     const double f = dot(d[1], r);
     const double df = dot(d[2], r) + dot(d[1], d[1]);
-    if (f > 0) hi = u; else lo = u;
+    if (f > 0)
+      hi = u;
+    else
+      lo = u;
     double next = df > 0 ? u - f / df : 0.5 * (lo + hi);
     if (!(next >= lo && next <= hi)) next = 0.5 * (lo + hi);
     if (std::abs(next - u) <= 1e-15 * std::max(1.0, std::abs(u_max() - u_min()))) {

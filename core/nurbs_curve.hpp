@@ -15,8 +15,8 @@ namespace sbrm {
 
 /// Result of a closest-point projection.
 struct CurveProjection {
-  double u = 0;       ///< curve parameter of the closest point
-  Vec3 point;         ///< the closest point [m]
+  double u = 0;         ///< curve parameter of the closest point
+  Vec3 point;           ///< the closest point [m]
   double distance = 0;  ///< its distance to the query point [m]
 };
 
@@ -88,8 +88,8 @@ class NurbsCurve {
   std::vector<double> knots_;
   std::vector<std::array<double, 4>> hw_;  ///< homogeneous control points (w x, w y, w z, w)
   bool rational_ = false;
-  std::vector<int> span_start_;       ///< knot index i of each non-empty span [knots[i], knots[i+1])
-  std::vector<double> cum_length_;    ///< arc length from u_min to the start of each span; +1 entry
+  std::vector<int> span_start_;     ///< knot index i of each non-empty span [knots[i], knots[i+1])
+  std::vector<double> cum_length_;  ///< arc length from u_min to the start of each span; +1 entry
   double total_length_ = 0;
 };
 

@@ -8,10 +8,14 @@
 namespace sbrm {
 
 bool parse_parametrisation(std::string_view text, Parametrisation& out) {
-  if (text == "uniform") out = Parametrisation::Uniform;
-  else if (text == "chord_length") out = Parametrisation::ChordLength;
-  else if (text == "centripetal") out = Parametrisation::Centripetal;
-  else return false;
+  if (text == "uniform")
+    out = Parametrisation::Uniform;
+  else if (text == "chord_length")
+    out = Parametrisation::ChordLength;
+  else if (text == "centripetal")
+    out = Parametrisation::Centripetal;
+  else
+    return false;
   return true;
 }
 
@@ -27,8 +31,8 @@ std::vector<double> fit_parameters(const std::vector<Vec3>& q, Parametrisation k
   std::vector<double> d(m, 0.0);
   for (size_t k = 1; k < m; ++k) {
     const double c = distance(q[k], q[k - 1]);
-    SBRM_REQUIRE(c > 0, "fit points " << k - 1 << " and " << k
-                                      << " coincide; consecutive points must differ");
+    SBRM_REQUIRE(c > 0,
+                 "fit points " << k - 1 << " and " << k << " coincide; consecutive points must differ");
     d[k] = kind == Parametrisation::Centripetal ? std::sqrt(c) : c;
     total += d[k];
   }
@@ -68,8 +72,8 @@ NurbsCurve interpolate_curve(const std::vector<Vec3>& q, int p, Parametrisation 
   const int m = static_cast<int>(q.size());
   SBRM_REQUIRE(p >= 1 && p <= NurbsCurve::kMaxDegree,
                "fit degree " << p << " not in 1.." << NurbsCurve::kMaxDegree);
-  SBRM_REQUIRE(m >= p + 1, "interpolation of degree " << p << " needs at least " << p + 1
-                                                      << " points, got " << m);
+  SBRM_REQUIRE(m >= p + 1,
+               "interpolation of degree " << p << " needs at least " << p + 1 << " points, got " << m);
   const std::vector<double> t = fit_parameters(q, kind);
   std::vector<double> U = averaged_knots(t, p);
   // A curve with the right knots (control points are placeholders) gives the basis functions.
@@ -94,12 +98,11 @@ NurbsCurve approximate_curve(const std::vector<Vec3>& q, int p, int num_ctrl, Pa
   const int npts = static_cast<int>(q.size());
   SBRM_REQUIRE(p >= 1 && p <= NurbsCurve::kMaxDegree,
                "fit degree " << p << " not in 1.." << NurbsCurve::kMaxDegree);
-  SBRM_REQUIRE(num_ctrl >= p + 1, "least-squares fit of degree " << p << " needs at least "
-                                                                 << p + 1 << " control points, got "
-                                                                 << num_ctrl);
-  SBRM_REQUIRE(num_ctrl <= npts, "least-squares fit with " << num_ctrl
-                                                           << " control points needs at least as many points, got "
-                                                           << npts);
+  SBRM_REQUIRE(num_ctrl >= p + 1, "least-squares fit of degree " << p << " needs at least " << p + 1
+                                                                 << " control points, got " << num_ctrl);
+  SBRM_REQUIRE(num_ctrl <= npts, "least-squares fit with "
+                                     << num_ctrl << " control points needs at least as many points, got "
+                                     << npts);
   if (num_ctrl == npts) return interpolate_curve(q, p, kind);
   const std::vector<double> t = fit_parameters(q, kind);
   const int m = npts - 1, n = num_ctrl - 1;

@@ -7,8 +7,12 @@
 
 namespace sbrm {
 
-double TetQuality::min_dihedral_deg() const { return *std::min_element(dihedral_deg.begin(), dihedral_deg.end()); }
-double TetQuality::max_dihedral_deg() const { return *std::max_element(dihedral_deg.begin(), dihedral_deg.end()); }
+double TetQuality::min_dihedral_deg() const {
+  return *std::min_element(dihedral_deg.begin(), dihedral_deg.end());
+}
+double TetQuality::max_dihedral_deg() const {
+  return *std::max_element(dihedral_deg.begin(), dihedral_deg.end());
+}
 
 TetQuality tet_quality(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
   TetQuality q;
@@ -78,7 +82,8 @@ MeshQuality measure_quality(const TetMesh& m) {
   size_t above6 = 0;
   double sum_ar = 0;
   mq.regions.resize(m.region_names.size());
-  for (size_t r = 0; r < mq.regions.size(); ++r) mq.regions[r] = {static_cast<int>(r), m.region_names[r], 0, 0};
+  for (size_t r = 0; r < mq.regions.size(); ++r)
+    mq.regions[r] = {static_cast<int>(r), m.region_names[r], 0, 0};
   for (size_t t = 0; t < nt; ++t) {
     const TetQuality& q = mq.tets[t];
     mq.aspect_max = std::max(mq.aspect_max, q.aspect_ratio);

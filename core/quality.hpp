@@ -11,9 +11,9 @@
 namespace sbrm {
 
 struct TetQuality {
-  double volume = 0;        ///< [m^3]
-  double aspect_ratio = 0;  ///< longest edge / smallest height (TetGen's; equilateral 1.2247)
-  double radius_edge = 0;   ///< circumradius / shortest edge (equilateral 0.6124)
+  double volume = 0;                     ///< [m^3]
+  double aspect_ratio = 0;               ///< longest edge / smallest height (TetGen's; equilateral 1.2247)
+  double radius_edge = 0;                ///< circumradius / shortest edge (equilateral 0.6124)
   std::array<double, 6> dihedral_deg{};  ///< at edges 01, 02, 03, 12, 13, 23 [degrees]
   double min_dihedral_deg() const;
   double max_dihedral_deg() const;
@@ -25,7 +25,7 @@ struct RegionVolume {
   int id = 0;
   std::string name;
   size_t tets = 0;
-  double volume = 0;        ///< sum of its tets' volumes [m^3]
+  double volume = 0;  ///< sum of its tets' volumes [m^3]
 };
 
 struct MeshQuality {

@@ -14,20 +14,20 @@ namespace sbrm {
 enum class SurfaceKind { Patch, Side };
 
 struct SurfaceInfo {
-  std::string name;   ///< patch name, or side_xmin / side_xmax / side_ymin / side_ymax
+  std::string name;  ///< patch name, or side_xmin / side_xmax / side_ymin / side_ymax
   SurfaceKind kind = SurfaceKind::Patch;
   Index source = kNone;  ///< patch index in the model, or side number 0..3
 };
 
 struct SurfaceMesh {
-  std::vector<Vec3> points;                  ///< size num_points [m]
-  std::vector<std::array<Index, 4>> quads;   ///< patch cells (i,j),(i+1,j),(i+1,j+1),(i,j+1)
-  std::vector<int> quad_surface;             ///< size num_quads: surface id
-  std::vector<std::array<Index, 3>> tris;    ///< side triangles
-  std::vector<int> tri_surface;              ///< size num_tris: surface id
-  std::vector<SurfaceInfo> surfaces;         ///< patches first (surface id = patch index), then the sides
+  std::vector<Vec3> points;                      ///< size num_points [m]
+  std::vector<std::array<Index, 4>> quads;       ///< patch cells (i,j),(i+1,j),(i+1,j+1),(i,j+1)
+  std::vector<int> quad_surface;                 ///< size num_quads: surface id
+  std::vector<std::array<Index, 3>> tris;        ///< side triangles
+  std::vector<int> tri_surface;                  ///< size num_tris: surface id
+  std::vector<SurfaceInfo> surfaces;             ///< patches first (surface id = patch index), then the sides
   std::vector<std::vector<Index>> curve_points;  ///< per model curve: the point ids of its samples
-  size_t num_steiner_side_points = 0;        ///< points the side triangulations added inside the sides
+  size_t num_steiner_side_points = 0;            ///< points the side triangulations added inside the sides
 };
 
 }  // namespace sbrm

@@ -11,12 +11,12 @@
 namespace sbrm {
 
 struct TetMesh {
-  std::vector<Vec3> points;                  ///< size num_points [m]
-  std::vector<std::array<Index, 4>> tets;    ///< positive orientation (volume > 0)
-  std::vector<int> tet_region;               ///< size num_tets: region index into region_names
-  std::vector<std::array<Index, 3>> faces;   ///< faces on model surfaces (boundary and internal)
-  std::vector<int> face_surface;             ///< size num_faces: surface index into surface_names
-  std::vector<int> point_well;               ///< size num_points: well index, kNone where none
+  std::vector<Vec3> points;                 ///< size num_points [m]
+  std::vector<std::array<Index, 4>> tets;   ///< positive orientation (volume > 0)
+  std::vector<int> tet_region;              ///< size num_tets: region index into region_names
+  std::vector<std::array<Index, 3>> faces;  ///< faces on model surfaces (boundary and internal)
+  std::vector<int> face_surface;            ///< size num_faces: surface index into surface_names
+  std::vector<int> point_well;              ///< size num_points: well index, kNone where none
   std::vector<std::string> region_names, surface_names, well_names;
 };
 

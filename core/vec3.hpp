@@ -7,7 +7,7 @@
 
 namespace sbrm {
 
-using Index = std::int32_t;     ///< index into a mesh array
+using Index = std::int32_t;  ///< index into a mesh array
 inline constexpr Index kNone = -1;
 
 struct Vec3 {
@@ -15,9 +15,24 @@ struct Vec3 {
 
   constexpr double& operator[](int i) { return i == 0 ? x : (i == 1 ? y : z); }
   constexpr double operator[](int i) const { return i == 0 ? x : (i == 1 ? y : z); }
-  constexpr Vec3& operator+=(const Vec3& o) { x += o.x; y += o.y; z += o.z; return *this; }
-  constexpr Vec3& operator-=(const Vec3& o) { x -= o.x; y -= o.y; z -= o.z; return *this; }
-  constexpr Vec3& operator*=(double s) { x *= s; y *= s; z *= s; return *this; }
+  constexpr Vec3& operator+=(const Vec3& o) {
+    x += o.x;
+    y += o.y;
+    z += o.z;
+    return *this;
+  }
+  constexpr Vec3& operator-=(const Vec3& o) {
+    x -= o.x;
+    y -= o.y;
+    z -= o.z;
+    return *this;
+  }
+  constexpr Vec3& operator*=(double s) {
+    x *= s;
+    y *= s;
+    z *= s;
+    return *this;
+  }
   friend constexpr bool operator==(const Vec3&, const Vec3&) = default;
 };
 
@@ -41,8 +56,8 @@ inline bool is_finite(const Vec3& a) {
 struct BBox3 {
   Vec3 min, max;
   bool contains(const Vec3& p, double tol = 0) const {
-    return p.x >= min.x - tol && p.x <= max.x + tol && p.y >= min.y - tol &&
-           p.y <= max.y + tol && p.z >= min.z - tol && p.z <= max.z + tol;
+    return p.x >= min.x - tol && p.x <= max.x + tol && p.y >= min.y - tol && p.y <= max.y + tol &&
+           p.z >= min.z - tol && p.z <= max.z + tol;
   }
   Vec3 extent() const { return max - min; }
 };

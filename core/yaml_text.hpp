@@ -3,9 +3,10 @@
 /// Wording shared by the readers of YAML files (the model, the batch manifest): what a node is,
 /// in words, and lists joined for messages.
 
+#include <yaml-cpp/yaml.h>
+
 #include <string>
 #include <vector>
-#include <yaml-cpp/yaml.h>
 
 namespace sbrm {
 

@@ -29,7 +29,9 @@ using Vb = CGAL::Triangulation_vertex_base_with_info_2<VInfo, K, CGAL::Delaunay_
 using Fb = CGAL::Delaunay_mesh_face_base_2<K>;
 using Tds = CGAL::Triangulation_data_structure_2<Vb, Fb>;
 // Constraints must not cross: crossing curves are a model error, found before insertion.
-using Cdt = CGAL::Constrained_Delaunay_triangulation_2<K, Tds, CGAL::No_constraint_intersection_requiring_constructions_tag>;
+using Cdt =
+    CGAL::Constrained_Delaunay_triangulation_2<K, Tds,
+                                               CGAL::No_constraint_intersection_requiring_constructions_tag>;
 using Criteria = CGAL::Delaunay_mesh_size_criteria_2<Cdt>;
 using Mesher = CGAL::Delaunay_mesher_no_edge_refinement_2<Cdt, Criteria>;
 
@@ -39,7 +41,9 @@ K::Point_2 pt(const Point2& p) { return {p[0], p[1]}; }
 
 std::optional<SegmentCrossing> find_crossing(const Pslg2& g) {
   const size_t n = g.segments.size();
-  struct Box { double x0, x1, y0, y1; };
+  struct Box {
+    double x0, x1, y0, y1;
+  };
   std::vector<Box> box(n);
   std::vector<size_t> order(n);
   for (size_t i = 0; i < n; ++i) {
@@ -84,8 +88,10 @@ std::optional<SegmentCrossing> find_crossing(const Pslg2& g) {
         crosses = true;
         const auto r = CGAL::intersection(a, b);
         if (r) {
-          if (const K::Point_2* p = boost::get<K::Point_2>(&*r)) where = {p->x(), p->y()};
-          else if (const K::Segment_2* s = boost::get<K::Segment_2>(&*r)) where = {s->source().x(), s->source().y()};
+          if (const K::Point_2* p = boost::get<K::Point_2>(&*r))
+            where = {p->x(), p->y()};
+          else if (const K::Segment_2* s = boost::get<K::Segment_2>(&*r))
+            where = {s->source().x(), s->source().y()};
         }
       }
       if (crosses) {
@@ -104,7 +110,8 @@ std::optional<SegmentCrossing> find_crossing(const Pslg2& g) {
 
 TriMesh2 constrained_delaunay(const Pslg2& g, const CdtOptions& o) {
   SBRM_REQUIRE(o.min_angle_deg >= 0 && o.min_angle_deg <= 20.7,
-               "triangle angle bound " << o.min_angle_deg << " degrees is outside [0, 20.7] (Mesh_2 may not terminate above)");
+               "triangle angle bound " << o.min_angle_deg
+                                       << " degrees is outside [0, 20.7] (Mesh_2 may not terminate above)");
   Cdt cdt;
   std::vector<Cdt::Vertex_handle> vh(g.points.size());
   for (size_t i = 0; i < g.points.size(); ++i) {

@@ -29,7 +29,7 @@ struct CdtOptions {
 
 /// Triangulation of the bounded region enclosed by the constraints.
 struct TriMesh2 {
-  std::vector<Point2> points;                ///< the PSLG's points (same indices), then Steiner points
+  std::vector<Point2> points;                   ///< the PSLG's points (same indices), then Steiner points
   std::vector<std::array<Index, 3>> triangles;  ///< counter-clockwise
 };
 

@@ -4,9 +4,9 @@
 // sides; each patch becomes a polyhedral surface of a CGAL::Polyhedral_complex_mesh_domain_3 with
 // its two subdomain indices (region + 1; 0 = outside). Patch borders (where surfaces meet: the
 // horizon/fault intersection curves, the box edges, the surface borders) are protected as 1D
-// features (detect_features(): borders and sharp edges), so they come out as chains of mesh edges. Mesh_3 runs in a forked
-// child (meshing/child_process) with a time limit: on thin wedges and nearly conformal patches it
-// can run for a very long time.
+// features (detect_features(): borders and sharp edges), so they come out as chains of mesh edges. Mesh_3
+// runs in a forked child (meshing/child_process) with a time limit: on thin wedges and nearly conformal
+// patches it can run for a very long time.
 
 #include "meshing/cgal_mesh3_backend.hpp"
 
@@ -19,11 +19,11 @@
 #include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
 #include <CGAL/Polyhedral_complex_mesh_domain_3.h>
 #include <CGAL/make_mesh_3.h>
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <fmt/format.h>
 #include <map>
 #include <unordered_map>
 
@@ -69,8 +69,9 @@ Patches make_patches(const Plc& plc) {
   for (size_t t = 0; t < plc.triangles.size(); ++t) {
     const auto& r = plc.triangle_regions[t];
     if (r[0] < kOutside || r[1] < kOutside)
-      throw MeshingFailed(fmt::format("surface '{}' borders space no seed marks; every closed cell needs a seed",
-                                      plc.surface_name(plc.triangle_surface[t])));
+      throw MeshingFailed(
+          fmt::format("surface '{}' borders space no seed marks; every closed cell needs a seed",
+                      plc.surface_name(plc.triangle_surface[t])));
     groups[{plc.triangle_surface[t], r[0], r[1]}].push_back(static_cast<Index>(t));
   }
   Patches p;
@@ -102,9 +103,10 @@ Patches make_patches(const Plc& plc) {
       (n0 * n1 > 0 ? same : flipped)++;
     }
     if (same != 0 && flipped != 0)
-      throw MeshingFailed(fmt::format("the part of surface '{}' between {} and {} is not consistently orientable",
-                                      plc.surface_name(key[0]), key[1] < 0 ? "outside" : plc.region_names[key[1]],
-                                      key[2] < 0 ? "outside" : plc.region_names[key[2]]));
+      throw MeshingFailed(
+          fmt::format("the part of surface '{}' between {} and {} is not consistently orientable",
+                      plc.surface_name(key[0]), key[1] < 0 ? "outside" : plc.region_names[key[1]],
+                      key[2] < 0 ? "outside" : plc.region_names[key[2]]));
     Polyhedron poly;
     PMP::polygon_soup_to_polygon_mesh(pts, polys, poly);
     p.polyhedra.push_back(std::move(poly));
@@ -147,7 +149,9 @@ void mesh_and_send(PipeWriter& w, const Plc& plc, const CgalMeshOptions& o, cons
                     params::cell_radius_edge_ratio = cr.cell_radius_edge, params::cell_size = cr.cell_size);
   C3t3 c3t3 = CGAL::make_mesh_3<C3t3>(domain, criteria, params::no_perturb(), params::no_exude());
   // The optimisers in CGAL's order, each given what is left of the time limit.
-  auto left = [&] { return std::max(1.0, o.time_limit_s - std::chrono::duration<double>(Clock::now() - t0).count()); };
+  auto left = [&] {
+    return std::max(1.0, o.time_limit_s - std::chrono::duration<double>(Clock::now() - t0).count());
+  };
   if (o.odt) CGAL::odt_optimize_mesh_3(c3t3, domain, params::time_limit = left());
   if (o.lloyd) CGAL::lloyd_optimize_mesh_3(c3t3, domain, params::time_limit = left());
   if (o.perturb) CGAL::perturb_mesh_3(c3t3, domain, params::time_limit = left());
@@ -199,7 +203,8 @@ void mesh_and_send(PipeWriter& w, const Plc& plc, const CgalMeshOptions& o, cons
       }
       surfaces.push_back(surface);
       sides.push_back({std::min(si, sn), std::max(si, sn)});
-      for (int k = 0; k < 3; ++k) edge_faces[{std::min(v[k], v[(k + 1) % 3]), std::max(v[k], v[(k + 1) % 3])}].push_back(id);
+      for (int k = 0; k < 3; ++k)
+        edge_faces[{std::min(v[k], v[(k + 1) % 3]), std::max(v[k], v[(k + 1) % 3])}].push_back(id);
     }
   }
   std::vector<size_t> todo;
@@ -226,8 +231,10 @@ void mesh_and_send(PipeWriter& w, const Plc& plc, const CgalMeshOptions& o, cons
   const auto in_complex = static_cast<std::int64_t>(c3t3.number_of_facets_in_complex());
   w.value<std::int32_t>(0);
   w.value<std::int32_t>(static_cast<std::int32_t>(p.polyhedra.size()));
-  w.value<std::int64_t>(in_complex - static_cast<std::int64_t>(restricted));  // restricted facets off the boundary
-  w.value<std::int64_t>(static_cast<std::int64_t>(surfaces.size() - restricted));  // boundary faces labelled by neighbours
+  w.value<std::int64_t>(in_complex -
+                        static_cast<std::int64_t>(restricted));  // restricted facets off the boundary
+  w.value<std::int64_t>(
+      static_cast<std::int64_t>(surfaces.size() - restricted));  // boundary faces labelled by neighbours
   w.value<std::int64_t>(unlabelled);
   w.value<std::int64_t>(static_cast<std::int64_t>(xyz.size() / 3));
   w.bytes(xyz.data(), xyz.size() * sizeof(double));
@@ -259,7 +266,8 @@ CgalRun cgal_mesh(const Plc& plc, const CgalMeshOptions& o, double target_edge_l
       "cell_radius_edge {:g}; optimisers:{}{}{}{}{}; seed {}; {}",
       cr.edge_size, cr.facet_size, cr.facet_distance, cr.facet_angle, cr.cell_size, cr.cell_radius_edge,
       o.odt ? " odt" : "", o.lloyd ? " lloyd" : "", o.perturb ? " perturb" : "", o.exude ? " exude" : "",
-      (o.odt || o.lloyd || o.perturb || o.exude) ? "" : " none", o.seed, run.parallel ? "parallel (TBB)" : "sequential");
+      (o.odt || o.lloyd || o.perturb || o.exude) ? "" : " none", o.seed,
+      run.parallel ? "parallel (TBB)" : "sequential");
   const ChildRun child = run_in_child(
       [&](PipeWriter& w) {
         try {
@@ -279,13 +287,14 @@ CgalRun cgal_mesh(const Plc& plc, const CgalMeshOptions& o, double target_edge_l
   run.peak_rss_mb = child.peak_rss_mb;
   const std::string tail = child.printed.empty() ? "" : fmt::format(" (CGAL printed: \"{}\")", child.printed);
   if (child.timed_out)
-    throw MeshingFailed(fmt::format("CGAL Mesh_3 did not finish within the time limit of {:g} s ({}); Mesh_3 can run "
-                                    "very long near thin wedges and on patches that are not exactly conformal: raise "
-                                    "mesh.cgal.time_limit, coarsen the criteria or raise edge_size",
-                                    o.time_limit_s, run.description));
+    throw MeshingFailed(
+        fmt::format("CGAL Mesh_3 did not finish within the time limit of {:g} s ({}); Mesh_3 can run "
+                    "very long near thin wedges and on patches that are not exactly conformal: raise "
+                    "mesh.cgal.time_limit, coarsen the criteria or raise edge_size",
+                    o.time_limit_s, run.description));
   if (child.signal != 0)
-    throw MeshingFailed(fmt::format("CGAL Mesh_3 stopped with signal {} ({}) while meshing ({}){}", child.signal,
-                                    strsignal(child.signal), run.description, tail));
+    throw MeshingFailed(fmt::format("CGAL Mesh_3 stopped with signal {} ({}) while meshing ({}){}",
+                                    child.signal, strsignal(child.signal), run.description, tail));
   if (child.message.size() < sizeof(std::int32_t))
     throw MeshingFailed(fmt::format("the CGAL Mesh_3 process ended without a result (exit status {}){}",
                                     child.exit_status, tail));
@@ -314,7 +323,8 @@ CgalRun cgal_mesh(const Plc& plc, const CgalMeshOptions& o, double target_edge_l
   r.bytes(faces.data(), faces.size() * sizeof(std::int64_t));
   r.bytes(surfaces.data(), surfaces.size() * sizeof(std::int32_t));
   if (nt == 0)
-    throw MeshingFailed(fmt::format("CGAL Mesh_3 returned no tetrahedra ({}): are the seeds' regions closed?", run.description));
+    throw MeshingFailed(fmt::format("CGAL Mesh_3 returned no tetrahedra ({}): are the seeds' regions closed?",
+                                    run.description));
   m.points.resize(static_cast<size_t>(np));
   for (std::int64_t i = 0; i < np; ++i) m.points[i] = {xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]};
   m.tets.resize(static_cast<size_t>(nt));
@@ -324,13 +334,15 @@ CgalRun cgal_mesh(const Plc& plc, const CgalMeshOptions& o, double target_edge_l
     auto& v = m.tets[t];
     for (int k = 0; k < 4; ++k) v[k] = static_cast<Index>(tets[4 * t + k]);
     if (regions[t] < 0 || regions[t] >= nr)
-      throw MeshingFailed(fmt::format("CGAL Mesh_3 returned tet {} in subdomain {}, which is no region", t, regions[t] + 1));
+      throw MeshingFailed(
+          fmt::format("CGAL Mesh_3 returned tet {} in subdomain {}, which is no region", t, regions[t] + 1));
     m.tet_region[t] = regions[t];
     if (tet_volume(m.points[v[0]], m.points[v[1]], m.points[v[2]], m.points[v[3]]) < 0) std::swap(v[2], v[3]);
   }
   for (std::int64_t f = 0; f < nf; ++f) {
     if (surfaces[f] < 0) continue;
-    m.faces.push_back({static_cast<Index>(faces[3 * f]), static_cast<Index>(faces[3 * f + 1]), static_cast<Index>(faces[3 * f + 2])});
+    m.faces.push_back({static_cast<Index>(faces[3 * f]), static_cast<Index>(faces[3 * f + 1]),
+                       static_cast<Index>(faces[3 * f + 2])});
     m.face_surface.push_back(surfaces[f]);
   }
   m.point_well.assign(m.points.size(), kNone);

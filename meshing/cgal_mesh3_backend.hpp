@@ -15,7 +15,8 @@ namespace sbrm {
 
 /// The criteria actually used (sizes resolved from the target edge length).
 struct CgalCriteria {
-  double edge_size = 0, facet_size = 0, facet_distance = 0, facet_angle = 25, cell_size = 0, cell_radius_edge = 3;
+  double edge_size = 0, facet_size = 0, facet_distance = 0, facet_angle = 25, cell_size = 0,
+         cell_radius_edge = 3;
 };
 
 CgalCriteria cgal_criteria(const CgalMeshOptions& o, double target_edge_length);
@@ -31,8 +32,9 @@ struct CgalRun {
   // The mesh's surface faces are the boundaries between subdomains; Mesh_3's restricted facets
   // carry the surface ids. Where the two differ (near sharp features):
   long restricted_facets_off_boundary = 0;  ///< restricted facets that are no subdomain boundary (dropped)
-  long faces_labelled_by_neighbours = 0;    ///< boundary faces that are no restricted facet (labelled across an edge)
-  long faces_unlabelled = 0;                ///< boundary faces no label reached (left out of the faces)
+  long faces_labelled_by_neighbours =
+      0;                      ///< boundary faces that are no restricted facet (labelled across an edge)
+  long faces_unlabelled = 0;  ///< boundary faces no label reached (left out of the faces)
 };
 
 /// True when this build links TBB for CGAL's parallel meshing.

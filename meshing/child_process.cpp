@@ -1,5 +1,6 @@
 #include "meshing/child_process.hpp"
 
+#include <fmt/format.h>
 #include <poll.h>
 #include <signal.h>
 #include <sys/resource.h>
@@ -10,7 +11,6 @@
 #include <cerrno>
 #include <chrono>
 #include <cstdio>
-#include <fmt/format.h>
 
 namespace sbrm {
 
@@ -51,7 +51,8 @@ std::string last_lines(FILE* log, std::size_t max_bytes) {
 ChildRun run_in_child(const std::function<void(PipeWriter&)>& body, double time_limit_s, const char* what) {
   using Clock = std::chrono::steady_clock;
   int fds[2];
-  if (::pipe(fds) != 0) throw MeshingFailed(fmt::format("cannot create a pipe for {}: {}", what, std::strerror(errno)));
+  if (::pipe(fds) != 0)
+    throw MeshingFailed(fmt::format("cannot create a pipe for {}: {}", what, std::strerror(errno)));
   FILE* log = std::tmpfile();
   std::fflush(stdout);
   std::fflush(stderr);

@@ -19,7 +19,10 @@ struct PipeWriter {
   int fd;
   bool ok = true;
   void bytes(const void* p, std::size_t n);
-  template <class T> void value(const T& v) { bytes(&v, sizeof v); }
+  template <class T>
+  void value(const T& v) {
+    bytes(&v, sizeof v);
+  }
 };
 
 /// Reads the child's message back (in the parent).
@@ -31,7 +34,8 @@ struct PipeReader {
     std::memcpy(p, s.data() + pos, n);
     pos += n;
   }
-  template <class T> T value() {
+  template <class T>
+  T value() {
     T v;
     bytes(&v, sizeof v);
     return v;
@@ -39,13 +43,13 @@ struct PipeReader {
 };
 
 struct ChildRun {
-  std::string message;      ///< everything the child wrote to the pipe
-  bool timed_out = false;   ///< killed at the time limit
-  int signal = 0;           ///< the signal that ended the child, 0 if it exited
+  std::string message;     ///< everything the child wrote to the pipe
+  bool timed_out = false;  ///< killed at the time limit
+  int signal = 0;          ///< the signal that ended the child, 0 if it exited
   int exit_status = 0;
-  double seconds = 0;       ///< wall time
-  double peak_rss_mb = 0;   ///< peak resident memory of the child [MiB]
-  std::string printed;      ///< the last ~600 bytes the child printed, on one line
+  double seconds = 0;      ///< wall time
+  double peak_rss_mb = 0;  ///< peak resident memory of the child [MiB]
+  std::string printed;     ///< the last ~600 bytes the child printed, on one line
 };
 
 /// Forks; the child runs body(writer) with stdout/stderr redirected and ends with _exit(0); the

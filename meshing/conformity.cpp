@@ -60,10 +60,13 @@ class TriangleGrid {
 
  private:
   std::array<long long, 3> key(const Vec3& p) const {
-    return {static_cast<long long>(std::floor((p.x - lo_.x) / cell_)), static_cast<long long>(std::floor((p.y - lo_.y) / cell_)),
+    return {static_cast<long long>(std::floor((p.x - lo_.x) / cell_)),
+            static_cast<long long>(std::floor((p.y - lo_.y) / cell_)),
             static_cast<long long>(std::floor((p.z - lo_.z) / cell_))};
   }
-  static long long hash(const std::array<long long, 3>& k) { return (k[0] * 73856093LL) ^ (k[1] * 19349663LL) ^ (k[2] * 83492791LL); }
+  static long long hash(const std::array<long long, 3>& k) {
+    return (k[0] * 73856093LL) ^ (k[1] * 19349663LL) ^ (k[2] * 83492791LL);
+  }
   const std::vector<Vec3>& pts_;
   std::vector<std::array<Index, 3>> tris_;
   double tol_;
@@ -106,11 +109,14 @@ Conformity boundary_conformity(const Plc& plc, const TetMesh& mesh, double tol) 
     sc.name = plc.surfaces[s].name;
     const TriangleGrid on_plc(plc.points, plc_tris[s], tol);
     for (const auto& v : mesh_tris[s])
-      if (!on_plc.contains((mesh.points[v[0]] + mesh.points[v[1]] + mesh.points[v[2]]) / 3.0)) ++sc.faces_off_surface;
+      if (!on_plc.contains((mesh.points[v[0]] + mesh.points[v[1]] + mesh.points[v[2]]) / 3.0))
+        ++sc.faces_off_surface;
     const TriangleGrid on_mesh(mesh.points, mesh_tris[s], tol);
     for (const auto& v : plc_tris[s])
-      if (!on_mesh.contains((plc.points[v[0]] + plc.points[v[1]] + plc.points[v[2]]) / 3.0)) ++sc.facets_uncovered;
-    const double rel = sc.plc_area > 0 ? std::abs(sc.mesh_area - sc.plc_area) / sc.plc_area : (sc.mesh_area > 0 ? 1.0 : 0.0);
+      if (!on_mesh.contains((plc.points[v[0]] + plc.points[v[1]] + plc.points[v[2]]) / 3.0))
+        ++sc.facets_uncovered;
+    const double rel =
+        sc.plc_area > 0 ? std::abs(sc.mesh_area - sc.plc_area) / sc.plc_area : (sc.mesh_area > 0 ? 1.0 : 0.0);
     c.max_area_rel_error = std::max(c.max_area_rel_error, rel);
   }
   return c;

@@ -13,11 +13,11 @@ namespace sbrm {
 
 struct SurfaceConformity {
   std::string name;
-  double plc_area = 0;        ///< area of the surface's PLC triangles [m^2]
-  double mesh_area = 0;       ///< area of the mesh faces with its marker [m^2]
+  double plc_area = 0;   ///< area of the surface's PLC triangles [m^2]
+  double mesh_area = 0;  ///< area of the mesh faces with its marker [m^2]
   size_t faces = 0;
-  size_t faces_off_surface = 0;   ///< mesh faces whose centroid lies on no PLC triangle of the surface
-  size_t facets_uncovered = 0;    ///< PLC triangles whose centroid lies in no mesh face of the surface
+  size_t faces_off_surface = 0;  ///< mesh faces whose centroid lies on no PLC triangle of the surface
+  size_t facets_uncovered = 0;   ///< PLC triangles whose centroid lies in no mesh face of the surface
 };
 
 struct Conformity {

@@ -1,11 +1,12 @@
 #include "meshing/curve_sampling.hpp"
 
-#include "core/union_find.hpp"
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 #include <numeric>
+
+#include "core/union_find.hpp"
 
 namespace sbrm {
 
@@ -23,7 +24,12 @@ CurveSampling sample_curves(const Model& m) {
     uf.unite(p.curves[kEdgeU0], p.curves[kEdgeU1]);
   }
   // Counts fixed by patch grids, with who fixed them for the error message.
-  struct Fixed { int count = 0; Index patch = kNone; Index curve = kNone; const char* axis = ""; };
+  struct Fixed {
+    int count = 0;
+    Index patch = kNone;
+    Index curve = kNone;
+    const char* axis = "";
+  };
   std::vector<Fixed> fixed(nc);
   std::vector<Diagnostic> diags;
   for (size_t pi = 0; pi < m.patches.size(); ++pi) {
@@ -37,13 +43,14 @@ CurveSampling sample_curves(const Model& m) {
         f = {count, static_cast<Index>(pi), p.curves[e], e < 2 ? "nu" : "nv"};
       } else if (f.count != count) {
         const auto& q = m.patches[f.patch];
-        diags.push_back({p.where, fmt::format("patch '{}'", p.name),
-                         fmt::format("grid puts {} points ({}) on curve '{}', but patch '{}' puts {} points ({}) "
-                                     "on curve '{}'; these curves must carry the same number of points (opposite "
-                                     "edges of a patch and curves shared by patches are sampled alike): make the "
-                                     "two grids agree",
-                                     count, e < 2 ? "nu" : "nv", m.curves[p.curves[e]].name, q.name, f.count,
-                                     f.axis, m.curves[f.curve].name)});
+        diags.push_back(
+            {p.where, fmt::format("patch '{}'", p.name),
+             fmt::format("grid puts {} points ({}) on curve '{}', but patch '{}' puts {} points ({}) "
+                         "on curve '{}'; these curves must carry the same number of points (opposite "
+                         "edges of a patch and curves shared by patches are sampled alike): make the "
+                         "two grids agree",
+                         count, e < 2 ? "nu" : "nv", m.curves[p.curves[e]].name, q.name, f.count, f.axis,
+                         m.curves[f.curve].name)});
       }
     }
   }

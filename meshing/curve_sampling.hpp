@@ -13,8 +13,8 @@
 namespace sbrm {
 
 struct CurveSamples {
-  std::vector<double> u;       ///< curve parameters, increasing, first u_min and last u_max
-  std::vector<Vec3> points;    ///< the curve's points there [m]
+  std::vector<double> u;     ///< curve parameters, increasing, first u_min and last u_max
+  std::vector<Vec3> points;  ///< the curve's points there [m]
 };
 
 struct CurveSampling {

@@ -57,7 +57,8 @@ class StructuredLocator {
       const auto [i0, j0] = bucket(blo);
       const auto [i1, j1] = bucket(bhi);
       for (int j = j0; j <= j1; ++j)
-        for (int i = i0; i <= i1; ++i) buckets_[i + static_cast<size_t>(n_) * j].push_back(static_cast<Index>(t));
+        for (int i = i0; i <= i1; ++i)
+          buckets_[i + static_cast<size_t>(n_) * j].push_back(static_cast<Index>(t));
     }
   }
 
@@ -108,7 +109,8 @@ class StructuredLocator {
 
 }  // namespace
 
-CurvedSurfaceMesh mesh_curved_patch(const CoonsPatch& patch, SurfaceCoordinates kind, const CurvedSurfaceOptions& o) {
+CurvedSurfaceMesh mesh_curved_patch(const CoonsPatch& patch, SurfaceCoordinates kind,
+                                    const CurvedSurfaceOptions& o) {
   SBRM_REQUIRE(o.grid_u >= 2 && o.grid_v >= 2, "the structured grid needs at least 2 x 2 points");
   const StructuredGrid g = patch.grid(o.grid_u, o.grid_v);
   std::vector<Point2> c(g.points.size());
@@ -117,7 +119,8 @@ CurvedSurfaceMesh mesh_curved_patch(const CoonsPatch& patch, SurfaceCoordinates 
   } else {
     for (int j = 0; j < g.nv; ++j)
       for (int i = 0; i < g.nu; ++i)
-        c[i + static_cast<size_t>(g.nu) * j] = {static_cast<double>(i) / (g.nu - 1), static_cast<double>(j) / (g.nv - 1)};
+        c[i + static_cast<size_t>(g.nu) * j] = {static_cast<double>(i) / (g.nu - 1),
+                                                static_cast<double>(j) / (g.nv - 1)};
   }
   // Boundary PSLG: the grid's boundary nodes, counter-clockwise.
   std::vector<Index> ring;
@@ -132,7 +135,8 @@ CurvedSurfaceMesh mesh_curved_patch(const CoonsPatch& patch, SurfaceCoordinates 
     const Index a = static_cast<Index>(k), b = static_cast<Index>((k + 1) % ring.size());
     pslg.segments.push_back({a, b});
     pslg.segment_tag.push_back(0);
-    longest = std::max(longest, std::hypot(pslg.points[a][0] - pslg.points[b][0], pslg.points[a][1] - pslg.points[b][1]));
+    longest = std::max(
+        longest, std::hypot(pslg.points[a][0] - pslg.points[b][0], pslg.points[a][1] - pslg.points[b][1]));
   }
   const TriMesh2 t = constrained_delaunay(pslg, {.min_angle_deg = o.min_angle_deg, .max_edge = longest});
   const StructuredLocator loc(g, c);

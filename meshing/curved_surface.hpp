@@ -16,13 +16,13 @@ namespace sbrm {
 enum class SurfaceCoordinates { Parametric, Distance };
 
 struct CurvedSurfaceOptions {
-  int grid_u = 61, grid_v = 21;   ///< structured grid M x N (the paper's figure A.14: 61 x 21)
-  double min_angle_deg = 20.0;    ///< CDT refinement angle in 2D (<= 20.7)
+  int grid_u = 61, grid_v = 21;  ///< structured grid M x N (the paper's figure A.14: 61 x 21)
+  double min_angle_deg = 20.0;   ///< CDT refinement angle in 2D (<= 20.7)
 };
 
 struct CurvedSurfaceMesh {
-  std::vector<Point2> coords;                   ///< 2D coordinates of each point (u,v) or (du,dv)
-  std::vector<Vec3> points;                     ///< the points mapped to 3D [m]
+  std::vector<Point2> coords;  ///< 2D coordinates of each point (u,v) or (du,dv)
+  std::vector<Vec3> points;    ///< the points mapped to 3D [m]
   std::vector<std::array<Index, 3>> triangles;
 };
 

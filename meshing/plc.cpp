@@ -1,15 +1,16 @@
 #include "meshing/plc.hpp"
 
-#include "core/union_find.hpp"
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 #include <cstdlib>
-#include <numeric>
-#include <string>
 #include <map>
+#include <numeric>
 #include <set>
+#include <string>
+
+#include "core/union_find.hpp"
 
 namespace sbrm {
 
@@ -24,7 +25,8 @@ struct RayHit {
   double distance = INFINITY;
   double z = 0;
 };
-RayHit vertical_ray(const std::vector<Vec3>& P, const std::vector<std::array<Index, 3>>& tris, const Vec3& s) {
+RayHit vertical_ray(const std::vector<Vec3>& P, const std::vector<std::array<Index, 3>>& tris,
+                    const Vec3& s) {
   RayHit h;
   for (size_t t = 0; t < tris.size(); ++t) {
     const auto& v = tris[t];
@@ -132,7 +134,8 @@ Plc build_plc(const Model& m, const SurfaceMesh& sm) {
                                 fmt::format("open edge from {} to {} on surface '{}': a hole in the boundary "
                                             "(expected every edge shared by at least two facets)",
                                             fmt_point(pa), fmt_point(pb), sm.surfaces[s].name),
-                                0.5 * (pa + pb), {s}});
+                                0.5 * (pa + pb),
+                                {s}});
       }
       ++reported_open;
     } else {
@@ -142,14 +145,19 @@ Plc build_plc(const Model& m, const SurfaceMesh& sm) {
       Vec3 e1 = std::abs(d.x) < 0.9 ? cross(d, Vec3{1, 0, 0}) : cross(d, Vec3{0, 1, 0});
       e1 = e1 / norm(e1);
       const Vec3 e2 = cross(d, e1);
-      struct Around { double angle; Index tri; Vec3 w; };
+      struct Around {
+        double angle;
+        Index tri;
+        Vec3 w;
+      };
       std::vector<Around> around;
       for (size_t u = i; u < j; ++u) {
         const Vec3 r = P[uses[u].opposite] - pa;
         const Vec3 w = r - dot(r, d) * d;
         around.push_back({std::atan2(dot(w, e2), dot(w, e1)), uses[u].tri, w});
       }
-      std::sort(around.begin(), around.end(), [](const Around& x, const Around& y) { return x.angle < y.angle; });
+      std::sort(around.begin(), around.end(),
+                [](const Around& x, const Around& y) { return x.angle < y.angle; });
       for (size_t u = 0; u < around.size(); ++u) {
         const Around& lo = around[u];
         const Around& hi = around[(u + 1) % around.size()];
@@ -163,12 +171,14 @@ Plc build_plc(const Model& m, const SurfaceMesh& sm) {
     i = j;
   }
   if (reported_open > 20)
-    plc.problems.push_back({"open_edge", fmt::format("... and {} more open edges", reported_open - 20), {}, {}});
+    plc.problems.push_back(
+        {"open_edge", fmt::format("... and {} more open edges", reported_open - 20), {}, {}});
 
   // The outside: the outward sides of the box sides' triangles.
   std::set<Index> outside;
   for (size_t t = 0; t < nt; ++t)
-    if (sm.surfaces[plc.triangle_surface[t]].kind == SurfaceKind::Side) outside.insert(uf.find(2 * static_cast<Index>(t)));
+    if (sm.surfaces[plc.triangle_surface[t]].kind == SurfaceKind::Side)
+      outside.insert(uf.find(2 * static_cast<Index>(t)));
 
   // Seeds: a vertical ray from the seed; the first triangle it meets tells the seed's cell.
   std::vector<Index> seed_cell(plc.seeds.size(), kNone);
@@ -180,24 +190,34 @@ Plc build_plc(const Model& m, const SurfaceMesh& sm) {
     const double best = hit.distance, best_z = hit.z;
     const std::string obj = fmt::format("region '{}'", plc.region_names[r]);
     if (best_t == kNone) {
-      plc.problems.push_back({"seed_outside", fmt::format("{}: seed {} is not below or above any surface; expected "
-                                                          "it inside the model", obj, fmt_point(s)), s, {}});
+      plc.problems.push_back({"seed_outside",
+                              fmt::format("{}: seed {} is not below or above any surface; expected "
+                                          "it inside the model",
+                                          obj, fmt_point(s)),
+                              s,
+                              {}});
       continue;
     }
     if (best <= tol) {
       const int surf = plc.triangle_surface[best_t];
-      plc.problems.push_back({"seed_on_surface",
-                              fmt::format("{}: seed {} lies on surface '{}' (at a distance of {:.3g} m, within the tolerance); "
-                                          "expected a point strictly inside the region", obj, fmt_point(s), sm.surfaces[surf].name, best),
-                              s, {surf}});
+      plc.problems.push_back(
+          {"seed_on_surface",
+           fmt::format("{}: seed {} lies on surface '{}' (at a distance of {:.3g} m, within the tolerance); "
+                       "expected a point strictly inside the region",
+                       obj, fmt_point(s), sm.surfaces[surf].name, best),
+           s,
+           {surf}});
       continue;
     }
     // Which side of the triangle faces the seed?
     const bool seed_on_plus = (s.z - best_z) * normal[best_t].z > 0;
     seed_cell[r] = uf.find(2 * best_t + (seed_on_plus ? 0 : 1));
     if (outside.count(seed_cell[r])) {
-      plc.problems.push_back({"seed_outside", fmt::format("{}: seed {} lies outside the model's outer boundary",
-                                                          obj, fmt_point(s)), s, {}});
+      plc.problems.push_back(
+          {"seed_outside",
+           fmt::format("{}: seed {} lies outside the model's outer boundary", obj, fmt_point(s)),
+           s,
+           {}});
       seed_cell[r] = kNone;
     }
   }
@@ -208,12 +228,14 @@ Plc build_plc(const Model& m, const SurfaceMesh& sm) {
     if (seed_cell[r] == kNone) continue;
     auto [it, fresh] = cell_region.emplace(seed_cell[r], static_cast<int>(r));
     if (!fresh)
-      plc.problems.push_back({"two_seeds",
-                              fmt::format("regions '{}' and '{}' are one closed cell: seeds {} and {} are not separated "
-                                          "by any surface (a hole in a surface between them, or a missing surface)",
-                                          plc.region_names[it->second], plc.region_names[r],
-                                          fmt_point(plc.seeds[it->second]), fmt_point(plc.seeds[r])),
-                              plc.seeds[r], {}});
+      plc.problems.push_back(
+          {"two_seeds",
+           fmt::format("regions '{}' and '{}' are one closed cell: seeds {} and {} are not separated "
+                       "by any surface (a hole in a surface between them, or a missing surface)",
+                       plc.region_names[it->second], plc.region_names[r], fmt_point(plc.seeds[it->second]),
+                       fmt_point(plc.seeds[r])),
+           plc.seeds[r],
+           {}});
   }
   auto region_of = [&](Index side) -> int {
     const Index c = uf.find(side);
@@ -239,7 +261,8 @@ Plc build_plc(const Model& m, const SurfaceMesh& sm) {
       // The cell on the + side sees the normal pointing into itself: its outward normal is -n.
       const double contribution = side == 0 ? -vol : vol;
       const Index c = uf.find(sid);
-      if (r == kOutside) outside_volume += contribution;
+      if (r == kOutside)
+        outside_volume += contribution;
       else {
         cell_volume[c] += contribution;
         cell_surfaces[c].insert(plc.triangle_surface[t]);
@@ -254,11 +277,12 @@ Plc build_plc(const Model& m, const SurfaceMesh& sm) {
     if (cell_region.count(c)) continue;
     std::string names;
     for (int s : cell_surfaces[c]) names += (names.empty() ? "" : ", ") + sm.surfaces[s].name;
-    plc.problems.push_back({"no_seed",
-                            fmt::format("a closed cell of {:.6g} m^3 bounded by {} has no region seed (near {}); "
-                                        "expected one region seed in every cell",
-                                        vol, names, fmt_point(cell_point[c])),
-                            cell_point[c], std::vector<int>(cell_surfaces[c].begin(), cell_surfaces[c].end())});
+    plc.problems.push_back(
+        {"no_seed",
+         fmt::format("a closed cell of {:.6g} m^3 bounded by {} has no region seed (near {}); "
+                     "expected one region seed in every cell",
+                     vol, names, fmt_point(cell_point[c])),
+         cell_point[c], std::vector<int>(cell_surfaces[c].begin(), cell_surfaces[c].end())});
   }
   return plc;
 }

@@ -29,22 +29,22 @@ struct PlcProblem {
 struct Plc {
   std::vector<Vec3> points;
   std::vector<std::array<Index, 3>> triangles;
-  std::vector<int> triangle_surface;           ///< size num_triangles: surface id (SurfaceMesh::surfaces)
-  std::vector<Index> triangle_facet;           ///< surface-mesh facet: quads 0..Q-1, then triangles
+  std::vector<int> triangle_surface;  ///< size num_triangles: surface id (SurfaceMesh::surfaces)
+  std::vector<Index> triangle_facet;  ///< surface-mesh facet: quads 0..Q-1, then triangles
   std::vector<SurfaceInfo> surfaces;
-  std::vector<Vec3> seeds;                     ///< one per model region
+  std::vector<Vec3> seeds;  ///< one per model region
   std::vector<std::string> region_names;
   /// Region on the side the triangle's normal points to ([0]) and on the other side ([1]):
   /// a region index, kOutside or kNoRegion.
   std::vector<std::array<int, 2>> triangle_regions;
-  std::vector<double> region_volume;           ///< [m^3] per region
-  double enclosed_volume = 0;                  ///< [m^3] inside the outer boundary
-  int num_cells = 0;                           ///< closed cells of space inside the outer boundary
+  std::vector<double> region_volume;  ///< [m^3] per region
+  double enclosed_volume = 0;         ///< [m^3] inside the outer boundary
+  int num_cells = 0;                  ///< closed cells of space inside the outer boundary
   size_t num_open_edges = 0;
-  size_t num_nonmanifold_edges = 0;            ///< edges with more than two facets (junctions)
-  double max_quad_nonplanarity = 0;            ///< max over quads of d / diagonal (see plc.cpp)
+  size_t num_nonmanifold_edges = 0;  ///< edges with more than two facets (junctions)
+  double max_quad_nonplanarity = 0;  ///< max over quads of d / diagonal (see plc.cpp)
   double mean_quad_nonplanarity = 0;
-  std::vector<PlcProblem> problems;            ///< topology problems found while building
+  std::vector<PlcProblem> problems;  ///< topology problems found while building
 
   /// Surfaces (names) on either side: "lower|upper".
   std::string surface_name(int s) const { return surfaces[s].name; }

@@ -8,11 +8,11 @@
 #include <CGAL/Simple_cartesian.h>
 #include <CGAL/box_intersection_d.h>
 #include <CGAL/intersections.h>
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <fmt/format.h>
 #include <map>
 #include <optional>
 #include <thread>
@@ -39,7 +39,7 @@ bool ray_in_sector(const P3& v, const P3& a, const P3& c, const P3& d) {
   const auto s1 = CGAL::coplanar_orientation(v, c, d, a);
   const auto s2 = CGAL::coplanar_orientation(v, d, c, a);
   if (s1 == CGAL::NEGATIVE || s2 == CGAL::NEGATIVE) return false;
-  if (s1 == CGAL::COLLINEAR && s2 == CGAL::COLLINEAR) return false;  // degenerate
+  if (s1 == CGAL::COLLINEAR && s2 == CGAL::COLLINEAR) return false;       // degenerate
   if (s1 == CGAL::COLLINEAR) return CGAL::angle(c, v, a) == CGAL::ACUTE;  // along ray v->c, not away
   if (s2 == CGAL::COLLINEAR) return CGAL::angle(d, v, a) == CGAL::ACUTE;
   return true;
@@ -88,7 +88,10 @@ PlcCheckResult check_plc(const Plc& plc, double tol, size_t max_reported) {
   // With no tolerance (the TetGen backend's call) there is nothing to find: a cell size of 0 made
   // v / cs infinite or NaN and its conversion to an integer undefined (UBSan, issue #7).
   if (tol > 0) {
-    struct Cell { long long i, j, k; bool operator==(const Cell& o) const { return i == o.i && j == o.j && k == o.k; } };
+    struct Cell {
+      long long i, j, k;
+      bool operator==(const Cell& o) const { return i == o.i && j == o.j && k == o.k; }
+    };
     struct H {
       size_t operator()(const Cell& c) const {  // unsigned: wraps instead of overflowing
         return std::hash<unsigned long long>()(static_cast<unsigned long long>(c.i) * 73856093ULL ^
@@ -109,11 +112,14 @@ PlcCheckResult check_plc(const Plc& plc, double tol, size_t max_reported) {
             auto range = grid.equal_range({ci, cj, ck});
             for (auto it = range.first; it != range.second; ++it)
               if (distance(P[it->second], p) <= tol)
-                report({"duplicate_points",
-                        fmt::format("points {} and {} are {:.3g} m apart, closer than the tolerance {:g} m but not the "
-                                    "same point (curves that should meet do not share their end points?)",
-                                    fmt_point(P[it->second]), fmt_point(p), distance(P[it->second], p), tol),
-                        p, {}});
+                report(
+                    {"duplicate_points",
+                     fmt::format(
+                         "points {} and {} are {:.3g} m apart, closer than the tolerance {:g} m but not the "
+                         "same point (curves that should meet do not share their end points?)",
+                         fmt_point(P[it->second]), fmt_point(p), distance(P[it->second], p), tol),
+                     p,
+                     {}});
           }
       grid.emplace(Cell{idx(p.x), idx(p.y), idx(p.z)}, static_cast<Index>(i));
     }
@@ -123,12 +129,14 @@ PlcCheckResult check_plc(const Plc& plc, double tol, size_t max_reported) {
   std::vector<bool> degenerate(T.size(), false);
   for (size_t t = 0; t < T.size(); ++t) {
     const auto& v = T[t];
-    if (v[0] == v[1] || v[1] == v[2] || v[0] == v[2] || CGAL::collinear(cg(P[v[0]]), cg(P[v[1]]), cg(P[v[2]]))) {
+    if (v[0] == v[1] || v[1] == v[2] || v[0] == v[2] ||
+        CGAL::collinear(cg(P[v[0]]), cg(P[v[1]]), cg(P[v[2]]))) {
       degenerate[t] = true;
       report({"degenerate_facet",
-              fmt::format("a facet of surface '{}' at {} has collinear corners (zero area)", sname(plc.triangle_surface[t]),
-                          fmt_point(P[v[0]])),
-              P[v[0]], {plc.triangle_surface[t]}});
+              fmt::format("a facet of surface '{}' at {} has collinear corners (zero area)",
+                          sname(plc.triangle_surface[t]), fmt_point(P[v[0]])),
+              P[v[0]],
+              {plc.triangle_surface[t]}});
     }
   }
 
@@ -142,9 +150,9 @@ PlcCheckResult check_plc(const Plc& plc, double tol, size_t max_reported) {
     boxes.emplace_back(bb, static_cast<Index>(t));
   }
   std::vector<std::pair<Index, Index>> candidates;
-  CGAL::box_self_intersection_d(boxes.begin(), boxes.end(),
-                                [&](const Box& a, const Box& b) { candidates.emplace_back(a.info(), b.info()); },
-                                kBoxCutoff);
+  CGAL::box_self_intersection_d(
+      boxes.begin(), boxes.end(),
+      [&](const Box& a, const Box& b) { candidates.emplace_back(a.info(), b.info()); }, kBoxCutoff);
   res.pairs_tested = candidates.size();
   lap(res.broad_s);
 
@@ -173,10 +181,13 @@ PlcCheckResult check_plc(const Plc& plc, double tol, size_t max_reported) {
     } else if (shared == 2) {
       // Shared edge: they overlap only if coplanar with both third vertices on one side of it.
       int ka = 0, kb = 0;
-      for (int i = 0; i < 3; ++i) if (ia[i] < 0) ka = i;
+      for (int i = 0; i < 3; ++i)
+        if (ia[i] < 0) ka = i;
       bool in_b[3] = {false, false, false};
-      for (int i = 0; i < 3; ++i) if (ia[i] >= 0) in_b[ia[i]] = true;
-      for (int j = 0; j < 3; ++j) if (!in_b[j]) kb = j;
+      for (int i = 0; i < 3; ++i)
+        if (ia[i] >= 0) in_b[ia[i]] = true;
+      for (int j = 0; j < 3; ++j)
+        if (!in_b[j]) kb = j;
       const P3& e0 = A[(ka + 1) % 3];
       const P3& e1 = A[(ka + 2) % 3];
       if (CGAL::orientation(e0, e1, A[ka], B[kb]) == CGAL::COPLANAR &&
@@ -187,15 +198,23 @@ PlcCheckResult check_plc(const Plc& plc, double tol, size_t max_reported) {
       }
     } else if (shared == 1) {
       int va = 0, vb = 0;
-      for (int i = 0; i < 3; ++i) if (ia[i] >= 0) { va = i; vb = ia[i]; }
+      for (int i = 0; i < 3; ++i)
+        if (ia[i] >= 0) {
+          va = i;
+          vb = ia[i];
+        }
       const P3& v = A[va];
       const P3 &a1 = A[(va + 1) % 3], &a2 = A[(va + 2) % 3];
       const P3 &b1 = B[(vb + 1) % 3], &b2 = B[(vb + 2) % 3];
       const K::Triangle_3 ta3(A[0], A[1], A[2]), tb3(B[0], B[1], B[2]);
-      if (CGAL::do_intersect(K::Segment_3(a1, a2), tb3)) { bad = true; where = 0.5 * (P[a[(va + 1) % 3]] + P[a[(va + 2) % 3]]); }
-      else if (CGAL::do_intersect(K::Segment_3(b1, b2), ta3)) { bad = true; where = 0.5 * (P[b[(vb + 1) % 3]] + P[b[(vb + 2) % 3]]); }
-      else if (ray_in_sector(v, a1, b1, b2) || ray_in_sector(v, a2, b1, b2) || ray_in_sector(v, b1, a1, a2) ||
-               ray_in_sector(v, b2, a1, a2)) {
+      if (CGAL::do_intersect(K::Segment_3(a1, a2), tb3)) {
+        bad = true;
+        where = 0.5 * (P[a[(va + 1) % 3]] + P[a[(va + 2) % 3]]);
+      } else if (CGAL::do_intersect(K::Segment_3(b1, b2), ta3)) {
+        bad = true;
+        where = 0.5 * (P[b[(vb + 1) % 3]] + P[b[(vb + 2) % 3]]);
+      } else if (ray_in_sector(v, a1, b1, b2) || ray_in_sector(v, a2, b1, b2) ||
+                 ray_in_sector(v, b1, a1, a2) || ray_in_sector(v, b2, a1, a2)) {
         bad = true;
         where = P[a[va]];
         kind = "overlap";
@@ -206,37 +225,50 @@ PlcCheckResult check_plc(const Plc& plc, double tol, size_t max_reported) {
         // A vertex of one lying on the other is a T-junction; otherwise a crossing.
         where = P[a[0]];
         for (int i = 0; i < 3 && kind[0] == 'i'; ++i) {
-          if (K::Triangle_3(B[0], B[1], B[2]).has_on(A[i])) { kind = "t_junction"; where = P[a[i]]; }
-          else if (K::Triangle_3(A[0], A[1], A[2]).has_on(B[i])) { kind = "t_junction"; where = P[b[i]]; }
+          if (K::Triangle_3(B[0], B[1], B[2]).has_on(A[i])) {
+            kind = "t_junction";
+            where = P[a[i]];
+          } else if (K::Triangle_3(A[0], A[1], A[2]).has_on(B[i])) {
+            kind = "t_junction";
+            where = P[b[i]];
+          }
         }
         if (kind[0] == 'i') {
           // Constructed exactly: Epick's inexact intersection of two nearly degenerate triangles can
           // produce NaN, which CGAL then hands to an exact predicate, and GMP aborts (SIGFPE; found
           // by the PLC-check fuzzer, test/fuzz/regressions/plc_check/issue_7_nan_intersection).
           const CGAL::Cartesian_converter<K, QK> exact;
-          const auto r = CGAL::intersection(exact(K::Triangle_3(A[0], A[1], A[2])), exact(K::Triangle_3(B[0], B[1], B[2])));
+          const auto r = CGAL::intersection(exact(K::Triangle_3(A[0], A[1], A[2])),
+                                            exact(K::Triangle_3(B[0], B[1], B[2])));
           auto to_vec = [](const QK::Point_3& q) {
             return Vec3{CGAL::to_double(q.x()), CGAL::to_double(q.y()), CGAL::to_double(q.z())};
           };
           if (r) {
-            if (const QK::Point_3* p = boost::get<QK::Point_3>(&*r)) where = to_vec(*p);
-            else if (const QK::Segment_3* s = boost::get<QK::Segment_3>(&*r)) where = to_vec(s->source());
+            if (const QK::Point_3* p = boost::get<QK::Point_3>(&*r))
+              where = to_vec(*p);
+            else if (const QK::Segment_3* s = boost::get<QK::Segment_3>(&*r))
+              where = to_vec(s->source());
           }
         }
       }
     }
     if (!bad) return std::nullopt;
     const int sa = plc.triangle_surface[ta], sb = plc.triangle_surface[tb];
-    const std::string what = std::string(kind) == "t_junction"
-                                 ? "meet in a T-junction (a vertex of one lies on the other but is not its vertex)"
-                                 : std::string(kind) == "overlap" ? "overlap" : std::string(kind) == "duplicate_facet" ? "repeat a facet" : "intersect";
+    const std::string what =
+        std::string(kind) == "t_junction"
+            ? "meet in a T-junction (a vertex of one lies on the other but is not its vertex)"
+        : std::string(kind) == "overlap"         ? "overlap"
+        : std::string(kind) == "duplicate_facet" ? "repeat a facet"
+                                                 : "intersect";
     const std::string surf = sa == sb ? fmt::format("two facets of surface '{}'", sname(sa))
                                       : fmt::format("surfaces '{}' and '{}'", sname(sa), sname(sb));
-    return PlcProblem{kind, fmt::format("{} {} near {}; expected facets to meet only in shared vertices and edges "
-                              "(define the intersection curve and split the surfaces along it, paper figure 2)",
-                              surf, what, fmt_point(where)),
-            where, sa == sb ? std::vector<int>{sa} : std::vector<int>{sa, sb}};
-    };
+    return PlcProblem{
+        kind,
+        fmt::format("{} {} near {}; expected facets to meet only in shared vertices and edges "
+                    "(define the intersection curve and split the surfaces along it, paper figure 2)",
+                    surf, what, fmt_point(where)),
+        where, sa == sb ? std::vector<int>{sa} : std::vector<int>{sa, sb}};
+  };
   const size_t nthreads = std::clamp<size_t>(std::thread::hardware_concurrency(), 1, 8);
   std::vector<std::vector<std::pair<size_t, PlcProblem>>> found(nthreads);
   {
@@ -247,7 +279,8 @@ PlcCheckResult check_plc(const Plc& plc, double tol, size_t max_reported) {
       pool.emplace_back([&, w] {
         const size_t lo = candidates.size() * w / nthreads, hi = candidates.size() * (w + 1) / nthreads;
         for (size_t c = lo; c < hi; ++c)
-          if (auto p = test_pair(candidates[c].first, candidates[c].second)) found[w].emplace_back(c, std::move(*p));
+          if (auto p = test_pair(candidates[c].first, candidates[c].second))
+            found[w].emplace_back(c, std::move(*p));
       });
     for (auto& t : pool) t.join();
   }
@@ -259,9 +292,10 @@ PlcCheckResult check_plc(const Plc& plc, double tol, size_t max_reported) {
     const PlcProblem& f = first_of_key[key];
     std::string where;
     for (int s : f.surfaces) where += (where.empty() ? "'" : " and '") + sname(s) + "'";
-    res.problems.push_back({f.kind, fmt::format("... {} {} problems in all{}{}", n, f.kind,
-                                                where.empty() ? "" : " between ", where),
-                            f.where, f.surfaces});
+    res.problems.push_back(
+        {f.kind,
+         fmt::format("... {} {} problems in all{}{}", n, f.kind, where.empty() ? "" : " between ", where),
+         f.where, f.surfaces});
   }
   return res;
 }

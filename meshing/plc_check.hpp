@@ -11,9 +11,9 @@
 namespace sbrm {
 
 struct PlcCheckResult {
-  std::vector<PlcProblem> problems;  ///< the PLC's topology problems, then the geometric ones
-  size_t pairs_tested = 0;           ///< candidate pairs from the broad phase
-  size_t num_problems_found = 0;     ///< before truncation of the list (max_reported)
+  std::vector<PlcProblem> problems;                ///< the PLC's topology problems, then the geometric ones
+  size_t pairs_tested = 0;                         ///< candidate pairs from the broad phase
+  size_t num_problems_found = 0;                   ///< before truncation of the list (max_reported)
   double points_s = 0, broad_s = 0, narrow_s = 0;  ///< time of the phases [s]
   bool ok() const { return problems.empty(); }
 };

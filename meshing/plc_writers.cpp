@@ -15,7 +15,8 @@ void write_surface_vtu(const std::filesystem::path& path, const SurfaceMesh& sm,
   std::vector<double> nonplanar;
   // The PLC's triangles of facet f start at the first triangle with triangle_facet == f.
   std::vector<Index> first_tri(sm.quads.size() + sm.tris.size(), kNone);
-  for (size_t t = plc.triangle_facet.size(); t-- > 0;) first_tri[plc.triangle_facet[t]] = static_cast<Index>(t);
+  for (size_t t = plc.triangle_facet.size(); t-- > 0;)
+    first_tri[plc.triangle_facet[t]] = static_cast<Index>(t);
   for (size_t q = 0; q < sm.quads.size(); ++q) {
     const auto& c = sm.quads[q];
     v.add_cell(kVtkQuad, {c[0], c[1], c[2], c[3]});
@@ -23,7 +24,8 @@ void write_surface_vtu(const std::filesystem::path& path, const SurfaceMesh& sm,
     const auto& r = plc.triangle_regions[first_tri[q]];
     front.push_back(r[0]);
     back.push_back(r[1]);
-    nonplanar.push_back(quad_nonplanarity(sm.points[c[0]], sm.points[c[1]], sm.points[c[2]], sm.points[c[3]]));
+    nonplanar.push_back(
+        quad_nonplanarity(sm.points[c[0]], sm.points[c[1]], sm.points[c[2]], sm.points[c[3]]));
   }
   for (size_t t = 0; t < sm.tris.size(); ++t) {
     const auto& c = sm.tris[t];
@@ -45,7 +47,8 @@ void write_poly(const std::filesystem::path& path, const Plc& plc) {
   auto out = fmt::output_file(path.string());
   out.print("# sbrm PLC: {} points, {} triangular facets (marker = surface id + 1), {} regions\n",
             plc.points.size(), plc.triangles.size(), plc.seeds.size());
-  for (size_t s = 0; s < plc.surfaces.size(); ++s) out.print("# surface {} marker {}: {}\n", s, s + 1, plc.surfaces[s].name);
+  for (size_t s = 0; s < plc.surfaces.size(); ++s)
+    out.print("# surface {} marker {}: {}\n", s, s + 1, plc.surfaces[s].name);
   out.print("# Part 1 - nodes\n{} 3 0 0\n", plc.points.size());
   for (size_t i = 0; i < plc.points.size(); ++i) {
     const Vec3& p = plc.points[i];

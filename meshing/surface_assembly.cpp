@@ -1,9 +1,10 @@
 #include "meshing/surface_assembly.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <fmt/format.h>
 #include <map>
 #include <unordered_map>
 
@@ -34,7 +35,9 @@ class PointRegistry {
  private:
   struct Key {
     std::uint64_t bits[3];
-    bool operator==(const Key& o) const { return bits[0] == o.bits[0] && bits[1] == o.bits[1] && bits[2] == o.bits[2]; }
+    bool operator==(const Key& o) const {
+      return bits[0] == o.bits[0] && bits[1] == o.bits[1] && bits[2] == o.bits[2];
+    }
   };
   struct Hash {
     size_t operator()(const Key& k) const {
@@ -92,9 +95,12 @@ SurfaceMesh build_surface_mesh(const Model& m, const CurveSampling& s, const Sur
     std::sort(ends.begin(), ends.end(), [&](Index a, Index c) { return sm.points[a].z < sm.points[c].z; });
     ends.erase(std::unique(ends.begin(), ends.end()), ends.end());
     if (ends.size() < 2)
-      throw InvalidInput({{{m.file, 0, 0}, "box", fmt::format(
-          "no two curves end on the vertical box edge at x = {:g}, y = {:g}; expected the bottom and the top "
-          "curves of the two sides meeting there (at least) to end on it", cx[k], cy[k])}});
+      throw InvalidInput({{{m.file, 0, 0},
+                           "box",
+                           fmt::format("no two curves end on the vertical box edge at x = {:g}, y = {:g}; "
+                                       "expected the bottom and the top "
+                                       "curves of the two sides meeting there (at least) to end on it",
+                                       cx[k], cy[k])}});
     std::vector<Index>& line = corner_line[k];
     line.push_back(ends[0]);
     for (size_t e = 1; e < ends.size(); ++e) {
@@ -114,7 +120,7 @@ SurfaceMesh build_surface_mesh(const Model& m, const CurveSampling& s, const Sur
   for (int side = 0; side < 4; ++side) {
     const int axis = side < 2 ? 0 : 1;  // the constant coordinate
     const double value = side == 0 ? b.min.x : side == 1 ? b.max.x : side == 2 ? b.min.y : b.max.y;
-    const int u_axis = 1 - axis;         // the horizontal in-plane coordinate; z is the other
+    const int u_axis = 1 - axis;  // the horizontal in-plane coordinate; z is the other
     sm.surfaces.push_back({side_name(side), SurfaceKind::Side, side});
     Pslg2 g;
     std::map<Index, Index> local;
@@ -133,7 +139,8 @@ SurfaceMesh build_surface_mesh(const Model& m, const CurveSampling& s, const Sur
     int curves_on_side = 0;
     for (size_t c = 0; c < m.curves.size(); ++c) {
       const auto& pts = s.curves[c].points;
-      const bool on = std::all_of(pts.begin(), pts.end(), [&](const Vec3& p) { return std::abs(p[axis] - value) <= tol; });
+      const bool on = std::all_of(pts.begin(), pts.end(),
+                                  [&](const Vec3& p) { return std::abs(p[axis] - value) <= tol; });
       if (!on) continue;
       add_chain(sm.curve_points[c], static_cast<int>(c));
       ++curves_on_side;
@@ -159,18 +166,22 @@ SurfaceMesh build_surface_mesh(const Model& m, const CurveSampling& s, const Sur
         throw InvalidInput({{where, side_name(side),
                              fmt::format("{} crosses itself near {}; expected a simple curve",
                                          tag_name(cr->tag_a), fmt_point(p))}});
-      throw InvalidInput({{where, side_name(side),
-                           fmt::format("{} and {} cross near {}; expected them to meet only at shared end points "
-                                       "(split both at the crossing, or end one on the other, as in the paper's "
-                                       "figure 2)",
-                                       tag_name(cr->tag_a), tag_name(cr->tag_b), fmt_point(p))}});
+      throw InvalidInput(
+          {{where, side_name(side),
+            fmt::format("{} and {} cross near {}; expected them to meet only at shared end points "
+                        "(split both at the crossing, or end one on the other, as in the paper's "
+                        "figure 2)",
+                        tag_name(cr->tag_a), tag_name(cr->tag_b), fmt_point(p))}});
     }
     const TriMesh2 t = constrained_delaunay(g, cdt);
     if (t.triangles.empty())
-      throw InvalidInput({{{m.file, 0, 0}, side_name(side), fmt::format(
-          "the side is not closed: the {} curve(s) lying on it and its two vertical box edges enclose no area; "
-          "expected a bottom and a top curve on every side, ending on the vertical box edges",
-          curves_on_side)}});
+      throw InvalidInput(
+          {{{m.file, 0, 0},
+            side_name(side),
+            fmt::format("the side is not closed: the {} curve(s) lying on it and its two vertical box edges "
+                        "enclose no area; "
+                        "expected a bottom and a top curve on every side, ending on the vertical box edges",
+                        curves_on_side)}});
     for (size_t i = g.points.size(); i < t.points.size(); ++i) {
       Vec3 p;
       p[axis] = value;

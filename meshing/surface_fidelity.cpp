@@ -20,16 +20,19 @@ using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>>;
 K::Point_3 pt(const Vec3& v) { return {v.x, v.y, v.z}; }
 
 // Largest distance from the samples of `from` to the triangles of `to` (a tree over them).
-double one_sided(const std::vector<Triangle>& from, const Tree& to, double spacing, size_t& samples, Vec3& where) {
+double one_sided(const std::vector<Triangle>& from, const Tree& to, double spacing, size_t& samples,
+                 Vec3& where) {
   double worst2 = 0;
   for (const Triangle& t : from) {
-    const double e = std::sqrt(std::max({CGAL::squared_distance(t[0], t[1]), CGAL::squared_distance(t[1], t[2]),
-                                         CGAL::squared_distance(t[2], t[0])}));
+    const double e =
+        std::sqrt(std::max({CGAL::squared_distance(t[0], t[1]), CGAL::squared_distance(t[1], t[2]),
+                            CGAL::squared_distance(t[2], t[0])}));
     const int n = std::clamp(static_cast<int>(std::ceil(e / spacing)), 1, 200);
     for (int i = 0; i <= n; ++i)
       for (int j = 0; i + j <= n; ++j) {
         const double a = static_cast<double>(i) / n, b = static_cast<double>(j) / n, c = 1 - a - b;
-        const K::Point_3 p(a * t[0].x() + b * t[1].x() + c * t[2].x(), a * t[0].y() + b * t[1].y() + c * t[2].y(),
+        const K::Point_3 p(a * t[0].x() + b * t[1].x() + c * t[2].x(),
+                           a * t[0].y() + b * t[1].y() + c * t[2].y(),
                            a * t[0].z() + b * t[1].z() + c * t[2].z());
         if (const double d2 = to.squared_distance(p); d2 > worst2) {
           worst2 = d2;
@@ -49,7 +52,8 @@ std::vector<SurfaceFidelity> surface_fidelity(const Plc& plc, const TetMesh& mes
   double area = 0;
   for (size_t t = 0; t < plc.triangles.size(); ++t) {
     const auto& v = plc.triangles[t];
-    surf[plc.triangle_surface[t]].emplace_back(pt(plc.points[v[0]]), pt(plc.points[v[1]]), pt(plc.points[v[2]]));
+    surf[plc.triangle_surface[t]].emplace_back(pt(plc.points[v[0]]), pt(plc.points[v[1]]),
+                                               pt(plc.points[v[2]]));
     area += std::sqrt(surf[plc.triangle_surface[t]].back().squared_area());
   }
   for (size_t f = 0; f < mesh.faces.size(); ++f) {

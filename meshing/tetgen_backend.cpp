@@ -4,22 +4,21 @@
 // pipe, the parent enforces the time limit.
 
 #define TETLIBRARY
-#include <tetgen.h>
-
 #include "meshing/tetgen_backend.hpp"
 
+#include <fmt/format.h>
 #include <signal.h>
+#include <tetgen.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
-#include <cmath>
 #include <chrono>
-#include <cstdio>
+#include <cmath>
 #include <csignal>
+#include <cstdio>
 #include <cstring>
 #include <new>
-#include <unistd.h>
-#include <fmt/format.h>
 
 #include "core/error.hpp"
 #include "meshing/child_process.hpp"
@@ -29,31 +28,39 @@ namespace sbrm {
 
 std::string tetgen_error_meaning(int code) {
   switch (code) {
-    case 1: return "out of memory";
-    case 2: return "an internal error of TetGen (a bug in TetGen: please report the model)";
-    case 3: return "a self-intersection of the input surfaces";
-    case 4: return "a very small input feature (an edge or a facet far smaller than the model; TetGen's -T tolerance)";
-    case 5: return "two very close input facets (try keeping the surface mesh exactly, mesh.tetgen.keep_surface, TetGen's -Y)";
-    case 10: return "an input error";
-    default: return fmt::format("TetGen error code {}", code);
+    case 1:
+      return "out of memory";
+    case 2:
+      return "an internal error of TetGen (a bug in TetGen: please report the model)";
+    case 3:
+      return "a self-intersection of the input surfaces";
+    case 4:
+      return "a very small input feature (an edge or a facet far smaller than the model; TetGen's -T "
+             "tolerance)";
+    case 5:
+      return "two very close input facets (try keeping the surface mesh exactly, mesh.tetgen.keep_surface, "
+             "TetGen's -Y)";
+    case 10:
+      return "an input error";
+    default:
+      return fmt::format("TetGen error code {}", code);
   }
 }
 
 std::string tetgen_switches(const TetgenOptions& o, bool sizing, bool regional_volume) {
-  std::string s = "p";                  // p: tetrahedralise a piecewise linear complex
-  if (o.quality)                        // q<r>/<d>: radius-edge bound / minimum dihedral angle
+  std::string s = "p";  // p: tetrahedralise a piecewise linear complex
+  if (o.quality)        // q<r>/<d>: radius-edge bound / minimum dihedral angle
     s += fmt::format("q{:g}/{:g}", o.radius_edge, o.min_dihedral);
   if (o.max_volume > 0) s += fmt::format("a{:g}", o.max_volume);  // a<V>: global volume bound
-  if (regional_volume) s += "a";        // a: the regions' own volume bounds (regionlist)
-  s += "A";                             // A: region attributes from the seeds
-  if (sizing) s += "m";                 // m: sizing from the point metrics (well refinement)
-  if (o.keep_surface) s += "Y";         // Y: no Steiner points on the boundary
-  s += "Q";                             // Q: quiet
+  if (regional_volume) s += "a";  // a: the regions' own volume bounds (regionlist)
+  s += "A";                       // A: region attributes from the seeds
+  if (sizing) s += "m";           // m: sizing from the point metrics (well refinement)
+  if (o.keep_surface) s += "Y";   // Y: no Steiner points on the boundary
+  s += "Q";                       // Q: quiet
   return s;
 }
 
 namespace {
-
 
 // Child -> parent message: int32 status; status 0: counts and arrays; else code + text.
 using Writer = PipeWriter;
@@ -120,8 +127,10 @@ void fill_input(tetgenio& in, const Plc& plc, const TetgenExtras& x) {
     in.regionlist[5 * r + 1] = plc.seeds[r].y;
     in.regionlist[5 * r + 2] = plc.seeds[r].z;
     in.regionlist[5 * r + 3] = r + 1;  // attribute = region index + 1 (0 = no region)
-    in.regionlist[5 * r + 4] = (r < static_cast<int>(x.region_max_volume.size()) && x.region_max_volume[r] > 0)
-                                   ? x.region_max_volume[r] : -1.0;
+    in.regionlist[5 * r + 4] =
+        (r < static_cast<int>(x.region_max_volume.size()) && x.region_max_volume[r] > 0)
+            ? x.region_max_volume[r]
+            : -1.0;
   }
 }
 
@@ -188,7 +197,8 @@ void child_main(Writer& w, const Plc& plc, const TetgenExtras& x, const std::str
     w.value<std::int32_t>(out.numberoftetrahedronattributes);
     w.bytes(out.tetrahedronlist, sizeof(int) * out.numberofcorners * out.numberoftetrahedra);
     if (out.numberoftetrahedronattributes > 0)
-      w.bytes(out.tetrahedronattributelist, sizeof(REAL) * out.numberoftetrahedronattributes * out.numberoftetrahedra);
+      w.bytes(out.tetrahedronattributelist,
+              sizeof(REAL) * out.numberoftetrahedronattributes * out.numberoftetrahedra);
     w.value<std::int64_t>(out.numberoftrifaces);
     w.bytes(out.trifacelist, sizeof(int) * 3 * out.numberoftrifaces);
     w.value<std::int32_t>(out.trifacemarkerlist != nullptr ? 1 : 0);
@@ -212,25 +222,32 @@ void child_main(Writer& w, const Plc& plc, const TetgenExtras& x, const std::str
 }  // namespace
 
 TetgenRun tetgen_mesh(const Plc& plc, const TetgenExtras& x, const TetgenOptions& o) {
-  SBRM_REQUIRE(!o.quality || o.radius_edge > 1.0, "TetGen's radius-edge bound must exceed 1.0, got " << o.radius_edge);
-  SBRM_REQUIRE(o.min_dihedral >= 0 && o.min_dihedral < 70, "minimum dihedral angle " << o.min_dihedral << " is not in [0, 70) degrees");
+  SBRM_REQUIRE(!o.quality || o.radius_edge > 1.0,
+               "TetGen's radius-edge bound must exceed 1.0, got " << o.radius_edge);
+  SBRM_REQUIRE(o.min_dihedral >= 0 && o.min_dihedral < 70,
+               "minimum dihedral angle " << o.min_dihedral << " is not in [0, 70) degrees");
   SBRM_REQUIRE(x.points.size() == x.point_well.size(), "extra points and their wells differ in number");
   SBRM_REQUIRE(x.point_size.empty() || x.point_size.size() == plc.points.size() + x.points.size(),
                "point sizes must be given for every PLC point and extra point");
-  const bool regional = std::any_of(x.region_max_volume.begin(), x.region_max_volume.end(), [](double v) { return v > 0; });
+  const bool regional =
+      std::any_of(x.region_max_volume.begin(), x.region_max_volume.end(), [](double v) { return v > 0; });
   TetgenRun run;
   run.switches = tetgen_switches(o, !x.point_size.empty(), regional);
 
-  const ChildRun child = run_in_child([&](Writer& w) { child_main(w, plc, x, run.switches); }, o.time_limit_s, "TetGen");
+  const ChildRun child =
+      run_in_child([&](Writer& w) { child_main(w, plc, x, run.switches); }, o.time_limit_s, "TetGen");
   run.seconds = child.seconds;
   run.peak_rss_mb = child.peak_rss_mb;
   const std::string& msg = child.message;
   const bool timed_out = child.timed_out;
-  const std::string tail = child.printed.empty() ? "" : fmt::format(" (TetGen printed: \"{}\")", child.printed);
+  const std::string tail =
+      child.printed.empty() ? "" : fmt::format(" (TetGen printed: \"{}\")", child.printed);
 
   if (timed_out)
-    throw MeshingFailed(fmt::format("TetGen did not finish within the time limit of {:g} s (switches -{}); "
-                                    "raise mesh.tetgen.time_limit or coarsen the mesh", o.time_limit_s, run.switches));
+    throw MeshingFailed(
+        fmt::format("TetGen did not finish within the time limit of {:g} s (switches -{}); "
+                    "raise mesh.tetgen.time_limit or coarsen the mesh",
+                    o.time_limit_s, run.switches));
   if (child.signal != 0) {
     const int sig = child.signal;
     // Debian's TetGen 1.5 crashes in its own error path (terminatetetgen() frees the mesh, then
@@ -242,19 +259,21 @@ TetgenRun tetgen_mesh(const Plc& plc, const TetgenExtras& x, const TetgenOptions
       for (const auto& p : c.problems) found += " " + p.message + ";";
     }
     throw MeshingFailed(fmt::format(
-        "TetGen stopped with signal {} ({}) while meshing with -{}: {}{}{}", sig, strsignal(sig), run.switches,
-        sig == SIGKILL   ? "killed (out of memory?)"
-        : sig == SIGABRT ? "an internal assertion; TetGen 1.5 aborts on some nearly degenerate inputs (facets whose "
-                           "collinearity depends on rounding)"
-                         : "a crash, usually on its error path after it found a problem in the input (the error code "
-                           "is lost)",
+        "TetGen stopped with signal {} ({}) while meshing with -{}: {}{}{}", sig, strsignal(sig),
+        run.switches,
+        sig == SIGKILL ? "killed (out of memory?)"
+        : sig == SIGABRT
+            ? "an internal assertion; TetGen 1.5 aborts on some nearly degenerate inputs (facets whose "
+              "collinearity depends on rounding)"
+            : "a crash, usually on its error path after it found a problem in the input (the error code "
+              "is lost)",
         found.empty() ? (sig == SIGKILL ? "" : "; our exact PLC check finds no problem in the input")
                       : "; our exact PLC check finds:" + found,
         tail));
   }
   if (msg.size() < sizeof(std::int32_t))
-    throw MeshingFailed(fmt::format("the TetGen process ended without a result (exit status {}){}",
-                                    child.exit_status, tail));
+    throw MeshingFailed(
+        fmt::format("the TetGen process ended without a result (exit status {}){}", child.exit_status, tail));
   Reader r{msg};
   const auto code = r.value<std::int32_t>();
   if (code != 0) {
@@ -266,7 +285,8 @@ TetgenRun tetgen_mesh(const Plc& plc, const TetgenExtras& x, const TetgenOptions
       // Say which surfaces, and where, in the model's words.
       const PlcCheckResult c = check_plc(plc, 0.0, 3);
       for (const auto& p : c.problems) where += " " + p.message + ";";
-      if (where.empty()) where = " (our exact check finds no intersecting facets: the well nodes may lie on a surface)";
+      if (where.empty())
+        where = " (our exact check finds no intersecting facets: the well nodes may lie on a surface)";
     }
     throw MeshingFailed(fmt::format("TetGen failed with -{}: {}{}{}", run.switches,
                                     code > 0 ? fmt::format("{} (code {})", text, code) : text, where, tail));
@@ -290,7 +310,8 @@ TetgenRun tetgen_mesh(const Plc& plc, const TetgenExtras& x, const TetgenOptions
   std::vector<int> markers(static_cast<size_t>(nf), 0);
   if (has_markers) r.bytes(markers.data(), markers.size() * sizeof(int));
 
-  if (nt == 0) throw MeshingFailed(fmt::format("TetGen returned no tetrahedra (switches -{}){}", run.switches, tail));
+  if (nt == 0)
+    throw MeshingFailed(fmt::format("TetGen returned no tetrahedra (switches -{}){}", run.switches, tail));
   SBRM_CHECK(nattr >= 1, "TetGen returned no region attributes (switch A)");
   m.points.resize(static_cast<size_t>(np));
   for (std::int64_t i = 0; i < np; ++i) m.points[i] = {pts[3 * i], pts[3 * i + 1], pts[3 * i + 2]};
@@ -307,11 +328,13 @@ TetgenRun tetgen_mesh(const Plc& plc, const TetgenExtras& x, const TetgenOptions
     m.tets[t] = {tets[4 * t], tets[4 * t + 1], tets[4 * t + 2], tets[4 * t + 3]};
     const int a = static_cast<int>(std::lround(attr[nattr * t]));
     if (a < 1 || a > static_cast<int>(plc.seeds.size()))
-      throw MeshingFailed(fmt::format("TetGen left tet {} in no region (attribute {}); every cell needs a seed", t, a));
+      throw MeshingFailed(
+          fmt::format("TetGen left tet {} in no region (attribute {}); every cell needs a seed", t, a));
     m.tet_region[t] = a - 1;
     // TetGen's tets are positively oriented in its own convention det[b-a, c-a, d-a] < 0: make ours > 0.
     const auto& v = m.tets[t];
-    if (tet_volume(m.points[v[0]], m.points[v[1]], m.points[v[2]], m.points[v[3]]) < 0) std::swap(m.tets[t][2], m.tets[t][3]);
+    if (tet_volume(m.points[v[0]], m.points[v[1]], m.points[v[2]], m.points[v[3]]) < 0)
+      std::swap(m.tets[t][2], m.tets[t][3]);
   }
   for (std::int64_t f = 0; f < nf; ++f) {
     const int s = surface_of_marker(plc, markers[f]);

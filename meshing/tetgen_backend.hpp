@@ -14,28 +14,28 @@ namespace sbrm {
 
 /// TetGen switches, each documented where tetgen_switches() builds the string.
 struct TetgenOptions {
-  bool quality = true;          ///< -q: refine for quality
-  double radius_edge = 1.5;     ///< -q<r>: maximum radius-edge ratio (TetGen needs > 1.0 with -q)
-  double min_dihedral = 10.0;   ///< -q<r>/<d>: minimum dihedral angle [degrees]
-  double max_volume = 0;        ///< -a<V>: maximum tet volume everywhere [m^3]; 0 = none
-  bool keep_surface = false;    ///< -Y: no Steiner points on the surface mesh (boundary kept exactly)
-  double time_limit_s = 600;    ///< the run is stopped and reported after this many seconds
+  bool quality = true;         ///< -q: refine for quality
+  double radius_edge = 1.5;    ///< -q<r>: maximum radius-edge ratio (TetGen needs > 1.0 with -q)
+  double min_dihedral = 10.0;  ///< -q<r>/<d>: minimum dihedral angle [degrees]
+  double max_volume = 0;       ///< -a<V>: maximum tet volume everywhere [m^3]; 0 = none
+  bool keep_surface = false;   ///< -Y: no Steiner points on the surface mesh (boundary kept exactly)
+  double time_limit_s = 600;   ///< the run is stopped and reported after this many seconds
 };
 
 /// What goes to TetGen besides the PLC.
 struct TetgenExtras {
-  std::vector<Vec3> points;            ///< isolated points (well nodes): in the PLC's point list, on no facet
-  std::vector<int> point_well;         ///< per extra point: well index
-  std::vector<double> point_size;      ///< optional, per PLC point then per extra point: target edge length
-                                       ///< at that point [m] (TetGen -m with point metrics); empty = none
+  std::vector<Vec3> points;        ///< isolated points (well nodes): in the PLC's point list, on no facet
+  std::vector<int> point_well;     ///< per extra point: well index
+  std::vector<double> point_size;  ///< optional, per PLC point then per extra point: target edge length
+                                   ///< at that point [m] (TetGen -m with point metrics); empty = none
   std::vector<double> region_max_volume;  ///< optional, per region: maximum tet volume [m^3]; 0 = none
 };
 
 struct TetgenRun {
   TetMesh mesh;
-  std::string switches;   ///< the switch string passed to tetrahedralize()
-  double seconds = 0;     ///< wall time of the TetGen call (child process)
-  double peak_rss_mb = 0; ///< peak resident memory of the child process [MiB]
+  std::string switches;    ///< the switch string passed to tetrahedralize()
+  double seconds = 0;      ///< wall time of the TetGen call (child process)
+  double peak_rss_mb = 0;  ///< peak resident memory of the child process [MiB]
 };
 
 /// The switch string for these options ("pq1.5/10AQ" and so on).

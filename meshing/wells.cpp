@@ -1,8 +1,9 @@
 #include "meshing/wells.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-#include <fmt/format.h>
 
 #include "core/error.hpp"
 
@@ -27,7 +28,7 @@ struct Path {
 };
 
 struct Crossing {
-  double s;        // arc length along the trajectory
+  double s;  // arc length along the trajectory
   Vec3 point;
   Index tri;
 };
@@ -140,7 +141,8 @@ PlacedWells place_wells(const Model& m, Plc& plc) {
         if (!segment_hits(a, b, p0, p1, p2, tt)) continue;
         const Vec3 x = (1 - tt) * a + tt * b;
         const double s = path.s[i] + tt * (path.s[i + 1] - path.s[i]);
-        const bool dup = std::any_of(cr.begin(), cr.end(), [&](const Crossing& c) { return distance(c.point, x) <= tol; });
+        const bool dup =
+            std::any_of(cr.begin(), cr.end(), [&](const Crossing& c) { return distance(c.point, x) <= tol; });
         if (!dup) cr.push_back({s, x, static_cast<Index>(t)});
       }
     }
@@ -158,7 +160,8 @@ PlacedWells place_wells(const Model& m, Plc& plc) {
         const Vec3 n = cross(b - a, cc - a);
         const double n2 = dot(n, n);
         if (n2 == 0) continue;
-        const double l0 = dot(cross(cc - b, c.point - b), n) / n2, l1 = dot(cross(a - cc, c.point - cc), n) / n2;
+        const double l0 = dot(cross(cc - b, c.point - b), n) / n2,
+                     l1 = dot(cross(a - cc, c.point - cc), n) / n2;
         const double l2 = 1 - l0 - l1;
         const double outside = std::max({-l0, -l1, -l2, 0.0}) + std::abs(dot(c.point - a, n)) / std::sqrt(n2);
         if (outside < best) {
@@ -200,8 +203,9 @@ PlacedWells place_wells(const Model& m, Plc& plc) {
       }
     }
     if (nodes.empty())
-      throw InvalidInput({{wd.where, fmt::format("well '{}'", wd.name),
-                           "the trajectory lies entirely outside the model's regions; expected it to run inside"}});
+      throw InvalidInput(
+          {{wd.where, fmt::format("well '{}'", wd.name),
+            "the trajectory lies entirely outside the model's regions; expected it to run inside"}});
     out.nodes.push_back(std::move(nodes));
   }
   // Extra points follow all PLC points (the PLC grew while wells were placed).
@@ -212,7 +216,8 @@ PlacedWells place_wells(const Model& m, Plc& plc) {
   return out;
 }
 
-std::vector<double> well_sizing(const Plc& plc, const PlacedWells& wells, double size, double growth, double far) {
+std::vector<double> well_sizing(const Plc& plc, const PlacedWells& wells, double size, double growth,
+                                double far) {
   std::vector<Vec3> at;
   for (const auto& nodes : wells.nodes)
     for (const auto& n : nodes) at.push_back(n.position);

@@ -15,17 +15,17 @@
 namespace sbrm {
 
 struct WellNode {
-  Index point = kNone;     ///< index in the mesh: a PLC point, or plc.points.size() + k for extra point k
+  Index point = kNone;  ///< index in the mesh: a PLC point, or plc.points.size() + k for extra point k
   Vec3 position;
-  int surface = -1;        ///< the surface it lies on (a crossing), or -1
+  int surface = -1;  ///< the surface it lies on (a crossing), or -1
 };
 
 struct PlacedWells {
-  std::vector<Vec3> extra_points;          ///< nodes inside regions (not on a surface)
-  std::vector<int> extra_point_well;       ///< well index per extra point
+  std::vector<Vec3> extra_points;            ///< nodes inside regions (not on a surface)
+  std::vector<int> extra_point_well;         ///< well index per extra point
   std::vector<std::vector<WellNode>> nodes;  ///< per well, along the trajectory
   std::vector<std::string> names;
-  size_t crossings = 0;                    ///< surface crossings inserted into the PLC
+  size_t crossings = 0;  ///< surface crossings inserted into the PLC
 };
 
 /// Places every well of the model. The PLC gains the crossing points (its triangles split there).
@@ -34,6 +34,7 @@ PlacedWells place_wells(const Model& model, Plc& plc);
 
 /// Target edge length [m] at each PLC point and each extra point (TetGen -m): size + growth *
 /// distance to the nearest well node where that is below `far`, else 0 (no size there).
-std::vector<double> well_sizing(const Plc& plc, const PlacedWells& wells, double size, double growth, double far);
+std::vector<double> well_sizing(const Plc& plc, const PlacedWells& wells, double size, double growth,
+                                double far);
 
 }  // namespace sbrm

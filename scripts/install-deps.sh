@@ -4,6 +4,7 @@
 set -euo pipefail
 pkgs=(
   cmake make g++ ccache pkg-config      # build
+  clang-format                           # the source format check of .ci/run (make format)
   libeigen3-dev                          # linear algebra (NURBS fitting, later the solver)
   libyaml-cpp-dev                        # model file parser (YAML 1.2, reads JSON too), with line/column marks
   libfmt-dev                             # message formatting

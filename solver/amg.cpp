@@ -2,11 +2,11 @@
 
 #include <HYPRE.h>
 #include <HYPRE_parcsr_ls.h>
+#include <fmt/format.h>
 #include <mpi.h>
 
 #include <chrono>
 #include <cmath>
-#include <fmt/format.h>
 #include <numeric>
 
 #include "core/error.hpp"
@@ -68,7 +68,8 @@ struct AmgCg::Impl {
 
   static HYPRE_Int v_cycle(HYPRE_Solver self, HYPRE_Matrix, HYPRE_Vector b, HYPRE_Vector x) {
     const Impl& m = *reinterpret_cast<const Impl*>(self);
-    return HYPRE_BoomerAMGSolve(m.amg, m.pA_amg, reinterpret_cast<HYPRE_ParVector>(b), reinterpret_cast<HYPRE_ParVector>(x));
+    return HYPRE_BoomerAMGSolve(m.amg, m.pA_amg, reinterpret_cast<HYPRE_ParVector>(b),
+                                reinterpret_cast<HYPRE_ParVector>(x));
   }
 
   // The true relative residual |b - A x| / |b| of the current matrix.
@@ -94,7 +95,8 @@ struct AmgCg::Impl {
   }
   // On an assembled matrix the values are overwritten in place (same pattern, same object).
   void fill(HYPRE_IJMatrix M, HYPRE_ParCSRMatrix& pM) {
-    check(HYPRE_IJMatrixSetValues(M, n, ncols.data(), rows.data(), columns.data(), values.data()), "IJMatrixSetValues");
+    check(HYPRE_IJMatrixSetValues(M, n, ncols.data(), rows.data(), columns.data(), values.data()),
+          "IJMatrixSetValues");
     check(HYPRE_IJMatrixAssemble(M), "IJMatrixAssemble");
     HYPRE_IJMatrixGetObject(M, reinterpret_cast<void**>(&pM));
   }
@@ -203,9 +205,10 @@ std::size_t AmgCg::solve(const double* b, double* x, double tol, std::size_t max
     residual = m.residual(b, x);
   }
   if (!(residual <= tol))
-    throw NotConverged(fmt::format("multigrid-preconditioned CG reached a relative residual of {:.3g} after {} "
-                                   "iterations (asked: {:.3g})",
-                                   residual, iterations, tol));
+    throw NotConverged(
+        fmt::format("multigrid-preconditioned CG reached a relative residual of {:.3g} after {} "
+                    "iterations (asked: {:.3g})",
+                    residual, iterations, tol));
   return iterations;
 }
 

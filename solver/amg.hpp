@@ -19,12 +19,12 @@ namespace sbrm {
 
 /// BoomerAMG settings (hypre's numbering; see hypre's reference manual, BoomerAMGSet*).
 struct AmgOptions {
-  int coarsen_type = 10;           ///< 10 = HMIS, 8 = PMIS
-  int interp_type = 6;             ///< 6 = extended+i, 8 = standard, 13 = FF1
-  int p_max_elements = 4;          ///< interpolation truncated to this many entries per row
-  double strong_threshold = 0.5;   ///< 0.5 is hypre's advice for 3D
-  int aggressive_levels = 1;       ///< levels of aggressive coarsening
-  int relax_type = 8;              ///< 8 = l1 symmetric Gauss-Seidel, 18 = l1 Jacobi
+  int coarsen_type = 10;          ///< 10 = HMIS, 8 = PMIS
+  int interp_type = 6;            ///< 6 = extended+i, 8 = standard, 13 = FF1
+  int p_max_elements = 4;         ///< interpolation truncated to this many entries per row
+  double strong_threshold = 0.5;  ///< 0.5 is hypre's advice for 3D
+  int aggressive_levels = 1;      ///< levels of aggressive coarsening
+  int relax_type = 8;             ///< 8 = l1 symmetric Gauss-Seidel, 18 = l1 Jacobi
 };
 
 class AmgCg {

@@ -26,12 +26,20 @@ BuckleyLeverett::BuckleyLeverett(BuckleyLeverettCase c) : c_(std::move(c)) {
     }
   }
   // Golden-section refinement around the best sample.
-  double a = std::max(si + 1e-14, best - (c_.s_max - si) / n), b = std::min(c_.s_max, best + (c_.s_max - si) / n);
+  double a = std::max(si + 1e-14, best - (c_.s_max - si) / n),
+         b = std::min(c_.s_max, best + (c_.s_max - si) / n);
   const double r = (std::sqrt(5.0) - 1) / 2;
   double x1 = b - r * (b - a), x2 = a + r * (b - a);
   for (int it = 0; it < 200 && b - a > 1e-15; ++it) {
-    if (slope(x1) > slope(x2)) { b = x2; x2 = x1; x1 = b - r * (b - a); }
-    else { a = x1; x1 = x2; x2 = a + r * (b - a); }
+    if (slope(x1) > slope(x2)) {
+      b = x2;
+      x2 = x1;
+      x1 = b - r * (b - a);
+    } else {
+      a = x1;
+      x1 = x2;
+      x2 = a + r * (b - a);
+    }
   }
   s_front_ = 0.5 * (a + b);
   df_front_ = slope(s_front_);  // = f'(S_front) at the tangent point
@@ -59,7 +67,10 @@ double BuckleyLeverett::saturation(double x, double t) const {
   if (dfractional_flow(hi) >= target) return c_.s_max;
   for (int it = 0; it < 200 && hi - lo > 1e-14; ++it) {
     const double mid = 0.5 * (lo + hi);
-    if (dfractional_flow(mid) > target) lo = mid; else hi = mid;
+    if (dfractional_flow(mid) > target)
+      lo = mid;
+    else
+      hi = mid;
   }
   return 0.5 * (lo + hi);
 }

@@ -8,8 +8,8 @@ namespace {
 Vec3 apply_k(const Vec3& g, double kh, double kv) { return {kh * g.x, kh * g.y, kv * g.z}; }
 }  // namespace
 
-std::array<std::array<double, 4>, 4> galerkin_stiffness(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d,
-                                                        double kh, double kv) {
+std::array<std::array<double, 4>, 4> galerkin_stiffness(const Vec3& a, const Vec3& b, const Vec3& c,
+                                                        const Vec3& d, double kh, double kv) {
   double v = 0;
   const auto g = p1_gradients(a, b, c, d, &v);
   std::array<std::array<double, 4>, 4> s{};
@@ -20,7 +20,8 @@ std::array<std::array<double, 4>, 4> galerkin_stiffness(const Vec3& a, const Vec
 
 std::vector<double> edge_transmissibility(const TetMesh& m, const DualMesh& d, const Permeability& k,
                                           std::vector<std::array<std::array<double, 4>, 4>>* tet_coeffs) {
-  SBRM_REQUIRE(k.kh.size() == m.tets.size() && k.kv.size() == m.tets.size(), "one permeability per tet is needed");
+  SBRM_REQUIRE(k.kh.size() == m.tets.size() && k.kv.size() == m.tets.size(),
+               "one permeability per tet is needed");
   std::vector<double> a(d.edges.size(), 0.0);
   if (tet_coeffs) tet_coeffs->resize(m.tets.size());
   for (size_t t = 0; t < m.tets.size(); ++t) {

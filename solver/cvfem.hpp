@@ -22,18 +22,20 @@ struct Permeability {
 
 /// T_ij per edge [m^3], from the dual faces (see above). Also returns, per tet, the 4x4 coefficients
 /// through `tet_coeffs` when not null (for tests).
-std::vector<double> edge_transmissibility(const TetMesh& mesh, const DualMesh& dual, const Permeability& k,
-                                          std::vector<std::array<std::array<double, 4>, 4>>* tet_coeffs = nullptr);
+std::vector<double> edge_transmissibility(
+    const TetMesh& mesh, const DualMesh& dual, const Permeability& k,
+    std::vector<std::array<std::array<double, 4>, 4>>* tet_coeffs = nullptr);
 
 /// The P1 Galerkin stiffness coefficient V grad N_i . K grad N_j of one tet (independent of the dual).
-std::array<std::array<double, 4>, 4> galerkin_stiffness(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d,
-                                                        double kh, double kv);
+std::array<std::array<double, 4>, 4> galerkin_stiffness(const Vec3& a, const Vec3& b, const Vec3& c,
+                                                        const Vec3& d, double kh, double kv);
 
 struct WrongSignEdges {
   size_t total = 0;
   std::vector<size_t> per_region;  ///< an edge counts in every region with a tet on it
   size_t edges = 0;
 };
-WrongSignEdges count_wrong_sign_edges(const TetMesh& mesh, const DualMesh& dual, const std::vector<double>& trans);
+WrongSignEdges count_wrong_sign_edges(const TetMesh& mesh, const DualMesh& dual,
+                                      const std::vector<double>& trans);
 
 }  // namespace sbrm

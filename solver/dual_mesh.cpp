@@ -117,7 +117,8 @@ DualMesh build_dual_mesh(const TetMesh& m) {
   };
   struct H {
     size_t operator()(const Key& k) const {
-      return std::hash<long long>()((static_cast<long long>(k.a) * 73856093LL) ^ (static_cast<long long>(k.b) * 19349663LL) ^
+      return std::hash<long long>()((static_cast<long long>(k.a) * 73856093LL) ^
+                                    (static_cast<long long>(k.b) * 19349663LL) ^
                                     (static_cast<long long>(k.c) * 83492791LL));
     }
   };
@@ -128,7 +129,8 @@ DualMesh build_dual_mesh(const TetMesh& m) {
   };
   std::unordered_map<Key, int, H> face_surface;
   face_surface.reserve(m.faces.size());
-  for (size_t f = 0; f < m.faces.size(); ++f) face_surface[key(m.faces[f][0], m.faces[f][1], m.faces[f][2])] = m.face_surface[f];
+  for (size_t f = 0; f < m.faces.size(); ++f)
+    face_surface[key(m.faces[f][0], m.faces[f][1], m.faces[f][2])] = m.face_surface[f];
   std::unordered_map<Key, std::array<Index, 4>, H> open;  // face -> (tet-local: a, b, c outward, count)
   open.reserve(2 * nt);
   static constexpr int F[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};
@@ -143,7 +145,8 @@ DualMesh build_dual_mesh(const TetMesh& m) {
   std::unordered_map<long long, size_t> slot;  // (node, surface) -> index in boundary
   for (const auto& [k, f] : open) {
     if (f[3] != 1) continue;
-    const Vec3 area = 0.5 * cross(m.points[f[1]] - m.points[f[0]], m.points[f[2]] - m.points[f[0]]);  // outward
+    const Vec3 area =
+        0.5 * cross(m.points[f[1]] - m.points[f[0]], m.points[f[2]] - m.points[f[0]]);  // outward
     auto it = face_surface.find(k);
     const int s = it == face_surface.end() ? -1 : it->second;
     for (int i = 0; i < 3; ++i) {

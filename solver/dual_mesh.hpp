@@ -32,13 +32,13 @@ struct BoundaryArea {
 };
 
 struct DualMesh {
-  Csr node_tets;                           ///< tets around each node
-  Csr node_nodes;                          ///< nodes around each node (sorted, without the node itself)
-  std::vector<std::array<Index, 2>> edges; ///< unique edges, first < second
-  std::vector<Vec3> edge_area;             ///< dual-face vector area per edge, oriented first -> second [m^2]
+  Csr node_tets;                            ///< tets around each node
+  Csr node_nodes;                           ///< nodes around each node (sorted, without the node itself)
+  std::vector<std::array<Index, 2>> edges;  ///< unique edges, first < second
+  std::vector<Vec3> edge_area;  ///< dual-face vector area per edge, oriented first -> second [m^2]
   std::vector<std::array<Index, 6>> tet_edges;  ///< per tet: its edges 01, 02, 03, 12, 13, 23
-  std::vector<double> cv_volume;           ///< per node [m^3]
-  std::vector<BoundaryArea> boundary;      ///< per (node, surface) on the mesh's outer boundary
+  std::vector<double> cv_volume;                ///< per node [m^3]
+  std::vector<BoundaryArea> boundary;           ///< per (node, surface) on the mesh's outer boundary
   /// Per tet: the 4x4 coefficients a_ij = -sum_k (K grad N_j) . S_ik of the flux out of control
   /// volume i, assembled from the dual faces S_ik of the tet (K = identity); see cvfem.hpp.
 };
@@ -46,7 +46,8 @@ struct DualMesh {
 DualMesh build_dual_mesh(const TetMesh& mesh);
 
 /// Gradients of the four P1 shape functions of a tet (constant), and its volume.
-std::array<Vec3, 4> p1_gradients(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d, double* volume = nullptr);
+std::array<Vec3, 4> p1_gradients(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d,
+                                 double* volume = nullptr);
 
 /// The median-dual face pieces of one tet: for each of its six edges (01, 02, 03, 12, 13, 23), the
 /// vector area of the dual face inside the tet, oriented from the edge's first to second node.

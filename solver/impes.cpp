@@ -1,14 +1,14 @@
 #include "solver/impes.hpp"
 
+#include <fmt/format.h>
+
 #include <Eigen/IterativeLinearSolvers>
 #include <Eigen/Sparse>
 #include <Eigen/SparseCholesky>
-
 #include <algorithm>
 #include <bit>
 #include <chrono>
 #include <cmath>
-#include <fmt/format.h>
 #include <memory>
 
 #include "core/error.hpp"
@@ -43,9 +43,12 @@ enum class Method { Cg, Ldlt, Amg };
 
 const char* method_name(Method m) {
   switch (m) {
-    case Method::Ldlt: return "Eigen SimplicialLDLT (symbolic analysis reused)";
-    case Method::Amg: return "hypre BoomerAMG-preconditioned CG";
-    case Method::Cg: break;
+    case Method::Ldlt:
+      return "Eigen SimplicialLDLT (symbolic analysis reused)";
+    case Method::Amg:
+      return "hypre BoomerAMG-preconditioned CG";
+    case Method::Cg:
+      break;
   }
   return "Eigen ConjugateGradient + IncompleteCholesky";
 }
@@ -58,7 +61,8 @@ class PressureSolver {
     unknown_.assign(np, kNone);
     for (size_t i = 0; i < np; ++i)
       if (std::isnan(dirichlet[i])) unknown_[i] = n_++;
-    SBRM_REQUIRE(n_ < static_cast<Index>(np), "the pressure needs at least one fixed (Dirichlet) node: a well or an outlet");
+    SBRM_REQUIRE(n_ < static_cast<Index>(np),
+                 "the pressure needs at least one fixed (Dirichlet) node: a well or an outlet");
     std::vector<Eigen::Triplet<double>> trip;
     for (size_t i = 0; i < np; ++i)
       if (unknown_[i] != kNone) trip.emplace_back(unknown_[i], unknown_[i], 1.0);
@@ -82,7 +86,8 @@ class PressureSolver {
   }
 
   // Solves sum_j c_ij (p_i - p_j) = q_i on the free nodes; returns the true relative residual.
-  double solve(const std::vector<double>& c, const std::vector<double>& q, std::vector<double>& p, size_t& iterations) {
+  double solve(const std::vector<double>& c, const std::vector<double>& q, std::vector<double>& p,
+               size_t& iterations) {
     for (Index i = 0; i < n_; ++i) *diag_[i] = 0;
     Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n_);
     for (size_t i = 0; i < unknown_.size(); ++i)
@@ -108,7 +113,8 @@ class PressureSolver {
         ldlt_analyzed_ = true;
       }
       ldlt_.factorize(A_);
-      if (ldlt_.info() != Eigen::Success) throw NotConverged("the LDL^T factorisation of the pressure matrix failed");
+      if (ldlt_.info() != Eigen::Success)
+        throw NotConverged("the LDL^T factorisation of the pressure matrix failed");
       const Eigen::VectorXd x = ldlt_.solve(rhs);
       iterations = 0;
       return finish(x, rhs, p);
@@ -120,7 +126,8 @@ class PressureSolver {
     // hierarchy) for later matrices: it is rebuilt on the first solve, every 20 solves, and when
     // the iteration count has doubled since it was built; in between the preconditioner of a
     // nearby matrix serves (the pattern is the same, only the mobilities change).
-    const bool rebuild = !precond_ready_ || solves_since_factor_ >= 20 || last_iterations_ > 2 * factor_iterations_ + 10;
+    const bool rebuild =
+        !precond_ready_ || solves_since_factor_ >= 20 || last_iterations_ > 2 * factor_iterations_ + 10;
     if (rebuild) {
       solves_since_factor_ = 0;
       factor_iterations_ = 0;
@@ -128,7 +135,8 @@ class PressureSolver {
 #ifdef SBRM_WITH_HYPRE
     if (method_ == Method::Amg) {
       if (!amg_) amg_ = std::make_unique<AmgCg>();
-      amg_->set_matrix(static_cast<int>(n_), A_.outerIndexPtr(), A_.innerIndexPtr(), A_.valuePtr());  // symmetric: CSC = CSR
+      amg_->set_matrix(static_cast<int>(n_), A_.outerIndexPtr(), A_.innerIndexPtr(),
+                       A_.valuePtr());  // symmetric: CSC = CSR
       if (rebuild) amg_->refresh();
       precond_ready_ = true;
       ++solves_since_factor_;
@@ -154,7 +162,8 @@ class PressureSolver {
     if (cg.info() != Eigen::Success) {
       // Not an M-matrix (wrong-sign edges) can defeat CG: fall back to a direct factorisation.
       Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(A_);
-      if (ldlt.info() != Eigen::Success) throw NotConverged("the pressure system could not be solved (CG and LDLT failed)");
+      if (ldlt.info() != Eigen::Success)
+        throw NotConverged("the pressure system could not be solved (CG and LDLT failed)");
       x = ldlt.solve(rhs);
       fallback_used_ = true;
     }
@@ -186,7 +195,9 @@ class PressureSolver {
   std::vector<std::array<double*, 2>> off_;
   double tol_ = 1e-10;
   bool fallback_used_ = false;
-  Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper, Eigen::IncompleteCholesky<double>> cg_;
+  Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper,
+                           Eigen::IncompleteCholesky<double>>
+      cg_;
   bool precond_ready_ = false;
   Method method_ = Method::Cg;
   bool ldlt_analyzed_ = false;
@@ -230,8 +241,9 @@ FlowResult run_impes(const TetMesh& m, const DualMesh& d, const FlowProblem& pb,
   constexpr bool amg_built = false;
 #endif
   if (pb.linear_solver == "amg" && !amg_built)
-    throw Error("simulation.linear_solver: 'amg' needs hypre, and this sbrm was built without it "
-                "(install libhypre-dev and rebuild; or choose auto, cg or ldlt)");
+    throw Error(
+        "simulation.linear_solver: 'amg' needs hypre, and this sbrm was built without it "
+        "(install libhypre-dev and rebuild; or choose auto, cg or ldlt)");
   const bool large = ps.unknowns() > kTryDirectMaxUnknowns;
   ps.set_method(pb.linear_solver == "ldlt"  ? Method::Ldlt
                 : pb.linear_solver == "amg" ? Method::Amg
@@ -246,7 +258,8 @@ FlowResult run_impes(const TetMesh& m, const DualMesh& d, const FlowProblem& pb,
   constexpr int kBins = 1000;
   const double s_lo = pb.relperm.swi, s_w = (1 - pb.relperm.swi) / kBins;
   std::vector<double> slope(kBins);
-  for (int k = 0; k < kBins; ++k) slope[k] = 1.02 * std::abs(mob.fw(s_lo + s_w * (k + 1)) - mob.fw(s_lo + s_w * k)) / s_w;
+  for (int k = 0; k < kBins; ++k)
+    slope[k] = 1.02 * std::abs(mob.fw(s_lo + s_w * (k + 1)) - mob.fw(s_lo + s_w * k)) / s_w;
   // Range maxima of the slopes in O(1) (sparse table): table[l][k] = max of slope[k .. k + 2^l).
   std::vector<std::vector<double>> table{slope};
   for (int l = 1; (1 << l) <= kBins; ++l) {
@@ -310,7 +323,8 @@ FlowResult run_impes(const TetMesh& m, const DualMesh& d, const FlowProblem& pb,
               failures += fmt::format("; {}: {}", method_name(m), e.what());
             }
           }
-          if (p_best.empty()) throw NotConverged("no linear solver solved the first pressure system" + failures);
+          if (p_best.empty())
+            throw NotConverged("no linear solver solved the first pressure system" + failures);
           p = std::move(p_best);
           ps.set_method(chosen);
           choose = false;
@@ -368,8 +382,8 @@ FlowResult run_impes(const TetMesh& m, const DualMesh& d, const FlowProblem& pb,
       dS[j] += w;
     }
     for (size_t i = 0; i < np; ++i) {
-      double q = pb.inflow[i];  // water through the inflow boundary
-      if (ext[i] > 0) q += ext[i];               // injected at a fixed-pressure node (water)
+      double q = pb.inflow[i];      // water through the inflow boundary
+      if (ext[i] > 0) q += ext[i];  // injected at a fixed-pressure node (water)
       inj += q;
       if (ext[i] < 0) {
         const double pw = -ext[i] * fw[i];  // produced by fractional flow
@@ -390,14 +404,16 @@ FlowResult run_impes(const TetMesh& m, const DualMesh& d, const FlowProblem& pb,
     r.produced += dt * prod;
     r.in_place_change = in_place - in_place0;
     if (r.injected > 0)
-      r.mass_balance_rel = std::max(r.mass_balance_rel, std::abs(r.injected - r.produced - r.in_place_change) / r.injected);
+      r.mass_balance_rel =
+          std::max(r.mass_balance_rel, std::abs(r.injected - r.produced - r.in_place_change) / r.injected);
     ++r.steps;
     r.transport_s += since(t1);
     if (t >= t_out * (1 - 1e-14)) {
       if (snapshot) snapshot({t, &p, &sw});
       ++next_output;
     }
-    if (r.steps > 10000000) throw NotConverged("more than 10 million time steps; the explicit step has collapsed");
+    if (r.steps > 10000000)
+      throw NotConverged("more than 10 million time steps; the explicit step has collapsed");
   }
   r.time = t;
   r.solver = method_name(ps.method());

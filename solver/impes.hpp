@@ -18,19 +18,20 @@
 namespace sbrm {
 
 struct FlowProblem {
-  Permeability k;                      ///< per tet [m^2]
-  std::vector<double> porosity;        ///< per tet [-]
-  std::vector<double> dirichlet;       ///< per node: fixed pressure [Pa], NaN where free
-  std::vector<double> inflow;          ///< per node: water injected through the boundary [m^3/s]
-  double mu_w = 1e-3, mu_o = 1e-3;     ///< viscosities [Pa s]
+  Permeability k;                   ///< per tet [m^2]
+  std::vector<double> porosity;     ///< per tet [-]
+  std::vector<double> dirichlet;    ///< per node: fixed pressure [Pa], NaN where free
+  std::vector<double> inflow;       ///< per node: water injected through the boundary [m^3/s]
+  double mu_w = 1e-3, mu_o = 1e-3;  ///< viscosities [Pa s]
   BrooksCorey relperm;
   double initial_sw = 0;
-  double end_time = 0;                 ///< [s]
-  bool fixed_pressure = false;         ///< solve the pressure once and keep it
+  double end_time = 0;          ///< [s]
+  bool fixed_pressure = false;  ///< solve the pressure once and keep it
   double cfl = 0.9;
-  int outputs = 10;                    ///< snapshots at end_time * k / outputs, k = 1..outputs
-  double solver_tolerance = 1e-10;     ///< relative residual of the pressure solves (CG)
-  std::string linear_solver = "auto";  ///< "ldlt" (direct), "cg" (CG + incomplete Cholesky), "amg" (hypre BoomerAMG + CG), "auto"
+  int outputs = 10;                 ///< snapshots at end_time * k / outputs, k = 1..outputs
+  double solver_tolerance = 1e-10;  ///< relative residual of the pressure solves (CG)
+  std::string linear_solver =
+      "auto";  ///< "ldlt" (direct), "cg" (CG + incomplete Cholesky), "amg" (hypre BoomerAMG + CG), "auto"
 };
 
 struct FlowSnapshot {
@@ -40,17 +41,17 @@ struct FlowSnapshot {
 };
 
 struct FlowResult {
-  std::vector<double> pressure, sw;    ///< final, per node
+  std::vector<double> pressure, sw;  ///< final, per node
   size_t steps = 0, pressure_solves = 0;
   double time = 0;
   double injected = 0, produced = 0, in_place_change = 0;  ///< water [m^3]
-  double mass_balance_rel = 0;         ///< worst over the steps: |inj - prod - change| / inj
-  double sw_min = 1, sw_max = 0;       ///< over all steps and nodes
-  double max_pressure_residual = 0;    ///< worst true relative residual of a pressure solve
+  double mass_balance_rel = 0;       ///< worst over the steps: |inj - prod - change| / inj
+  double sw_min = 1, sw_max = 0;     ///< over all steps and nodes
+  double max_pressure_residual = 0;  ///< worst true relative residual of a pressure solve
   size_t max_solver_iterations = 0;
   double pressure_s = 0, transport_s = 0;
   WrongSignEdges wrong_sign;
-  std::string solver;                  ///< the linear solver used
+  std::string solver;  ///< the linear solver used
 };
 
 /// Runs the flow to end_time; calls `snapshot` at each output time (and at t = 0).
@@ -58,7 +59,7 @@ FlowResult run_impes(const TetMesh& mesh, const DualMesh& dual, const FlowProble
                      const std::function<void(const FlowSnapshot&)>& snapshot = {});
 
 /// Per-tet Darcy velocity of the total flow -lambda_t K grad p, with lambda_t from the tet's mean Sw.
-std::vector<Vec3> tet_velocities(const TetMesh& mesh, const FlowProblem& problem, const std::vector<double>& p,
-                                 const std::vector<double>& sw);
+std::vector<Vec3> tet_velocities(const TetMesh& mesh, const FlowProblem& problem,
+                                 const std::vector<double>& p, const std::vector<double>& sw);
 
 }  // namespace sbrm

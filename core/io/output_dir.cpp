@@ -38,7 +38,8 @@ fs::path OutputDir::file(const std::string& name) {
 
 std::vector<fs::path> OutputDir::commit() {
   // report.json goes last: its presence says the rest is complete.
-  std::stable_partition(names_.begin(), names_.end(), [](const std::string& n) { return n != "report.json"; });
+  std::stable_partition(names_.begin(), names_.end(),
+                        [](const std::string& n) { return n != "report.json"; });
   std::vector<fs::path> out;
   for (const auto& n : names_) {
     std::error_code ec;

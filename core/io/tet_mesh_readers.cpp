@@ -1,9 +1,10 @@
 #include "core/io/tet_mesh_readers.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <fmt/format.h>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -40,7 +41,8 @@ std::vector<std::pair<int, std::vector<std::string>>> data_lines(const fs::path&
 double num(const fs::path& f, int line, const std::string& s) {
   char* end = nullptr;
   const double v = std::strtod(s.c_str(), &end);
-  if (end != s.c_str() + s.size() || !std::isfinite(v)) bad(f, line, fmt::format("'{}' is not a finite number", s));
+  if (end != s.c_str() + s.size() || !std::isfinite(v))
+    bad(f, line, fmt::format("'{}' is not a finite number", s));
   return v;
 }
 long long integer(const fs::path& f, int line, const std::string& s) {
@@ -58,8 +60,10 @@ void name_defaults(TetMesh& m) {
   int nr = 0, ns = 0;
   for (int r : m.tet_region) nr = std::max(nr, r + 1);
   for (int s : m.face_surface) ns = std::max(ns, s + 1);
-  while (static_cast<int>(m.region_names.size()) < nr) m.region_names.push_back(fmt::format("region{}", m.region_names.size()));
-  while (static_cast<int>(m.surface_names.size()) < ns) m.surface_names.push_back(fmt::format("surface{}", m.surface_names.size()));
+  while (static_cast<int>(m.region_names.size()) < nr)
+    m.region_names.push_back(fmt::format("region{}", m.region_names.size()));
+  while (static_cast<int>(m.surface_names.size()) < ns)
+    m.surface_names.push_back(fmt::format("surface{}", m.surface_names.size()));
   if (m.point_well.empty()) m.point_well.assign(m.points.size(), kNone);
 }
 
@@ -67,24 +71,29 @@ void name_defaults(TetMesh& m) {
 
 TetMesh read_tetgen_mesh(const fs::path& base_in) {
   fs::path base = base_in;
-  if (base.extension() == ".node" || base.extension() == ".ele" || base.extension() == ".face") base.replace_extension();
+  if (base.extension() == ".node" || base.extension() == ".ele" || base.extension() == ".face")
+    base.replace_extension();
   TetMesh m;
   const fs::path fn = base.string() + ".node", fe = base.string() + ".ele", ff = base.string() + ".face";
   const auto nodes = data_lines(fn);
   if (nodes.empty()) bad(fn, 0, "the file is empty; expected '<points> 3 <attributes> <markers>'");
   const auto& h = nodes[0].second;
-  if (h.size() < 2 || integer(fn, nodes[0].first, h[1]) != 3) bad(fn, nodes[0].first, "expected a 3D node file ('<points> 3 ...')");
+  if (h.size() < 2 || integer(fn, nodes[0].first, h[1]) != 3)
+    bad(fn, nodes[0].first, "expected a 3D node file ('<points> 3 ...')");
   const long long np = integer(fn, nodes[0].first, h[0]);
   const long long nattr = h.size() > 2 ? integer(fn, nodes[0].first, h[2]) : 0;
   const long long nmark = h.size() > 3 ? integer(fn, nodes[0].first, h[3]) : 0;
-  if (static_cast<long long>(nodes.size()) - 1 < np) bad(fn, nodes.back().first, fmt::format("{} points announced, {} found", np, nodes.size() - 1));
+  if (static_cast<long long>(nodes.size()) - 1 < np)
+    bad(fn, nodes.back().first, fmt::format("{} points announced, {} found", np, nodes.size() - 1));
   const long long first = np > 0 ? integer(fn, nodes[1].first, nodes[1].second[0]) : 0;
   m.points.resize(np);
   m.point_well.assign(np, kNone);
   for (long long i = 0; i < np; ++i) {
     const auto& [line, t] = nodes[i + 1];
-    if (static_cast<long long>(t.size()) < 4 + nattr + nmark) bad(fn, line, fmt::format("expected {} values", 4 + nattr + nmark));
-    if (integer(fn, line, t[0]) != first + i) bad(fn, line, fmt::format("expected point number {}", first + i));
+    if (static_cast<long long>(t.size()) < 4 + nattr + nmark)
+      bad(fn, line, fmt::format("expected {} values", 4 + nattr + nmark));
+    if (integer(fn, line, t[0]) != first + i)
+      bad(fn, line, fmt::format("expected point number {}", first + i));
     m.points[i] = {num(fn, line, t[1]), num(fn, line, t[2]), num(fn, line, t[3])};
     if (nmark > 0) {
       const long long w = integer(fn, line, t[4 + nattr]);
@@ -99,13 +108,17 @@ TetMesh read_tetgen_mesh(const fs::path& base_in) {
   const auto ele = data_lines(fe);
   if (ele.empty()) bad(fe, 0, "the file is empty; expected '<tets> 4 <attributes>'");
   const long long nt = integer(fe, ele[0].first, ele[0].second[0]);
-  if (ele[0].second.size() > 1 && integer(fe, ele[0].first, ele[0].second[1]) != 4) bad(fe, ele[0].first, "expected 4-node tets");
+  if (ele[0].second.size() > 1 && integer(fe, ele[0].first, ele[0].second[1]) != 4)
+    bad(fe, ele[0].first, "expected 4-node tets");
   const long long tattr = ele[0].second.size() > 2 ? integer(fe, ele[0].first, ele[0].second[2]) : 0;
-  if (static_cast<long long>(ele.size()) - 1 < nt) bad(fe, ele.back().first, fmt::format("{} tets announced, {} found", nt, ele.size() - 1));
+  if (static_cast<long long>(ele.size()) - 1 < nt)
+    bad(fe, ele.back().first, fmt::format("{} tets announced, {} found", nt, ele.size() - 1));
   for (long long t = 0; t < nt; ++t) {
     const auto& [line, v] = ele[t + 1];
-    if (static_cast<long long>(v.size()) < 5 + tattr) bad(fe, line, fmt::format("expected {} values", 5 + tattr));
-    m.tets.push_back({index(fe, line, v[1]), index(fe, line, v[2]), index(fe, line, v[3]), index(fe, line, v[4])});
+    if (static_cast<long long>(v.size()) < 5 + tattr)
+      bad(fe, line, fmt::format("expected {} values", 5 + tattr));
+    m.tets.push_back(
+        {index(fe, line, v[1]), index(fe, line, v[2]), index(fe, line, v[3]), index(fe, line, v[4])});
     const long long a = tattr > 0 ? std::llround(num(fe, line, v[5])) : 1;
     m.tet_region.push_back(static_cast<int>(std::max<long long>(a, 1) - 1));
   }
@@ -150,7 +163,8 @@ TetMesh read_msh41(const fs::path& path) {
       double ver = 0;
       int binary = 0;
       ss >> ver >> binary;
-      if (ver < 4.1 || ver >= 5 || binary != 0) bad(path, no, fmt::format("expected ASCII MSH 4.1, found version {} binary {}", ver, binary));
+      if (ver < 4.1 || ver >= 5 || binary != 0)
+        bad(path, no, fmt::format("expected ASCII MSH 4.1, found version {} binary {}", ver, binary));
     } else if (line == "$PhysicalNames") {
       const int n = std::stoi(next());
       for (int i = 0; i < n; ++i) {
@@ -220,7 +234,8 @@ TetMesh read_msh41(const fs::path& path) {
           for (int k = 0; k < nn; ++k) {
             es >> v[k];
             auto it = node_index.find(v[k]);
-            if (it == node_index.end()) bad(path, no, fmt::format("element {} names node {}, which is not defined", id, v[k]));
+            if (it == node_index.end())
+              bad(path, no, fmt::format("element {} names node {}, which is not defined", id, v[k]));
             idx[k] = it->second;
           }
           if (nn == 4) {
@@ -240,8 +255,10 @@ TetMesh read_msh41(const fs::path& path) {
   int nr = 0, ns = 0;
   for (int r : m.tet_region) nr = std::max(nr, r + 1);
   for (int s : m.face_surface) ns = std::max(ns, s + 1);
-  for (int r = 0; r < nr; ++r) m.region_names.push_back(names3.count(r + 1) ? names3[r + 1] : fmt::format("region{}", r));
-  for (int s = 0; s < ns; ++s) m.surface_names.push_back(names2.count(s + 1) ? names2[s + 1] : fmt::format("surface{}", s));
+  for (int r = 0; r < nr; ++r)
+    m.region_names.push_back(names3.count(r + 1) ? names3[r + 1] : fmt::format("region{}", r));
+  for (int s = 0; s < ns; ++s)
+    m.surface_names.push_back(names2.count(s + 1) ? names2[s + 1] : fmt::format("surface{}", s));
   orient(m);
   name_defaults(m);
   return m;
@@ -309,7 +326,8 @@ TetMesh read_mesh_vtu(const fs::path& path) {
   const std::string xml = ss.str();
   if (xml.find("<VTKFile") == std::string::npos || xml.find("UnstructuredGrid") == std::string::npos)
     bad(path, 1, "not a VTK XML UnstructuredGrid file");
-  if (xml.find("header_type=\"UInt64\"") == std::string::npos && xml.find("format=\"binary\"") != std::string::npos)
+  if (xml.find("header_type=\"UInt64\"") == std::string::npos &&
+      xml.find("format=\"binary\"") != std::string::npos)
     bad(path, 1, "binary VTU files are read with header_type UInt64 only (the format sbrm writes)");
   std::map<std::string, std::pair<std::string, std::string>> arrays;  // name -> (tag, body)
   for (size_t pos = 0; (pos = xml.find("<DataArray", pos)) != std::string::npos;) {
@@ -336,7 +354,8 @@ TetMesh read_mesh_vtu(const fs::path& path) {
   const auto offs = decode<std::int64_t>(path, ot, ob);
   const auto types = decode<std::uint8_t>(path, tt, tb);
   std::vector<std::int32_t> region;
-  if (arrays.count("region")) region = decode<std::int32_t>(path, arrays["region"].first, arrays["region"].second);
+  if (arrays.count("region"))
+    region = decode<std::int32_t>(path, arrays["region"].first, arrays["region"].second);
   std::int64_t start = 0;
   for (size_t c = 0; c < offs.size() && c < types.size(); ++c) {
     if (types[c] == 10) {
@@ -344,7 +363,8 @@ TetMesh read_mesh_vtu(const fs::path& path) {
       std::array<Index, 4> t{};
       for (int k = 0; k < 4; ++k) {
         const auto v = conn[start + k];
-        if (v < 0 || v >= static_cast<std::int64_t>(m.points.size())) bad(path, 0, fmt::format("cell {} names point {}", c, v));
+        if (v < 0 || v >= static_cast<std::int64_t>(m.points.size()))
+          bad(path, 0, fmt::format("cell {} names point {}", c, v));
         t[k] = static_cast<Index>(v);
       }
       m.tets.push_back(t);
@@ -356,7 +376,8 @@ TetMesh read_mesh_vtu(const fs::path& path) {
   if (arrays.count("well_id")) {
     const auto w = decode<std::int32_t>(path, arrays["well_id"].first, arrays["well_id"].second);
     m.point_well.assign(m.points.size(), kNone);
-    for (size_t i = 0; i < w.size() && i < m.points.size(); ++i) m.point_well[i] = w[i] > 0 ? w[i] - 1 : kNone;
+    for (size_t i = 0; i < w.size() && i < m.points.size(); ++i)
+      m.point_well[i] = w[i] > 0 ? w[i] - 1 : kNone;
   }
   orient(m);
   name_defaults(m);
@@ -367,8 +388,10 @@ TetMesh read_tet_mesh(const fs::path& path) {
   const std::string ext = path.extension().string();
   if (ext == ".vtu") return read_mesh_vtu(path);
   if (ext == ".msh") return read_msh41(path);
-  if (ext == ".node" || ext == ".ele" || ext == ".face" || fs::exists(path.string() + ".ele")) return read_tetgen_mesh(path);
-  throw InvalidInput({{{path.string(), 0, 0}, "", "unknown mesh format; expected .vtu, .msh (4.1) or TetGen .node/.ele"}});
+  if (ext == ".node" || ext == ".ele" || ext == ".face" || fs::exists(path.string() + ".ele"))
+    return read_tetgen_mesh(path);
+  throw InvalidInput(
+      {{{path.string(), 0, 0}, "", "unknown mesh format; expected .vtu, .msh (4.1) or TetGen .node/.ele"}});
 }
 
 }  // namespace sbrm

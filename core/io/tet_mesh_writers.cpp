@@ -1,8 +1,9 @@
 #include "core/io/tet_mesh_writers.hpp"
 
-#include <algorithm>
 #include <fmt/format.h>
 #include <fmt/os.h>
+
+#include <algorithm>
 
 #include "core/error.hpp"
 #include "core/io/vtu_writer.hpp"
@@ -26,7 +27,8 @@ void write_mesh_vtu(const std::filesystem::path& path, const TetMesh& m, const R
   v.cell_fields.push_back(real_field("kv", std::move(kv)));
   v.cell_fields.push_back(real_field("porosity", std::move(phi)));
   std::vector<std::int32_t> well(m.points.size(), 0);
-  for (size_t i = 0; i < m.point_well.size(); ++i) well[i] = m.point_well[i] == kNone ? 0 : m.point_well[i] + 1;
+  for (size_t i = 0; i < m.point_well.size(); ++i)
+    well[i] = m.point_well[i] == kNone ? 0 : m.point_well[i] + 1;
   v.point_fields.push_back(int_field("well_id", std::move(well)));
   write_vtu(path, v);
 }
@@ -63,18 +65,26 @@ void write_msh41(const std::filesystem::path& path, const TetMesh& m) {
   out.print("$Entities\n0 0 {} {}\n", nsurf, nvol);
   for (size_t s = 0; s < ns; ++s) {
     if (faces_of[s].empty()) continue;
-    const auto [lo, hi] = bbox([&](auto f) { for (size_t i : faces_of[s]) for (Index v : m.faces[i]) f(v); });
+    const auto [lo, hi] = bbox([&](auto f) {
+      for (size_t i : faces_of[s])
+        for (Index v : m.faces[i]) f(v);
+    });
     out.print("{} {} {} {} {} {} {} 1 {} 0\n", s + 1, lo.x, lo.y, lo.z, hi.x, hi.y, hi.z, s + 1);
   }
   for (size_t r = 0; r < nr; ++r) {
     if (tets_of[r].empty()) continue;
-    const auto [lo, hi] = bbox([&](auto f) { for (size_t i : tets_of[r]) for (Index v : m.tets[i]) f(v); });
+    const auto [lo, hi] = bbox([&](auto f) {
+      for (size_t i : tets_of[r])
+        for (Index v : m.tets[i]) f(v);
+    });
     out.print("{} {} {} {} {} {} {} 1 {} 0\n", r + 1, lo.x, lo.y, lo.z, hi.x, hi.y, hi.z, r + 1);
   }
   out.print("$EndEntities\n");
   // All nodes in one block, classified on the first volume entity.
   const size_t np = m.points.size();
-  const size_t first_vol = std::find_if(tets_of.begin(), tets_of.end(), [](const auto& v) { return !v.empty(); }) - tets_of.begin();
+  const size_t first_vol =
+      std::find_if(tets_of.begin(), tets_of.end(), [](const auto& v) { return !v.empty(); }) -
+      tets_of.begin();
   out.print("$Nodes\n1 {} 1 {}\n3 {} 0 {}\n", np, np, first_vol + 1, np);
   for (size_t i = 0; i < np; ++i) out.print("{}\n", i + 1);
   for (const Vec3& p : m.points) out.print("{} {} {}\n", p.x, p.y, p.z);
@@ -105,7 +115,8 @@ void write_msh41(const std::filesystem::path& path, const TetMesh& m) {
 void write_tetgen_files(const std::filesystem::path& base, const TetMesh& m) {
   {
     auto out = fmt::output_file(base.string() + ".node");
-    out.print("# sbrm mesh: {} points; marker = well index + 1 (0: none)\n{} 3 0 1\n", m.points.size(), m.points.size());
+    out.print("# sbrm mesh: {} points; marker = well index + 1 (0: none)\n{} 3 0 1\n", m.points.size(),
+              m.points.size());
     for (size_t i = 0; i < m.points.size(); ++i) {
       const Vec3& p = m.points[i];
       const int w = i < m.point_well.size() && m.point_well[i] != kNone ? m.point_well[i] + 1 : 0;
@@ -125,7 +136,8 @@ void write_tetgen_files(const std::filesystem::path& base, const TetMesh& m) {
   }
   {
     auto out = fmt::output_file(base.string() + ".face");
-    out.print("# sbrm mesh: {} faces on model surfaces; marker = surface index + 1\n{} 1\n", m.faces.size(), m.faces.size());
+    out.print("# sbrm mesh: {} faces on model surfaces; marker = surface index + 1\n{} 1\n", m.faces.size(),
+              m.faces.size());
     for (size_t f = 0; f < m.faces.size(); ++f) {
       const auto& v = m.faces[f];
       out.print("{} {} {} {} {}\n", f, v[0], v[1], v[2], m.face_surface[f] + 1);

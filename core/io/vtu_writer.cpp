@@ -55,7 +55,8 @@ void base64(std::ostream& os, const unsigned char* data, size_t n) {
 
 // One binary DataArray: an 8-byte length header and the raw bytes, base64 encoded together.
 template <class T>
-void data_array(std::ostream& os, const char* type, const std::string& name, int comps, const T* v, size_t n) {
+void data_array(std::ostream& os, const char* type, const std::string& name, int comps, const T* v,
+                size_t n) {
   os << "        <DataArray type=\"" << type << "\" Name=\"" << name << "\"";
   if (comps > 1) os << " NumberOfComponents=\"" << comps << "\"";
   os << " format=\"binary\">\n          ";
@@ -69,8 +70,10 @@ void data_array(std::ostream& os, const char* type, const std::string& name, int
 
 void fields(std::ostream& os, const std::vector<VtuField>& fs) {
   for (const auto& f : fs) {
-    if (f.is_int) data_array(os, "Int32", f.name, f.components, f.i32.data(), f.i32.size());
-    else data_array(os, "Float64", f.name, f.components, f.f64.data(), f.f64.size());
+    if (f.is_int)
+      data_array(os, "Int32", f.name, f.components, f.i32.data(), f.i32.size());
+    else
+      data_array(os, "Float64", f.name, f.components, f.f64.data(), f.f64.size());
   }
 }
 
@@ -90,16 +93,19 @@ void write_vtu(const std::filesystem::path& path, const VtuMesh& m) {
   std::ofstream os(path, std::ios::binary);
   if (!os) throw Error("cannot write '" + path.string() + "'");
   os << "<?xml version=\"1.0\"?>\n"
-     << "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
+     << "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" "
+        "header_type=\"UInt64\">\n"
      << "  <UnstructuredGrid>\n"
-     << "    <Piece NumberOfPoints=\"" << m.points.size() << "\" NumberOfCells=\"" << m.types.size() << "\">\n";
+     << "    <Piece NumberOfPoints=\"" << m.points.size() << "\" NumberOfCells=\"" << m.types.size()
+     << "\">\n";
   os << "      <PointData>\n";
   fields(os, m.point_fields);
   os << "      </PointData>\n      <CellData>\n";
   fields(os, m.cell_fields);
   os << "      </CellData>\n      <Points>\n";
   static_assert(sizeof(Vec3) == 3 * sizeof(double));
-  data_array(os, "Float64", "Points", 3, reinterpret_cast<const double*>(m.points.data()), 3 * m.points.size());
+  data_array(os, "Float64", "Points", 3, reinterpret_cast<const double*>(m.points.data()),
+             3 * m.points.size());
   os << "      </Points>\n      <Cells>\n";
   data_array(os, "Int64", "connectivity", 1, m.connectivity.data(), m.connectivity.size());
   data_array(os, "Int64", "offsets", 1, m.offsets.data(), m.offsets.size());

@@ -77,7 +77,8 @@ TEST(BatchWorker, TimeLimitKillsTheWholeProcessGroup) {
 
 TEST(BatchWorker, ExitCodesAndMessages) {
   Sandbox s;
-  ProcessResult p = s.sh("echo 'error: model.yaml: meshing failed: TetGen failed with -pq: x (code 3)' >&2; exit 3");
+  ProcessResult p =
+      s.sh("echo 'error: model.yaml: meshing failed: TetGen failed with -pq: x (code 3)' >&2; exit 3");
   Outcome o = classify_stage("mesh", p, s.err(), nullptr, 10, 0);
   EXPECT_EQ(o.status, status::kMesherError);
   EXPECT_EQ(o.code, "3");
@@ -92,14 +93,16 @@ TEST(BatchWorker, ExitCodesAndMessages) {
   EXPECT_EQ(classify_stage("simulate", p, s.err(), nullptr, 10, 0).status, status::kNotConverged);
   // Exit 1 of the check: its report says which kind of invalid input.
   p = s.sh("exit 1");
-  const nlohmann::json invalid = {{"valid_model", false},
-                                  {"model_problems", {{{"file", "model.yaml"}, {"line", 3}, {"column", 5},
-                                                       {"object", "curve 'a'"}, {"message", "bad"}}}}};
+  const nlohmann::json invalid = {
+      {"valid_model", false},
+      {"model_problems",
+       {{{"file", "model.yaml"}, {"line", 3}, {"column", 5}, {"object", "curve 'a'"}, {"message", "bad"}}}}};
   o = classify_stage("check", p, "", invalid, 10, 0);
   EXPECT_EQ(o.status, status::kInvalidModel);
   EXPECT_EQ(o.message, "model.yaml:3:5: curve 'a': bad");
-  const nlohmann::json plc = {{"valid_model", true},
-                              {"plc", {{"check", {{"ok", false}, {"problems", {{{"kind", "open_edge"}, {"message", "gap"}}}}}}}}};
+  const nlohmann::json plc = {
+      {"valid_model", true},
+      {"plc", {{"check", {{"ok", false}, {"problems", {{{"kind", "open_edge"}, {"message", "gap"}}}}}}}}};
   o = classify_stage("check", p, "", plc, 10, 0);
   EXPECT_EQ(o.status, status::kPlcCheckFailed);
   EXPECT_EQ(o.code, "open_edge");

@@ -154,7 +154,9 @@ void BM_PressureCgIc(benchmark::State& state) {
   const auto& b = sys.b;
   for (auto _ : state) {
     auto t0 = std::chrono::steady_clock::now();
-    Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper, Eigen::IncompleteCholesky<double>> cg;
+    Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper,
+                             Eigen::IncompleteCholesky<double>>
+        cg;
     cg.setTolerance(1e-8);
     cg.compute(A);
     const double setup = seconds(t0);

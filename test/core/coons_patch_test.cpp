@@ -28,13 +28,13 @@ TEST(CoonsPatch, FourStraightLinesGiveTheBilinearSurface) {
 }
 
 TEST(CoonsPatch, ReproducesItsBoundaryCurvesExactly) {
-  const NurbsCurve c1(2, {{0, 0, 10}, {200, 0, 20}, {400, 0, 50}, {600, 0, 40}, {800, 0, 70}, {1000, 0, 0}}, {},
-                      {0, 0, 0, 1.0 / 3, 0.5, 2.0 / 3, 1, 1, 1});
+  const NurbsCurve c1(2, {{0, 0, 10}, {200, 0, 20}, {400, 0, 50}, {600, 0, 40}, {800, 0, 70}, {1000, 0, 0}},
+                      {}, {0, 0, 0, 1.0 / 3, 0.5, 2.0 / 3, 1, 1, 1});
   const NurbsCurve c2(2, {{0, 500, 0}, {250, 500, 50}, {500, 500, 80}, {750, 500, 60}, {1000, 500, 0}}, {},
                       {0, 0, 0, 1.0 / 3, 2.0 / 3, 1, 1, 1});
   const NurbsCurve c3(2, {{0, 0, 10}, {0, 200, 0}, {0, 400, 50}, {0, 500, 0}}, {}, {0, 0, 0, 0.5, 1, 1, 1});
-  const NurbsCurve c4(2, {{1000, 0, 0}, {1000, 150, 30}, {1000, 250, 30}, {1000, 400, 50}, {1000, 500, 0}}, {},
-                      {0, 0, 0, 0.25, 0.75, 1, 1, 1});
+  const NurbsCurve c4(2, {{1000, 0, 0}, {1000, 150, 30}, {1000, 250, 30}, {1000, 400, 50}, {1000, 500, 0}},
+                      {}, {0, 0, 0, 0.25, 0.75, 1, 1, 1});
   // u=1 edge given reversed: orientation must be found automatically.
   const CoonsPatch s({c1, c2, c3, c4.reversed()}, 1e-9);
   EXPECT_TRUE(s.reversed(kEdgeU1));

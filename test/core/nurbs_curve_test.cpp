@@ -17,8 +17,7 @@ using std::numbers::pi;
 
 // Rational quadratic quarter circle of radius R centred at c, in the plane z = c.z.
 NurbsCurve quarter_circle(double R, Vec3 c = {}) {
-  return NurbsCurve(2, {c + Vec3{R, 0, 0}, c + Vec3{R, R, 0}, c + Vec3{0, R, 0}},
-                    {1.0, std::sqrt(0.5), 1.0});
+  return NurbsCurve(2, {c + Vec3{R, 0, 0}, c + Vec3{R, R, 0}, c + Vec3{0, R, 0}}, {1.0, std::sqrt(0.5), 1.0});
 }
 
 // Paper curve c1 (data/paper/model.yaml): quadratic, 6 control points, knots 0 0 0 1/3 1/2 2/3 1 1 1.
@@ -119,7 +118,8 @@ TEST(NurbsCurve, DerivativesAgreeWithCentralDifferences) {
   std::vector<NurbsCurve> curves = {paper_c1(), quarter_circle(50.0)};
   // A rational cubic with uneven weights and a double interior knot.
   curves.emplace_back(3, std::vector<Vec3>{{0, 0, 0}, {1, 2, 0}, {3, 3, 1}, {4, 1, 2}, {6, 0, 1}, {7, 2, 0}},
-                      std::vector<double>{1, 0.5, 2, 1.5, 0.8, 1}, std::vector<double>{0, 0, 0, 0, 0.4, 0.4, 1, 1, 1, 1});
+                      std::vector<double>{1, 0.5, 2, 1.5, 0.8, 1},
+                      std::vector<double>{0, 0, 0, 0, 0.4, 0.4, 1, 1, 1, 1});
   for (const auto& c : curves) {
     const double h = 1e-5 * (c.u_max() - c.u_min());
     for (double u : {0.05, 0.21, 0.45, 0.6, 0.77, 0.95}) {
@@ -144,7 +144,8 @@ TEST(NurbsCurve, EndsAreTheEndControlPoints) {
 TEST(NurbsCurve, ReversedRunsTheOtherWay) {
   const NurbsCurve c = paper_c1();
   const NurbsCurve r = c.reversed();
-  for (double u : {0.0, 0.1, 0.333, 0.5, 0.9, 1.0}) EXPECT_LT(distance(r.point(1 - u), c.point(u)), 1e-12 * 1000);
+  for (double u : {0.0, 0.1, 0.333, 0.5, 0.9, 1.0})
+    EXPECT_LT(distance(r.point(1 - u), c.point(u)), 1e-12 * 1000);
   EXPECT_NEAR(r.length(), c.length(), 1e-10 * c.length());
 }
 
@@ -174,12 +175,23 @@ TEST(NurbsCurve, RejectsInconsistentDefinitions) {
   using ::testing::HasSubstr;
   using ::testing::ThrowsMessage;
   const std::vector<Vec3> four(4, Vec3{});
-  EXPECT_THAT([&] { NurbsCurve(4, four); }, ThrowsMessage<InvalidInput>(HasSubstr("at least 5 control points")));
-  EXPECT_THAT([&] { NurbsCurve(2, four, {1, 1, 0, 1}); }, ThrowsMessage<InvalidInput>(HasSubstr("not positive")));
-  EXPECT_THAT([&] { NurbsCurve(2, four, {}, {0, 0, 0, 1, 1, 1}); },
-              ThrowsMessage<InvalidInput>(HasSubstr("expected 7")));
-  EXPECT_THAT([&] { NurbsCurve(2, four, {}, {0, 0, 0, 0.6, 0.5, 1, 1}); },
-              ThrowsMessage<InvalidInput>(HasSubstr("decreases")));
+  EXPECT_THAT([&] { NurbsCurve(4, four); },
+              ThrowsMessage<InvalidInput>(HasSubstr("at least 5 control points")));
+  EXPECT_THAT(
+      [&] {
+        NurbsCurve(2, four, {1, 1, 0, 1});
+      },
+      ThrowsMessage<InvalidInput>(HasSubstr("not positive")));
+  EXPECT_THAT(
+      [&] {
+        NurbsCurve(2, four, {}, {0, 0, 0, 1, 1, 1});
+      },
+      ThrowsMessage<InvalidInput>(HasSubstr("expected 7")));
+  EXPECT_THAT(
+      [&] {
+        NurbsCurve(2, four, {}, {0, 0, 0, 0.6, 0.5, 1, 1});
+      },
+      ThrowsMessage<InvalidInput>(HasSubstr("decreases")));
 }
 
 }  // namespace

@@ -70,8 +70,8 @@ TEST(NurbsFit, LeastSquaresRecoversTheSampledCurve) {
   std::vector<Vec3> q0(m);
   for (int k = 0; k < m; ++k) q0[k] = {static_cast<double>(k), 0, 0};
   const std::vector<double> U = approximate_curve(q0, 2, 6, Parametrisation::Uniform).knots();
-  const NurbsCurve truth(2, {{0, 0, 300}, {150, 0, 350}, {350, 0, 280}, {600, 0, 330}, {800, 0, 260}, {1000, 0, 300}},
-                         {}, U);
+  const NurbsCurve truth(
+      2, {{0, 0, 300}, {150, 0, 350}, {350, 0, 280}, {600, 0, 330}, {800, 0, 260}, {1000, 0, 300}}, {}, U);
   std::vector<Vec3> exact, noisy;
   for (int k = 0; k < m; ++k) {
     const Vec3 p = truth.point(static_cast<double>(k) / (m - 1));
@@ -81,13 +81,15 @@ TEST(NurbsFit, LeastSquaresRecoversTheSampledCurve) {
   }
   const NurbsCurve fit = approximate_curve(exact, 2, 6, Parametrisation::Uniform);
   EXPECT_EQ(fit.knots(), U);
-  for (int i = 0; i < 6; ++i) EXPECT_LT(distance(fit.control_points()[i], truth.control_points()[i]), 1e-9) << i;
+  for (int i = 0; i < 6; ++i)
+    EXPECT_LT(distance(fit.control_points()[i], truth.control_points()[i]), 1e-9) << i;
 
   const NurbsCurve nfit = approximate_curve(noisy, 2, 6, Parametrisation::Uniform);
   EXPECT_EQ(nfit.point(0), noisy.front());
   EXPECT_EQ(nfit.point(1), noisy.back());
   double worst = 0;
-  for (int k = 0; k <= 400; ++k) worst = std::max(worst, distance(nfit.point(k / 400.0), truth.point(k / 400.0)));
+  for (int k = 0; k <= 400; ++k)
+    worst = std::max(worst, distance(nfit.point(k / 400.0), truth.point(k / 400.0)));
   EXPECT_LT(worst, 0.01);  // within the sampling error (the noise amplitude)
 
   // With the default centripetal parametrisation the fit's parameters are not the truth's, so
@@ -118,8 +120,10 @@ TEST(NurbsFit, RejectsBadInput) {
   using ::testing::ThrowsMessage;
   const std::vector<Vec3> dup = {{0, 0, 0}, {1, 0, 0}, {1, 0, 0}, {2, 0, 0}};
   EXPECT_THAT([&] { interpolate_curve(dup, 2); }, ThrowsMessage<InvalidInput>(HasSubstr("coincide")));
-  EXPECT_THAT([&] { interpolate_curve(picks(2), 2); }, ThrowsMessage<InvalidInput>(HasSubstr("at least 3 points")));
-  EXPECT_THAT([&] { approximate_curve(picks(5), 2, 7); }, ThrowsMessage<InvalidInput>(HasSubstr("at least as many points")));
+  EXPECT_THAT([&] { interpolate_curve(picks(2), 2); },
+              ThrowsMessage<InvalidInput>(HasSubstr("at least 3 points")));
+  EXPECT_THAT([&] { approximate_curve(picks(5), 2, 7); },
+              ThrowsMessage<InvalidInput>(HasSubstr("at least as many points")));
 }
 
 }  // namespace

@@ -14,8 +14,8 @@ TEST(Quality, RegularTetHasTheKnownValues) {
   const TetQuality q = tet_quality(a, b, c, d);
   const double edge = 2 * std::sqrt(2.0);
   EXPECT_NEAR(std::abs(q.volume), edge * edge * edge / (6 * std::sqrt(2.0)), 1e-12);
-  EXPECT_NEAR(q.aspect_ratio, std::sqrt(1.5), 1e-12);          // 1.2247, TetGen's equilateral value
-  EXPECT_NEAR(q.radius_edge, std::sqrt(6.0) / 4, 1e-12);       // 0.6124
+  EXPECT_NEAR(q.aspect_ratio, std::sqrt(1.5), 1e-12);     // 1.2247, TetGen's equilateral value
+  EXPECT_NEAR(q.radius_edge, std::sqrt(6.0) / 4, 1e-12);  // 0.6124
   for (double ang : q.dihedral_deg) EXPECT_NEAR(ang, std::acos(1.0 / 3) * 180 / std::numbers::pi, 1e-10);
 }
 
@@ -25,7 +25,8 @@ TEST(Quality, TrirectangularCorner) {
   const TetQuality q = tet_quality({0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1});
   EXPECT_NEAR(q.volume, 1.0 / 6, 1e-15);
   for (int e = 0; e < 3; ++e) EXPECT_NEAR(q.dihedral_deg[e], 90.0, 1e-10);
-  for (int e = 3; e < 6; ++e) EXPECT_NEAR(q.dihedral_deg[e], std::acos(1 / std::sqrt(3.0)) * 180 / std::numbers::pi, 1e-10);
+  for (int e = 3; e < 6; ++e)
+    EXPECT_NEAR(q.dihedral_deg[e], std::acos(1 / std::sqrt(3.0)) * 180 / std::numbers::pi, 1e-10);
   // Longest edge sqrt 2, largest face sqrt(3)/2: aspect = sqrt2 * (sqrt3/2) / (3 * 1/6) = sqrt 6.
   EXPECT_NEAR(q.aspect_ratio, std::sqrt(6.0), 1e-12);
   // Circumradius sqrt(3)/2, shortest edge 1.

@@ -35,7 +35,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   sbrm::Plc plc;
   const int num_surfaces = 1 + b.next() % 4;
   for (int s = 0; s < num_surfaces; ++s)
-    plc.surfaces.push_back({"s" + std::to_string(s), s % 2 ? sbrm::SurfaceKind::Side : sbrm::SurfaceKind::Patch, s});
+    plc.surfaces.push_back(
+        {"s" + std::to_string(s), s % 2 ? sbrm::SurfaceKind::Side : sbrm::SurfaceKind::Patch, s});
   const double tolerance = std::array<double, 4>{0.0, 1e-3, 0.1, 0.5}[b.next() % 4];
   const int num_points = 3 + b.next() % 29;
   for (int i = 0; i < num_points; ++i) {

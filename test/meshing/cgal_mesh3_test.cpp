@@ -1,6 +1,4 @@
 // CGAL Mesh_3 backend and the surface-fidelity measure, against exact volumes and known distances.
-#include "meshing/cgal_mesh3_backend.hpp"
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -9,6 +7,7 @@
 #include <set>
 
 #include "core/quality.hpp"
+#include "meshing/cgal_mesh3_backend.hpp"
 #include "meshing/curve_sampling.hpp"
 #include "meshing/surface_assembly.hpp"
 #include "meshing/surface_fidelity.hpp"
@@ -96,7 +95,8 @@ TEST(CgalMesh3, CrossingPairKeepsTheFourRegionsAndTheirExactVolumes) {
     EXPECT_GT(r.tets, 0u) << r.name;
     EXPECT_NEAR(r.volume, 250000.0, 1e-9 * 250000.0) << r.name;
   }
-  EXPECT_TRUE(surface_faces(run.mesh) == region_boundary(run.mesh)) << "the faces are the regions' boundaries";
+  EXPECT_TRUE(surface_faces(run.mesh) == region_boundary(run.mesh))
+      << "the faces are the regions' boundaries";
   EXPECT_EQ(run.faces_unlabelled, 0);
   for (const auto& f : surface_fidelity(plc, run.mesh)) {
     EXPECT_GT(f.mesh_faces, 0u) << f.name;

@@ -30,8 +30,10 @@ TEST(CurveSampling, SharedCurvesAreBitIdenticalInEveryPatchGrid) {
     const auto& pd = m.patches[p];
     auto row = [&](int e) {
       std::vector<Vec3> pts;
-      if (e < 2) for (int i = 0; i < g.nu; ++i) pts.push_back(g.at(i, e == 0 ? 0 : g.nv - 1));
-      else for (int j = 0; j < g.nv; ++j) pts.push_back(g.at(e == 2 ? 0 : g.nu - 1, j));
+      if (e < 2)
+        for (int i = 0; i < g.nu; ++i) pts.push_back(g.at(i, e == 0 ? 0 : g.nv - 1));
+      else
+        for (int j = 0; j < g.nv; ++j) pts.push_back(g.at(e == 2 ? 0 : g.nu - 1, j));
       if (pd.patch.reversed(e)) std::reverse(pts.begin(), pts.end());
       return pts;
     };
@@ -83,9 +85,9 @@ patches:
 )";
   const Model m = parse_model(text, "t.yaml");
   EXPECT_THAT([&] { sample_curves(m); },
-              ::testing::ThrowsMessage<InvalidInput>(::testing::AllOf(
-                  ::testing::HasSubstr("patch 'east'"), ::testing::HasSubstr("patch 'west'"),
-                  ::testing::HasSubstr("8 points"), ::testing::HasSubstr("6 points"))));
+              ::testing::ThrowsMessage<InvalidInput>(
+                  ::testing::AllOf(::testing::HasSubstr("patch 'east'"), ::testing::HasSubstr("patch 'west'"),
+                                   ::testing::HasSubstr("8 points"), ::testing::HasSubstr("6 points"))));
 }
 
 }  // namespace

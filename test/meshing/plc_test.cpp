@@ -52,8 +52,10 @@ TEST_P(ExampleModels, OuterBoundaryAndRegionsAreClosed) {
       for (int side = 0; side < 2; ++side) {
         const int r = plc.triangle_regions[t][side];
         ASSERT_NE(r, kNoRegion) << "a facet side in no region";
-        if (r == kOutside) ++outer[e];
-        else ++region[r][e];
+        if (r == kOutside)
+          ++outer[e];
+        else
+          ++region[r][e];
       }
     }
   }
@@ -61,7 +63,8 @@ TEST_P(ExampleModels, OuterBoundaryAndRegionsAreClosed) {
   for (const auto& [e, n] : outer) EXPECT_EQ(n, 2) << "outer edge " << e.first << "-" << e.second;
   for (size_t r = 0; r < region.size(); ++r) {
     ASSERT_FALSE(region[r].empty()) << "region " << r << " has no facets";
-    for (const auto& [e, n] : region[r]) EXPECT_EQ(n % 2, 0) << "region " << r << " edge " << e.first << "-" << e.second;
+    for (const auto& [e, n] : region[r])
+      EXPECT_EQ(n % 2, 0) << "region " << r << " edge " << e.first << "-" << e.second;
   }
 }
 

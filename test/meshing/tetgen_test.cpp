@@ -1,5 +1,3 @@
-#include "meshing/tetgen_backend.hpp"
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -9,6 +7,7 @@
 #include "meshing/conformity.hpp"
 #include "meshing/curve_sampling.hpp"
 #include "meshing/surface_assembly.hpp"
+#include "meshing/tetgen_backend.hpp"
 #include "meshing/wells.hpp"
 #include "test/meshing/unit_cube_plc.hpp"
 
@@ -128,13 +127,18 @@ TEST(Tetgen, WellsAreMeshNodesAtTheirSpacing) {
         all.push_back(l);
         if (run.mesh.point_well[t[i]] != kNone || run.mesh.point_well[t[j]] != kNone) at_well.push_back(l);
       }
-  auto mean = [](const std::vector<double>& v) { double s = 0; for (double e : v) s += e; return s / v.size(); };
+  auto mean = [](const std::vector<double>& v) {
+    double s = 0;
+    for (double e : v) s += e;
+    return s / v.size();
+  };
   ASSERT_FALSE(at_well.empty());
   EXPECT_LT(mean(at_well), mean(all));
   EXPECT_LT(mean(at_well), 1.5 * spacing);
   // Exact volumes survive the facet splits.
   const MeshQuality q = measure_quality(run.mesh);
-  for (const auto& r : q.regions) EXPECT_NEAR(r.volume, plc.region_volume[r.id], 1e-9 * plc.region_volume[r.id]);
+  for (const auto& r : q.regions)
+    EXPECT_NEAR(r.volume, plc.region_volume[r.id], 1e-9 * plc.region_volume[r.id]);
   EXPECT_TRUE(boundary_conformity(plc, run.mesh, 1e-6).ok());
 }
 

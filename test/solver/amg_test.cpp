@@ -1,4 +1,6 @@
 // hypre BoomerAMG-preconditioned CG (solver/amg.hpp) against Eigen's direct solver.
+#include "solver/amg.hpp"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Sparse>
@@ -6,7 +8,6 @@
 #include <random>
 
 #include "core/error.hpp"
-#include "solver/amg.hpp"
 
 namespace sbrm {
 namespace {
@@ -21,12 +22,14 @@ Eigen::SparseMatrix<double> laplacian(int n, double scale) {
       for (int i = 0; i < n; ++i) {
         const int r = id(i, j, k);
         double diag = 0;
-        const int nb[6][3] = {{i - 1, j, k}, {i + 1, j, k}, {i, j - 1, k}, {i, j + 1, k}, {i, j, k - 1}, {i, j, k + 1}};
+        const int nb[6][3] = {{i - 1, j, k}, {i + 1, j, k}, {i, j - 1, k},
+                              {i, j + 1, k}, {i, j, k - 1}, {i, j, k + 1}};
         for (int q = 0; q < 6; ++q) {
           const double w = scale * (q >= 4 ? 0.1 : 1.0);
           diag += w;
           const auto& c = nb[q];
-          if (c[0] >= 0 && c[0] < n && c[1] >= 0 && c[1] < n && c[2] >= 0 && c[2] < n) t.emplace_back(r, id(c[0], c[1], c[2]), -w);
+          if (c[0] >= 0 && c[0] < n && c[1] >= 0 && c[1] < n && c[2] >= 0 && c[2] < n)
+            t.emplace_back(r, id(c[0], c[1], c[2]), -w);
         }
         t.emplace_back(r, r, diag);
       }

@@ -13,8 +13,8 @@ TEST(BrooksCorey, LambdaTwoIsThePapersLaw) {
   const BrooksCorey bc{0.2, 2.0};
   for (double sw : {0.2, 0.3, 0.55, 0.8, 1.0}) {
     const double se = (sw - 0.2) / 0.8;
-    EXPECT_NEAR(bc.krw(sw), std::pow(se, 4), 1e-15);                             // eq. (8)
-    EXPECT_NEAR(bc.kro(sw), (1 - se) * (1 - se) * (1 - se * se), 1e-15);         // eq. (9)
+    EXPECT_NEAR(bc.krw(sw), std::pow(se, 4), 1e-15);                      // eq. (8)
+    EXPECT_NEAR(bc.kro(sw), (1 - se) * (1 - se) * (1 - se * se), 1e-15);  // eq. (9)
   }
   for (double sw : {0.25, 0.5, 0.9}) {
     const double h = 1e-6;

@@ -4,9 +4,9 @@
 
 #include <cctype>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <string>
-#include <limits>
 
 #include "meshing/curve_sampling.hpp"
 #include "meshing/surface_assembly.hpp"
@@ -40,7 +40,8 @@ TEST_P(DualOnMeshes, ControlVolumesSumToTheMeshVolume) {
   const TetMesh& m = example_mesh(GetParam());
   const DualMesh d = build_dual_mesh(m);
   double vm = 0, vc = 0;
-  for (const auto& t : m.tets) vm += tet_volume(m.points[t[0]], m.points[t[1]], m.points[t[2]], m.points[t[3]]);
+  for (const auto& t : m.tets)
+    vm += tet_volume(m.points[t[0]], m.points[t[1]], m.points[t[2]], m.points[t[3]]);
   for (double v : d.cv_volume) vc += v;
   EXPECT_NEAR(vc, vm, 1e-12 * vm);
   EXPECT_EQ(d.node_tets.num_rows(), static_cast<Index>(m.points.size()));
@@ -79,7 +80,8 @@ TEST_P(DualOnMeshes, CoefficientsEqualTheGalerkinStiffness) {
   std::vector<double> galerkin_edge(d.edges.size(), 0.0);
   for (size_t t = 0; t < m.tets.size(); ++t) {
     const auto& v = m.tets[t];
-    const auto g = galerkin_stiffness(m.points[v[0]], m.points[v[1]], m.points[v[2]], m.points[v[3]], k.kh[t], k.kv[t]);
+    const auto g =
+        galerkin_stiffness(m.points[v[0]], m.points[v[1]], m.points[v[2]], m.points[v[3]], k.kh[t], k.kv[t]);
     double sc = 0;
     for (int i = 0; i < 4; ++i) sc = std::max(sc, std::abs(g[i][i]));
     for (int i = 0; i < 4; ++i)
