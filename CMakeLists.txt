@@ -1,4 +1,7 @@
 cmake_minimum_required(VERSION 3.25)
+# Release is -O2 without debug info (CI time matters more than the last few percent). Set before
+# project() as the cache's initial value, so -DCMAKE_CXX_FLAGS_RELEASE=... still overrides it.
+set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG" CACHE STRING "Flags of the Release build type")
 project(sbrm VERSION 0.1.0 LANGUAGES CXX)
 
 # Surface-based reservoir models: NURBS curves -> Coons patches -> PLC -> tets -> CVFEM.
@@ -14,8 +17,6 @@ option(SBRM_WERROR "Treat warnings as errors" OFF)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
-# -O2 and no debug info: CI time matters more than the last few percent.
-set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG" CACHE STRING "" FORCE)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -51,6 +52,8 @@ if(SBRM_WITH_HYPRE)
 endif()
 message(STATUS "sbrm: hypre BoomerAMG ${SBRM_WITH_HYPRE}")
 
+# Our warnings, on our own code only: every third-party header (CGAL, Eigen, TetGen, hypre) is a
+# system header and stays silent. CI builds with -DSBRM_WERROR=ON.
 add_library(sbrm_warnings INTERFACE)
 target_compile_options(sbrm_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow)
 if(SBRM_WERROR)

@@ -32,8 +32,9 @@ foreach(model IN LISTS example_models)
   get_filename_component(stem ${model} NAME_WE)
   get_filename_component(dir ${model} DIRECTORY)
   get_filename_component(dir ${dir} NAME)
-  add_test(NAME check.${dir}.${stem} COMMAND sbrm check ${model})
-  set_tests_properties(check.${dir}.${stem} PROPERTIES PASS_REGULAR_EXPRESSION ": ok")
+  add_test(NAME check.${dir}.${stem}
+           COMMAND ${CMAKE_COMMAND} -DEXIT=0 "-DMATCH=: ok" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_output.cmake --
+                   $<TARGET_FILE:sbrm> check ${model})
   add_test(NAME tetgen_reads_poly.${dir}.${stem}
            COMMAND ${CMAKE_COMMAND} -DSBRM=$<TARGET_FILE:sbrm> -DMODEL=${model} -DTETGEN=${SBRM_TETGEN}
                    -DWORK=${CMAKE_CURRENT_BINARY_DIR}/tetgen_${dir}_${stem} -P ${CMAKE_CURRENT_SOURCE_DIR}/tetgen_reads_poly.cmake)
@@ -73,9 +74,15 @@ if(SBRM_WITH_CGAL_MESH3)
     list(GET parts 1 mode)
     list(GET parts 2 tol)
     string(REPLACE "/" "." name ${model})
+    # Sanitizer builds run Mesh_3 some 10x slower: their meshes are 3x coarser (27x fewer tets).
+    set(scale 1)
+    if(SBRM_SANITIZE)
+      set(scale 3)
+    endif()
     add_test(NAME cgal.${mode}.${name}
              COMMAND ${SBRM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cgal_test.py $<TARGET_FILE:sbrm>
-                     ${PROJECT_SOURCE_DIR}/data/${model}.yaml ${CMAKE_CURRENT_BINARY_DIR}/cgal_${mode}_${name} ${mode} ${tol})
+                     ${PROJECT_SOURCE_DIR}/data/${model}.yaml ${CMAKE_CURRENT_BINARY_DIR}/cgal_${mode}_${name} ${mode} ${tol}
+                     ${scale})
   endforeach()
 endif()
 
@@ -128,11 +135,11 @@ endif()
 # puts tets in the wrong region, measured against vertical rays by batch.wrong_regions); the
 # paper's own model is the control.
 add_test(NAME mesh.warns_when_tetgen_misses_the_volumes
-         COMMAND sbrm mesh ${PROJECT_SOURCE_DIR}/data/sweeps/regressions/paper_a20_v8_wrong_regions.yaml
+         COMMAND ${CMAKE_COMMAND} -DEXIT=0 "-DMATCH=the TetGen mesh does not reproduce the model exactly"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_output.cmake -- $<TARGET_FILE:sbrm> mesh
+                 ${PROJECT_SOURCE_DIR}/data/sweeps/regressions/paper_a20_v8_wrong_regions.yaml
                  -o ${CMAKE_CURRENT_BINARY_DIR}/warn_wrong_regions)
-set_tests_properties(mesh.warns_when_tetgen_misses_the_volumes PROPERTIES
-                     PASS_REGULAR_EXPRESSION "the TetGen mesh does not reproduce the model exactly")
 add_test(NAME mesh.no_warning_on_the_paper_model
-         COMMAND sbrm mesh ${PROJECT_SOURCE_DIR}/data/paper/model.yaml -o ${CMAKE_CURRENT_BINARY_DIR}/warn_paper)
-set_tests_properties(mesh.no_warning_on_the_paper_model PROPERTIES
-                     PASS_REGULAR_EXPRESSION "conformity ok" FAIL_REGULAR_EXPRESSION "does not reproduce")
+         COMMAND ${CMAKE_COMMAND} -DEXIT=0 "-DMATCH=conformity ok" "-DNOMATCH=does not reproduce"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_output.cmake -- $<TARGET_FILE:sbrm> mesh
+                 ${PROJECT_SOURCE_DIR}/data/paper/model.yaml -o ${CMAKE_CURRENT_BINARY_DIR}/warn_paper)

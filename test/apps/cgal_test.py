@@ -17,8 +17,23 @@ import meshio
 import numpy as np
 
 sbrm, model, work, mode, voltol = sys.argv[1], sys.argv[2], sys.argv[3], sys.argv[4], float(sys.argv[5])
+# Optional SCALE: every mesh size of the model times SCALE (volumes times SCALE^3), for the
+# sanitizer builds, whose CGAL runs must stay short; the checks are the same.
+scale = float(sys.argv[6]) if len(sys.argv) > 6 else 1.0
 shutil.rmtree(work, ignore_errors=True)
 os.makedirs(work)
+if scale != 1.0:
+    import yaml
+    m = yaml.safe_load(open(model))
+    mesh = m.setdefault("mesh", {})
+    mesh["target_edge_length"] = scale * mesh["target_edge_length"]
+    if mesh.get("tetgen", {}).get("max_volume"):
+        mesh["tetgen"]["max_volume"] *= scale ** 3
+    for r in m.get("regions", []):
+        if r.get("max_volume"):
+            r["max_volume"] *= scale ** 3
+    model = os.path.join(work, "model_scaled.yaml")
+    yaml.safe_dump(m, open(model, "w"))
 
 
 def run(*args):
