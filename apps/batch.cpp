@@ -79,7 +79,7 @@ void remove_stale_staging(const fs::path& runs) {
   const std::string host = host_name();
   for (const auto& e : fs::directory_iterator(runs, ec)) {
     const std::string n = e.path().filename().string();
-    if (n.rfind(".staging-", 0) != 0) continue;
+    if (!n.starts_with(".staging-")) continue;
     const size_t dash = n.rfind('-');
     const size_t host_at = n.find('-', 9);  // after ".staging-ID"
     if (dash == std::string::npos || host_at == std::string::npos || host_at >= dash) continue;
@@ -90,12 +90,18 @@ void remove_stale_staging(const fs::path& runs) {
   }
 }
 
+// A stage's report, or null when the stage wrote none or failed (its report then holds the error).
+json successful_report(const fs::path& file) {
+  json j = read_json(file);
+  return j.is_object() && j.value("ok", true) ? j : json(nullptr);
+}
+
 json figures_of(const fs::path& run, const RunSpec& r) {
   json f = json::object();
   const nlohmann::json check = read_json(run / "check" / "report.json");
   if (check.is_object() && check.contains("plc")) f["plc_triangles"] = check["plc"]["triangles"];
   if (!r.meshers.empty()) {
-    const nlohmann::json mesh = read_json(run / ("mesh." + r.meshers[0]) / "report.json");
+    const nlohmann::json mesh = successful_report(run / ("mesh." + r.meshers[0]) / "report.json");
     if (mesh.is_object()) {
       f["plc_triangles"] = mesh["plc"]["triangles"];
       f["nodes"] = mesh["mesh"]["nodes"];
@@ -109,7 +115,7 @@ json figures_of(const fs::path& run, const RunSpec& r) {
       f["conformity_ok"] = mesh["conformity"]["ok"];
     }
   }
-  const nlohmann::json sim = read_json(run / "simulate" / "report.json");
+  const nlohmann::json sim = successful_report(run / "simulate" / "report.json");
   if (sim.is_object()) {
     if (!f.contains("tets")) {
       f["nodes"] = sim["mesh"]["nodes"];
@@ -189,30 +195,32 @@ json execute_run(const std::string& exe, const RunSpec& r, const fs::path& runs,
   }
   if (tetgen_s > 0) times["tetgen_s"] = tetgen_s;
   json figures = figures_of(dir, r);
-  // TetGen keeps the surfaces exactly, so a volume or conformity mismatch is a mesher error; CGAL
+  // The mesh stage's verdict on its own mesh (report.json "exactness", meshing/conformity.hpp): for a
+  // mesher that keeps the PLC (TetGen), a volume or conformity mismatch is a mesher error; CGAL
   // Mesh_3 approximates curved surfaces (its figures are in the summary, not a failure).
-  const bool exact_mesher = !r.meshers.empty() && r.meshers[0] == "tetgen";
-  if (exact_mesher && outcome.status == status::kOk && figures.contains("conformity_ok") &&
-      figures["conformity_ok"] == false) {
-    // sbrm mesh succeeded, but the mesh's boundary faces do not cover the PLC's facets.
-    outcome.status = status::kMesherError;
-    outcome.code = "conformity";
-    outcome.meaning = "the mesh does not conform to the PLC: its faces do not cover every facet";
-    outcome.message =
-        fmt::format("conformity failed; see mesh.{}/report.json, conformity.surfaces", r.meshers[0]);
-  }
-  if (exact_mesher && outcome.status == status::kOk && figures.contains("volume_rel_error") &&
-      figures["volume_rel_error"].is_number() &&
-      figures["volume_rel_error"].get<double>() > kRegionVolumeTolerance) {
-    // sbrm mesh succeeded, but the mesher's region labels disagree with the PLC's exact volumes.
-    outcome.status = status::kMesherError;
-    outcome.code = "region_volumes";
-    outcome.meaning =
-        "the mesh's region volumes differ from the exact PLC volumes: tets carry the wrong region";
-    outcome.message = fmt::format(
-        "worst region volume error {:.3g} relative to the exact PLC volumes (healthy meshes: "
-        "about 1e-14; the limit is {:g}); see mesh.{}/report.json, mesh.regions",
-        figures["volume_rel_error"].get<double>(), kRegionVolumeTolerance, r.meshers[0]);
+  if (outcome.status == status::kOk && !r.meshers.empty()) {
+    const nlohmann::json mesh = read_json(dir / ("mesh." + r.meshers[0]) / "report.json");
+    if (mesh.is_object() && mesh.contains("exactness")) {
+      const nlohmann::json& e = mesh["exactness"];
+      if (e.value("exact_mesher", false) && !e.value("ok", true)) {
+        outcome.status = status::kMesherError;
+        outcome.code = e.value("code", "");
+        if (outcome.code != "conformity") {
+          outcome.meaning =
+              "the mesh's region volumes differ from the exact PLC volumes: tets carry the wrong region";
+          outcome.message = fmt::format(
+              "worst region volume error {:.3g} relative to the exact PLC volumes (region '{}'; healthy "
+              "meshes: "
+              "about 1e-14; the limit is {:g}); see mesh.{}/report.json, mesh.regions",
+              e.value("worst_volume_rel_error", 0.0), e.value("worst_region", ""),
+              e.value("region_volume_tolerance", 0.0), r.meshers[0]);
+        } else {
+          outcome.meaning = "the mesh does not conform to the PLC: its faces do not cover every facet";
+          outcome.message =
+              fmt::format("conformity failed; see mesh.{}/report.json, conformity.surfaces", r.meshers[0]);
+        }
+      }
+    }
   }
   if (r.keep_reports_only) {  // keep: reports: every stage folder keeps its report.json only
     std::vector<fs::path> drop;

@@ -25,6 +25,13 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// A dotted key path ("mesh.tetgen.time_limit") with an empty part between two dots.
+bool has_empty_segment(std::string_view k) {
+  for (size_t i = 1; i < k.size(); ++i)
+    if (k[i] == '.' && k[i - 1] == '.') return true;
+  return false;
+}
+
 // ---------------------------------------------------------------------------------------------
 // Stages and meshers. A stage's worker runs `sbrm ARGS` in the run folder, whose model is
 // model.yaml. `compare` meshes with both meshers itself (sbrm compare), so it runs once.
@@ -335,7 +342,7 @@ class ManifestParser {
       else
         for (auto it = s.begin(); it != s.end(); ++it) {
           const std::string k = it->first.Scalar();
-          if (k.empty() || k.front() == '.' || k.back() == '.' || k.find("..") != std::string::npos)
+          if (k.empty() || k.front() == '.' || k.back() == '.' || has_empty_segment(k))
             error(it->first, prefix + "set",
                   fmt::format("'{}' is not a dotted model key such as mesh.target_edge_length", k));
           else

@@ -14,10 +14,12 @@
 #include <cctype>
 #include <cerrno>
 #include <chrono>
+#include <cstdlib>
 #include <cstring>
-#include <set>
+#include <optional>
 #include <thread>
 
+#include "core/error.hpp"
 #include "meshing/tetgen_backend.hpp"
 
 // AddressSanitizer reserves terabytes of address space for its shadow memory, so RLIMIT_AS would
@@ -149,7 +151,8 @@ ProcessResult run_process(const std::string& exe, const std::vector<std::string>
 
 namespace {
 
-// The first "error: ..." line of a worker's stderr, without the prefix (else its first line).
+// The first "error: ..." line of a worker's stderr, without the prefix (else its first line): the
+// message of a stage that ended without a report.
 std::string first_error(const std::string& err) {
   size_t pos = 0;
   std::string first_line;
@@ -157,36 +160,88 @@ std::string first_error(const std::string& err) {
     size_t end = err.find('\n', pos);
     if (end == std::string::npos) end = err.size();
     const std::string line = err.substr(pos, end - pos);
-    if (line.rfind("error: ", 0) == 0) return line.substr(7);
+    if (line.starts_with("error: ")) return line.substr(7);
     if (first_line.empty() && !line.empty()) first_line = line;
     pos = end + 1;
   }
   return first_line;
 }
 
-bool says_out_of_memory(const std::string& err, double memory_mb) {
-  for (const char* s : {"bad_alloc", "out of memory", "Cannot allocate memory", "memory exhausted"})
-    if (err.find(s) != std::string::npos) return true;
-  // A thread that cannot get its stack under RLIMIT_AS: EAGAIN from pthread_create.
-  return memory_mb > 0 && err.find("Resource temporarily unavailable") != std::string::npos;
+// The model problems of a report as one message: the first, located, and how many more.
+std::string model_problems_message(const nlohmann::json& report, const std::string& fallback) {
+  if (!report.contains("model_problems") || report["model_problems"].empty()) return fallback;
+  const auto& ps = report["model_problems"];
+  const auto& d = ps[0];
+  std::string m =
+      fmt::format("{}:{}:{}: {}{}{}", d.value("file", ""), d.value("line", 0), d.value("column", 0),
+                  d.value("object", ""), d.value("object", "").empty() ? "" : ": ", d.value("message", ""));
+  if (ps.size() > 1) m += fmt::format(" (and {} more problem{})", ps.size() - 1, ps.size() == 2 ? "" : "s");
+  return m;
 }
 
-// The whole number right after `prefix` in `text` (the first occurrence), or -1.
-int number_after(const std::string& text, std::string_view prefix) {
-  const size_t at = text.find(prefix);
-  if (at == std::string::npos) return -1;
-  size_t i = at + prefix.size();
-  int v = -1;
-  while (i < text.size() && std::isdigit(static_cast<unsigned char>(text[i])) && v < 100000)
-    v = (v < 0 ? 0 : 10 * v) + (text[i++] - '0');
-  return v;
-}
-
-size_t count_errors(const std::string& err) {
-  size_t n = 0;
-  for (size_t pos = 0; (pos = err.find("error: ", pos)) != std::string::npos; pos += 7)
-    if (pos == 0 || err[pos - 1] == '\n') ++n;
-  return n;
+// A stage that wrote its failure into report.json ("error": {kind, code, signal, message}).
+Outcome from_report(const std::string& stage, const ProcessResult& p, const nlohmann::json& report,
+                    double memory_mb) {
+  const nlohmann::json& e = report["error"];
+  Outcome o;
+  o.message = e.value("message", "");
+  o.code = e.value("code", "");
+  const int sig = e.value("signal", 0);
+  const std::optional<FailureKind> kind = parse_failure_kind(e.value("kind", ""));
+  if (stage == "quality") {  // the stage reads a mesh file: any failure is an unreadable file
+    o.status = status::kFailed;
+    o.meaning = "the mesh file is not readable";
+    return o;
+  }
+  switch (kind.value_or(FailureKind::Internal)) {
+    case FailureKind::InvalidInput:
+      o.status = status::kInvalidModel;
+      o.meaning = "the model file is invalid";
+      o.message = model_problems_message(report, o.message);
+      return o;
+    case FailureKind::PlcCheck:
+      o.status = status::kPlcCheckFailed;
+      o.meaning = "the PLC fails its exact check (caught before meshing)";
+      return o;
+    case FailureKind::Mesher:
+      o.status = status::kMesherError;
+      if (sig > 0) {
+        o.code = signal_name(sig);
+        o.meaning = "the mesher crashed (" + std::string(::strsignal(sig)) + "), caught by its guard";
+      } else {
+        const long code = o.code.empty() ? 0 : std::strtol(o.code.c_str(), nullptr, 10);
+        o.meaning = code > 0 ? tetgen_error_meaning(static_cast<int>(code)) : "the mesher failed";
+      }
+      return o;
+    case FailureKind::MesherTimeLimit:
+      o.status = status::kMesherError;
+      o.code = "time_limit";
+      o.meaning = "the mesher's own time limit (mesh.tetgen.time_limit, mesh.cgal.time_limit)";
+      return o;
+    case FailureKind::BadMesh:
+      o.status = status::kMesherError;
+      o.code = "bad_mesh";
+      o.meaning = "the mesher returned a mesh that does not fit the model";
+      return o;
+    case FailureKind::OutOfMemory:
+      o.status = status::kOutOfMemory;
+      o.code = p.exit_code == 3 ? "mesher" : "";
+      o.meaning =
+          memory_mb > 0
+              ? fmt::format("an allocation failed under the limit of {:g} MiB (limits.memory)", memory_mb)
+              : "an allocation failed";
+      return o;
+    case FailureKind::NotConverged:
+      o.status = status::kNotConverged;
+      o.meaning = "the simulation did not converge";
+      return o;
+    case FailureKind::Internal:
+      break;
+  }
+  o.status = status::kFailed;
+  o.code = fmt::format("exit {}", p.exit_code);
+  o.meaning = "an unexpected failure of the stage";
+  return o;
 }
 
 }  // namespace
@@ -219,84 +274,29 @@ Outcome classify_stage(const std::string& stage, const ProcessResult& p, const s
                     p.signal == SIGKILL ? "; killed from outside (the system's out-of-memory killer?)" : "");
     return o;
   }
-  if (p.exit_code == 0) return o;
-  // A sanitizer build's report (AddressSanitizer, LeakSanitizer, UBSan): a bug, whatever the exit code.
-  for (const char* s : {"ERROR: AddressSanitizer", "ERROR: LeakSanitizer", ": runtime error: "})
-    if (const size_t at = err.find(s); at != std::string::npos) {
-      o.status = status::kCrashed;
-      o.code = "sanitizer";
-      o.meaning = "a sanitizer found a bug in the stage";
-      const size_t from = err.rfind('\n', at) == std::string::npos ? 0 : err.rfind('\n', at) + 1;
-      o.message = err.substr(from, err.find('\n', at) - from);
-      return o;
-    }
-  const std::string first = first_error(err);
-  o.message = first;
-  if (says_out_of_memory(err, memory_mb) && p.exit_code != 1) {
-    o.status = status::kOutOfMemory;
-    o.code = p.exit_code == 3 ? "mesher" : "";
-    o.meaning =
-        memory_mb > 0
-            ? fmt::format("an allocation failed under the limit of {:g} MiB (limits.memory)", memory_mb)
-            : "an allocation failed";
+  // A sanitizer build's report (AddressSanitizer, LeakSanitizer, UBSan) ends the process with its
+  // own exit code (set in apps/sanitizer_options.cpp): a bug, whatever the stage wrote.
+  if (p.exit_code == kSanitizerExitCode) {
+    o.status = status::kCrashed;
+    o.code = "sanitizer";
+    o.meaning = "a sanitizer found a bug in the stage";
+    o.message = fmt::format("stage {}: {} (see the stage's log)", stage, first_error(err));
     return o;
   }
+  if (p.exit_code == 0) return o;
+  if (report.is_object() && report.contains("error") && report["error"].is_object())
+    return from_report(stage, p, report, memory_mb);
+  // No failure report (a stage that could not write one): the exit code alone.
+  o.message = first_error(err);
   switch (p.exit_code) {
-    case 1: {
-      // The check's report says which: an invalid model file, or a valid one whose PLC fails.
-      const bool has_report = report.is_object();
-      const bool plc_failed = has_report ? report.value("valid_model", false) && report.contains("plc") &&
-                                               !report["plc"]["check"].value("ok", true)
-                                         : err.find("fails its check") != std::string::npos;
-      if (stage == "quality") {
-        o.status = status::kFailed;
-        o.meaning = "the mesh file is not readable";
-        return o;
-      }
-      if (plc_failed) {
-        o.status = status::kPlcCheckFailed;
-        std::set<std::string> kinds;
-        if (has_report)
-          for (const auto& pr : report["plc"]["check"]["problems"]) kinds.insert(pr.value("kind", ""));
-        else if (const size_t at = err.find("PLC check ("); at != std::string::npos)
-          kinds.insert(err.substr(at + 11, err.find(')', at) - at - 11));
-        for (const auto& k : kinds) o.code += (o.code.empty() ? "" : "+") + k;
-        o.meaning = "the PLC fails its exact check (caught before meshing)";
-        if (has_report && !report["plc"]["check"]["problems"].empty())
-          o.message = report["plc"]["check"]["problems"][0].value("message", first);
-      } else {
-        o.status = status::kInvalidModel;
-        o.meaning = "the model file is invalid";
-        size_t n = count_errors(err);
-        if (has_report && report.contains("model_problems")) {
-          n = report["model_problems"].size();
-          if (n > 0) {
-            const auto& d = report["model_problems"][0];
-            o.message = fmt::format("{}:{}:{}: {}{}{}", d.value("file", ""), d.value("line", 0),
-                                    d.value("column", 0), d.value("object", ""),
-                                    d.value("object", "").empty() ? "" : ": ", d.value("message", ""));
-          }
-        }
-        if (n > 1) o.message += fmt::format(" (and {} more problem{})", n - 1, n == 2 ? "" : "s");
-      }
+    case 1:
+      o.status = stage == "quality" ? status::kFailed : status::kInvalidModel;
+      o.meaning = stage == "quality" ? "the mesh file is not readable" : "the input is invalid";
       return o;
-    }
-    case 3: {
+    case 3:
       o.status = status::kMesherError;
-      if (err.find("did not finish within the time limit") != std::string::npos) {
-        o.code = "time_limit";
-        o.meaning = "the mesher's own time limit (mesh.tetgen.time_limit)";
-      } else if (const int sig = number_after(err, "stopped with signal "); sig > 0) {
-        o.code = signal_name(sig);
-        o.meaning = "the mesher crashed (" + std::string(::strsignal(sig)) + "), caught by its guard";
-      } else if (const int code = number_after(err, "(code "); code >= 0) {
-        o.code = std::to_string(code);
-        o.meaning = tetgen_error_meaning(code);
-      } else {
-        o.meaning = "the mesher failed";
-      }
+      o.meaning = "the mesher failed";
       return o;
-    }
     case 4:
       o.status = status::kNotConverged;
       o.meaning = "the simulation did not converge";

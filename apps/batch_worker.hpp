@@ -28,9 +28,9 @@ inline constexpr const char* kFailed = "failed";    ///< any other failure (exit
 inline constexpr const char* kMissing = "missing";  ///< no result yet (summaries only)
 }  // namespace status
 
-/// A mesh whose region volumes differ from the exact PLC volumes by more than this (relative) has
-/// tets in the wrong region: the mesher failed silently. Healthy meshes agree to about 1e-14.
-inline constexpr double kRegionVolumeTolerance = 1e-9;
+/// The exit code a sanitizer build's runtime ends a process with when it reports a bug
+/// (apps/sanitizer_options.cpp), so that the batch tells it from sbrm's own exit codes.
+inline constexpr int kSanitizerExitCode = 86;
 
 struct ProcessLimits {
   double time_s = 0;     ///< wall time [s]; 0 = none
@@ -68,8 +68,11 @@ struct Outcome {
   std::string message;  ///< the first error of the stage, in the model's words
 };
 
-/// What a stage's end means. `stage` is its name in the stage table; `report` its report.json
-/// (null when it wrote none); `stderr_text` what it printed there.
+/// What a stage's end means: from the process (not started, timed out, a signal, a sanitizer's
+/// exit code), else from the failure the stage wrote into its report.json (error.kind, code,
+/// signal, message), else from the exit code alone. `stage` is its name in the stage table;
+/// `report` its report.json (null when it wrote none); `stderr_text` what it printed there (only
+/// quoted in messages, never searched).
 Outcome classify_stage(const std::string& stage, const ProcessResult& p, const std::string& stderr_text,
                        const nlohmann::json& report, double time_limit_s, double memory_mb);
 

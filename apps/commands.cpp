@@ -6,7 +6,9 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "apps/failure.hpp"
 #include "apps/pipeline.hpp"
+#include "apps/report_json.hpp"
 #include "core/histogram.hpp"
 #include "core/io/output_dir.hpp"
 #include "core/io/vtu_writer.hpp"
@@ -40,8 +42,14 @@ int check(const std::string& path, const std::string& out_dir) {
     r["valid_model"] = true;
     r["plc"] = plc_json(st);
     r["timings"] = timings;
+    r["ok"] = st.check.ok();
+    if (!st.check.ok()) {
+      report_plc_problems(m, st, "check");
+      r["error"] = failure_json(plc_check_failure(st));
+      write_report(r);
+      return 1;
+    }
     write_report(r);
-    if (!st.check.ok()) return report_plc_problems(m, st, "check");
     std::cout << "sbrm check " << path << ": ok\n";
     print_model_line(m);
     std::cout << fmt::format("  sampling  {} points on {} curves (target edge length {:g} m)\n",
@@ -50,36 +58,29 @@ int check(const std::string& path, const std::string& out_dir) {
     return 0;
   } catch (const InvalidInput& e) {
     r["valid_model"] = false;
-    auto& d = r["model_problems"] = nlohmann::ordered_json::array();
-    for (const auto& p : e.diagnostics())
-      d.push_back({{"file", p.where.file},
-                   {"line", p.where.line},
-                   {"column", p.where.column},
-                   {"object", p.object},
-                   {"message", p.message}});
+    r["ok"] = false;
+    r["model_problems"] = problems_json(e);
+    r["error"] = failure_json(failure_of(std::current_exception()));
     write_report(r);
     return report_invalid(e, path, "check");
   }
 }
 
 int build(const std::string& path, const std::string& out_dir) {
-  const auto t_start = Clock::now();
-  nlohmann::ordered_json timings;
-  try {
-    auto t0 = Clock::now();
+  return run_command("build", path, out_dir, [&] {
+    const auto t_start = Clock::now();
+    nlohmann::ordered_json timings;
+    const auto t_parse = Clock::now();
     const Model m = read_model(path);
-    timings["parse_s"] = seconds_since(t0);
+    timings["parse_s"] = seconds_since(t_parse);
 
     const SurfaceStages st = surface_stages(m, timings);
-    if (!st.check.ok()) return report_plc_problems(m, st, "build");
+    if (!st.check.ok()) return fail_plc_check(m, st, "build", out_dir);
     const CurveSampling& s = st.sampling;
 
-    t0 = Clock::now();
-    std::vector<StructuredGrid> grids;
-    for (size_t p = 0; p < m.patches.size(); ++p) grids.push_back(patch_grid(m, s, static_cast<Index>(p)));
-    timings["patch_grids_s"] = seconds_since(t0);
+    const std::vector<StructuredGrid>& grids = st.surface.patch_grids;  // made by build_surface_mesh
 
-    t0 = Clock::now();
+    auto t0 = Clock::now();
     OutputDir out(out_dir);
     VtuMesh cv;
     std::vector<std::int32_t> curve_id;
@@ -121,6 +122,7 @@ int build(const std::string& path, const std::string& out_dir) {
     r["sbrm_version"] = SBRM_VERSION;
     r["command"] = "build";
     r["model"] = {{"file", path}, {"name", m.name}};
+    r["ok"] = true;
     r["box"] = {{"x", {m.box.min.x, m.box.max.x}},
                 {"y", {m.box.min.y, m.box.max.y}},
                 {"z", {m.box.min.z, m.box.max.z}}};
@@ -154,7 +156,7 @@ int build(const std::string& path, const std::string& out_dir) {
       }
       jp.push_back({{"id", p},
                     {"name", pd.name},
-                    {"role", pd.role},
+                    {"role", to_string(pd.role)},
                     {"curves", names},
                     {"reversed", rev},
                     {"grid", {grids[p].nu, grids[p].nv}},
@@ -183,9 +185,7 @@ int build(const std::string& path, const std::string& out_dir) {
                              out_dir);
     std::cout << fmt::format("  time      {:.3f} s\n", seconds_since(t_start));
     return 0;
-  } catch (const InvalidInput& e) {
-    return report_invalid(e, path, "build");
-  }
+  });
 }
 
 int surface(const std::string& path, const std::string& patch_name, const std::string& out_dir, int gu,

@@ -5,6 +5,8 @@
 
 #include <string>
 
+#include "apps/meshers.hpp"
+
 namespace sbrm::app {
 
 /// sbrm check MODEL [-o OUT]: read and validate the model and check its PLC; report every
@@ -17,10 +19,13 @@ int build(const std::string& model_path, const std::string& out_dir);
 int surface(const std::string& model_path, const std::string& patch, const std::string& out_dir, int grid_u,
             int grid_v);
 
-/// sbrm mesh MODEL -o OUT [--mesher tetgen] (and sbrm run, with command = "run"): the volume mesh,
-/// its quality and every export. Exit 3 when the mesher fails.
-int mesh(const std::string& model_path, const std::string& out_dir, const std::string& mesher,
-         const char* command);
+enum class MeshCommand { Mesh, Simulate, Run };
+const char* to_string(MeshCommand c);  ///< "mesh", "simulate", "run"
+
+/// sbrm mesh MODEL -o OUT [--mesher tetgen|cgal]: the volume mesh, its quality and every export;
+/// sbrm simulate: then the waterflood; sbrm run: the waterflood when the model sets
+/// simulation.end_time. Exit 3 when the mesher fails; a failure leaves OUT/report.json with its error.
+int mesh(const std::string& model_path, const std::string& out_dir, Mesher mesher, MeshCommand command);
 
 /// sbrm compare MODEL -o OUT: TetGen and CGAL Mesh_3 on the same PLC at matched tet counts;
 /// OUT/compare.md, compare.json, compare.svg, tetgen.vtu, cgal.vtu.

@@ -97,10 +97,11 @@ int main(int argc, char** argv) {
     if (*check) return sbrm::app::check(model, out);
     if (*build) return sbrm::app::build(model, out);
     if (*quality) return sbrm::app::quality(mesh_file, out);
-    if (*mesh) return sbrm::app::mesh(model, out, mesher, "mesh");
+    using sbrm::app::MeshCommand;
+    if (*mesh) return sbrm::app::mesh(model, out, sbrm::app::parse_mesher(mesher), MeshCommand::Mesh);
     if (*compare) return sbrm::app::compare(model, out);
-    if (*run) return sbrm::app::mesh(model, out, mesher, "run");
-    if (*simulate) return sbrm::app::mesh(model, out, mesher, "simulate");
+    if (*run) return sbrm::app::mesh(model, out, sbrm::app::parse_mesher(mesher), MeshCommand::Run);
+    if (*simulate) return sbrm::app::mesh(model, out, sbrm::app::parse_mesher(mesher), MeshCommand::Simulate);
     if (batch.chosen()) return batch.run();
     if (*surface)
       return sbrm::app::surface(model, patch, out, grid.empty() ? 0 : grid[0], grid.empty() ? 0 : grid[1]);

@@ -1,35 +1,47 @@
 #pragma once
 /// \file meshers.hpp
-/// The two volume meshers behind one result type, and the report.json pieces every command that
-/// meshes shares (sbrm mesh/run/simulate, sbrm compare).
+/// The two volume meshers behind one stage, and one assessment of their meshes: what every command
+/// that meshes (sbrm mesh/simulate/run, sbrm compare) does between the PLC and the writers.
 
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
+#include "apps/pipeline.hpp"
 #include "core/model.hpp"
 #include "core/quality.hpp"
 #include "core/tet_mesh.hpp"
+#include "meshing/conformity.hpp"
 #include "meshing/plc.hpp"
 #include "meshing/surface_fidelity.hpp"
 #include "meshing/wells.hpp"
+#include "solver/cvfem.hpp"
 
 namespace sbrm {
 struct CgalMeshOptions;
 namespace app {
 
+enum class Mesher { TetGen, Cgal };
+const char* to_string(Mesher m);  ///< "tetgen", "cgal" (command line, report.json, batch manifests)
+const char* label(Mesher m);      ///< "TetGen", "CGAL"
+/// Throws InvalidInput naming the choices for any other text.
+Mesher parse_mesher(std::string_view s);
+/// True when this sbrm was built with CGAL Mesh_3 (SBRM_WITH_CGAL_MESH3).
+bool cgal_mesh3_built();
+
 struct MesherRun {
   TetMesh mesh;
-  std::string mesher;   ///< "tetgen" or "cgal"
-  std::string label;    ///< "TetGen" or "CGAL"
+  Mesher mesher = Mesher::TetGen;
   std::string options;  ///< the switches or the criteria
   double seconds = 0, peak_rss_mb = 0;
   double facet_distance = 0;  ///< CGAL's surface approximation bound [m]; 0 for TetGen (exact)
   bool parallel = false;
   std::vector<std::vector<Index>> well_nodes;  ///< per well, per well node: the mesh node
   double well_snap_m = 0;  ///< CGAL: largest distance from a well node to the mesh node it went to
-  long restricted_facets_off_boundary = 0,
-       faces_labelled_by_neighbours = 0;  ///< CGAL (cgal_mesh3_backend.hpp)
+  std::int64_t restricted_facets_off_boundary = 0,
+               faces_labelled_by_neighbours = 0;  ///< CGAL (cgal_mesh3_backend.hpp)
 };
 
 /// TetGen on the PLC with the wells inserted; max_volume_scale scales the model's -a bounds.
@@ -39,11 +51,38 @@ MesherRun run_tetgen(const Model& m, const Plc& plc_with_wells, const PlacedWell
 MesherRun run_cgal(const Model& m, const Plc& plc, const PlacedWells& wells,
                    const CgalMeshOptions* options = nullptr);
 
-nlohmann::ordered_json quality_json(const MeshQuality& q);
-/// report.json's "mesh": counts, region volumes against the exact PLC volumes, slivers, wells, time, memory.
-nlohmann::ordered_json mesh_json(const MesherRun& run, const Plc& plc, const MeshQuality& q, const Model& m,
-                                 const PlacedWells& wells, double& worst_volume_rel_error);
-nlohmann::ordered_json fidelity_json(const std::vector<SurfaceFidelity>& f, double facet_distance);
+/// The volume mesh of a model: the wells placed (TetGen: their crossings inserted into the PLC),
+/// the mesher run, the mesh's invariants checked.
+struct MeshStage {
+  Plc plc;  ///< the PLC the mesh conforms to (TetGen's: with the well crossings)
+  PlacedWells wells;
+  MesherRun run;
+};
+MeshStage mesh_stage(const Model& m, const SurfaceStages& st, Mesher mesher, nlohmann::ordered_json& timings);
+
+/// Everything measured on a mesh, by the same code for every command.
+struct Assessment {
+  MeshQuality quality;
+  std::vector<double> exact_volume;  ///< per region: the exact PLC volume [m^3]
+  ConformityTolerance tolerance;
+  Conformity conformity;
+  MeshExactness exactness;
+  bool exact_mesher = true;                  ///< the mesher keeps the PLC (TetGen): exactness is a verdict
+  std::vector<SurfaceFidelity> fidelity;     ///< when asked for (CGAL; compare)
+  std::optional<WrongSignEdges> wrong_sign;  ///< for an isotropic unit K, when asked for
+  size_t slivers = 0;                        ///< tets with a dihedral angle below 5 degrees
+  double max_hausdorff() const;
+};
+struct AssessOptions {
+  bool fidelity = false;
+  bool wrong_sign_edges = false;
+};
+/// `plc`: the PLC the mesh was made from (its exact volumes, its facets for the conformity).
+Assessment assess(const MesherRun& run, const Plc& plc, const Model& m, const AssessOptions& what,
+                  nlohmann::ordered_json* timings = nullptr);
+
+/// The CVFEM wrong-sign edges of a mesh for an isotropic unit permeability (a property of the mesh).
+WrongSignEdges isotropic_wrong_sign_edges(const TetMesh& mesh);
 
 }  // namespace app
 }  // namespace sbrm

@@ -10,11 +10,12 @@ double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-int report_invalid(const InvalidInput& e, const std::string& path, const char* command) {
+int report_invalid(const InvalidInput& e, const std::string& path, const char* command,
+                   const std::string& written) {
   for (const auto& d : e.diagnostics()) std::cerr << "error: " << d.str() << "\n";
   const size_t n = e.diagnostics().size();
   std::cerr << fmt::format("sbrm {}: {} problem{} in {}{}\n", command, n, n == 1 ? "" : "s", path,
-                           std::string_view(command) == "check" ? "" : "; nothing was written");
+                           std::string_view(command) == "check" ? std::string() : "; " + written);
   return 1;
 }
 
@@ -27,6 +28,16 @@ void print_model_line(const Model& m) {
   std::cout << fmt::format("  model     {}: {} curves, {} patches, {} regions, {} wells; box {}\n",
                            m.name.empty() ? "(unnamed)" : m.name, m.curves.size(), m.patches.size(),
                            m.regions.size(), m.wells.size(), box_text(m.box));
+}
+
+RegionProperties region_properties(const Model& m) {
+  RegionProperties props;
+  for (const auto& r : m.regions) {
+    props.kh_md.push_back(r.kh_md);
+    props.kv_md.push_back(r.kh_md * r.kv_kh);
+    props.porosity.push_back(r.porosity);
+  }
+  return props;
 }
 
 SurfaceStages surface_stages(const Model& m, nlohmann::ordered_json& timings) {
@@ -47,7 +58,8 @@ SurfaceStages surface_stages(const Model& m, nlohmann::ordered_json& timings) {
 }
 
 // PLC problems as errors, located at the first patch involved (its line in the model file).
-int report_plc_problems(const Model& m, const SurfaceStages& st, const char* command) {
+int report_plc_problems(const Model& m, const SurfaceStages& st, const char* command,
+                        const std::string& written) {
   for (const auto& p : st.check.problems) {
     SourceLocation where{m.file, 0, 0};
     for (int s : p.surfaces)
@@ -60,7 +72,7 @@ int report_plc_problems(const Model& m, const SurfaceStages& st, const char* com
   std::cerr << fmt::format("sbrm {}: the PLC of {} fails its check: {} problem{}{}\n", command, m.file,
                            st.check.num_problems_found + st.plc.problems.size(),
                            st.check.num_problems_found + st.plc.problems.size() == 1 ? "" : "s",
-                           std::string_view(command) == "check" ? "" : "; nothing was written");
+                           std::string_view(command) == "check" ? std::string() : "; " + written);
   return 1;
 }
 

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "core/io/tet_mesh_writers.hpp"
 #include "core/model.hpp"
 #include "meshing/curve_sampling.hpp"
 #include "meshing/plc.hpp"
@@ -20,9 +21,12 @@ using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0);
 
 /// Prints every diagnostic as "error: ..." and a closing line; returns 1.
-int report_invalid(const InvalidInput& e, const std::string& path, const char* command);
+int report_invalid(const InvalidInput& e, const std::string& path, const char* command,
+                   const std::string& written = "nothing was written");
 std::string box_text(const BBox3& b);
 void print_model_line(const Model& m);
+/// The regions' permeabilities and porosities, per region, for the mesh writers.
+RegionProperties region_properties(const Model& m);
 
 struct SurfaceStages {
   CurveSampling sampling;
@@ -34,7 +38,8 @@ struct SurfaceStages {
 /// Sampling, surface mesh, PLC and its check, each timed into `timings`.
 SurfaceStages surface_stages(const Model& m, nlohmann::ordered_json& timings);
 /// PLC problems as errors located at the first patch involved; returns 1.
-int report_plc_problems(const Model& m, const SurfaceStages& st, const char* command);
+int report_plc_problems(const Model& m, const SurfaceStages& st, const char* command,
+                        const std::string& written = "nothing was written");
 nlohmann::ordered_json plc_json(const SurfaceStages& st);
 void print_plc_lines(const SurfaceStages& st);
 

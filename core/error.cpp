@@ -27,6 +27,41 @@ static std::string join(const std::vector<Diagnostic>& d) {
   return s;
 }
 
+namespace {
+constexpr FailureKind kAllKinds[] = {FailureKind::InvalidInput, FailureKind::PlcCheck,
+                                     FailureKind::Mesher,       FailureKind::MesherTimeLimit,
+                                     FailureKind::BadMesh,      FailureKind::OutOfMemory,
+                                     FailureKind::NotConverged, FailureKind::Internal};
+}  // namespace
+
+const char* to_string(FailureKind k) {
+  switch (k) {
+    case FailureKind::InvalidInput:
+      return "invalid_input";
+    case FailureKind::PlcCheck:
+      return "plc_check";
+    case FailureKind::Mesher:
+      return "mesher";
+    case FailureKind::MesherTimeLimit:
+      return "mesher_time_limit";
+    case FailureKind::BadMesh:
+      return "bad_mesh";
+    case FailureKind::OutOfMemory:
+      return "out_of_memory";
+    case FailureKind::NotConverged:
+      return "not_converged";
+    case FailureKind::Internal:
+      break;
+  }
+  return "internal";
+}
+
+std::optional<FailureKind> parse_failure_kind(std::string_view s) {
+  for (FailureKind k : kAllKinds)
+    if (s == to_string(k)) return k;
+  return std::nullopt;
+}
+
 InvalidInput::InvalidInput(const std::string& what) : Error(what), diags_{{{}, {}, what}} {}
 InvalidInput::InvalidInput(std::vector<Diagnostic> diags) : Error(join(diags)), diags_(std::move(diags)) {}
 

@@ -2,9 +2,11 @@
 /// \file error.hpp
 /// Exception types and always-on checks. Every message says what is wrong and what was expected.
 
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace sbrm {
@@ -42,10 +44,39 @@ class InvalidInput : public Error {
   std::vector<Diagnostic> diags_;
 };
 
-/// A mesher could not produce a mesh of a valid input.
+/// The kinds of failure a run reports: report.json's `error.kind` (spelled by to_string) and what
+/// `sbrm batch` turns into a run status. Every failing stage writes one (see apps/failure.hpp).
+enum class FailureKind {
+  InvalidInput,     ///< the model file (or another input) is invalid
+  PlcCheck,         ///< a valid model whose PLC fails the exact check
+  Mesher,           ///< the mesher failed: its error code, or the signal it crashed with
+  MesherTimeLimit,  ///< the mesher's own time limit (mesh.tetgen.time_limit, mesh.cgal.time_limit)
+  BadMesh,          ///< the mesher returned a mesh that breaks the model (no region, no tets)
+  OutOfMemory,      ///< an allocation failed (in sbrm or in the mesher)
+  NotConverged,     ///< an iterative method did not converge
+  Internal,         ///< anything else: a bug, an unwritable folder
+};
+/// "invalid_input", "plc_check", "mesher", "mesher_time_limit", "bad_mesh", "out_of_memory",
+/// "not_converged", "internal".
+const char* to_string(FailureKind k);
+/// The inverse of to_string; std::nullopt for any other text.
+std::optional<FailureKind> parse_failure_kind(std::string_view s);
+
+/// A mesher could not produce a mesh of a valid input. Carries the failure's kind, the mesher's own
+/// error code (TetGen's terminatetetgen() code; 0 when it gave none) and the signal a crashed mesher
+/// process ended with (0 when it did not crash), so that callers decide on values, not on text.
 class MeshingFailed : public Error {
  public:
-  using Error::Error;
+  explicit MeshingFailed(const std::string& what, FailureKind kind = FailureKind::Mesher, int code = 0,
+                         int signal = 0)
+      : Error(what), kind_(kind), code_(code), signal_(signal) {}
+  FailureKind kind() const { return kind_; }
+  int code() const { return code_; }
+  int signal() const { return signal_; }
+
+ private:
+  FailureKind kind_;
+  int code_, signal_;
 };
 
 /// An iterative method did not converge.

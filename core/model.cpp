@@ -18,4 +18,29 @@ double Model::edge_length() const {
 
 double Model::well_spacing() const { return mesh.well_spacing > 0 ? mesh.well_spacing : 0.5 * edge_length(); }
 
+const char* to_string(PatchRole r) {
+  switch (r) {
+    case PatchRole::Top:
+      return "top";
+    case PatchRole::Bottom:
+      return "bottom";
+    case PatchRole::Horizon:
+      return "horizon";
+    case PatchRole::Fault:
+      return "fault";
+    case PatchRole::Other:
+      return "other";
+    case PatchRole::Unspecified:
+      break;
+  }
+  return "";
+}
+
+std::optional<PatchRole> parse_patch_role(std::string_view s) {
+  for (PatchRole r :
+       {PatchRole::Top, PatchRole::Bottom, PatchRole::Horizon, PatchRole::Fault, PatchRole::Other})
+    if (s == to_string(r)) return r;
+  return std::nullopt;
+}
+
 }  // namespace sbrm

@@ -11,6 +11,7 @@
 
 #include "core/coons_patch.hpp"
 #include "core/error.hpp"
+#include "core/mesh_options.hpp"
 #include "core/nurbs_curve.hpp"
 
 namespace sbrm {
@@ -22,10 +23,17 @@ struct CurveDef {
   SourceLocation where;
 };
 
+/// What a patch is in the model (documentation for the user; the geometry does not depend on it).
+enum class PatchRole { Unspecified, Top, Bottom, Horizon, Fault, Other };
+/// "" (unspecified), "top", "bottom", "horizon", "fault", "other": the model file's spelling.
+const char* to_string(PatchRole r);
+/// The inverse of to_string for the five named roles; std::nullopt for any other text.
+std::optional<PatchRole> parse_patch_role(std::string_view s);
+
 struct PatchDef {
   std::string name;
-  std::array<Index, 4> curves{};           ///< curve indices in the order (v=0, v=1, u=0, u=1)
-  std::string role;                        ///< top | bottom | horizon | fault | other
+  std::array<Index, 4> curves{};  ///< curve indices in the order (v=0, v=1, u=0, u=1)
+  PatchRole role = PatchRole::Unspecified;
   std::optional<std::array<int, 2>> grid;  ///< points along u and v, if the file fixes them
   CoonsPatch patch;                        ///< built and corner-checked by the parser
   SourceLocation where;
@@ -50,44 +58,6 @@ struct WellDef {
   std::optional<NurbsCurve> curve;  ///< trajectory as a NURBS curve
   double pressure_bar = 0;          ///< Dirichlet bottom-hole pressure [bar]
   SourceLocation where;
-};
-
-enum class CurveSamplingRule { ArcLength, Parameter };
-
-/// Options of the TetGen run (switches in meshing/tetgen_backend.cpp).
-struct TetgenMeshOptions {
-  bool quality = true;        ///< -q
-  double radius_edge = 1.5;   ///< -q<r>: maximum radius-edge ratio (> 1)
-  double min_dihedral = 10;   ///< -q<r>/<d>: minimum dihedral angle [degrees]
-  double max_volume = 0;      ///< -a<V>: global maximum tet volume [m^3]; 0 = none
-  bool keep_surface = false;  ///< -Y: no Steiner points on the surfaces
-  double time_limit_s = 600;  ///< stop TetGen after this long [s]
-};
-
-/// CGAL Mesh_3 criteria and optimisers (the cross-validation mesher). Sizes of 0 mean "derived
-/// from the target edge length": facet and cell size = target edge length, facet distance = 1/20 of it.
-struct CgalMeshOptions {
-  double facet_size = 0;        ///< [m] upper bound of the surface Delaunay balls' radii
-  double facet_distance = 0;    ///< [m] upper bound of the distance from facet circumcentres to the surface
-  double facet_angle = 25;      ///< [degrees] lower bound of the surface triangles' angles (<= 30)
-  double cell_size = 0;         ///< [m] upper bound of the tets' circumradii
-  double cell_radius_edge = 3;  ///< upper bound of the tets' radius-edge ratio (>= 2 guaranteed)
-  double edge_size = 0;         ///< [m] protecting balls along the features; 0 = facet size
-  bool odt = false, lloyd = false, perturb = true, exude = true;  ///< optimisers (CGAL's defaults)
-  double time_limit_s = 600;                                      ///< stop the CGAL run after this long [s]
-  unsigned seed = 0;      ///< CGAL's random generator: the same seed repeats a run exactly
-  bool parallel = false;  ///< TBB parallel meshing where built (the result then varies between runs)
-};
-
-struct MeshOptions {
-  double target_edge_length = 0;  ///< [m]; 0 = automatic (1/20 of the longest box side)
-  double tolerance = 1e-3;        ///< points closer than this are the same point [m]
-  CurveSamplingRule sampling = CurveSamplingRule::ArcLength;  ///< where curve samples go
-  TetgenMeshOptions tetgen;
-  CgalMeshOptions cgal;
-  double well_spacing = 0;   ///< node spacing along wells [m]; 0 = target edge length / 2
-  double well_size = 0;      ///< target edge length at the wells [m]; 0 = the well spacing
-  double well_growth = 0.5;  ///< growth of the target edge length per metre away from a well [-]
 };
 
 struct SimulationOptions {

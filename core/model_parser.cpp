@@ -555,7 +555,7 @@ class Parser {
           if (e["role"].IsDefined()) {
             auto r = choice(e["role"], obj, "role", {"top", "bottom", "horizon", "fault", "other"});
             if (r)
-              pd.role = *r;
+              pd.role = *parse_patch_role(*r);
             else
               ok = false;
           }

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "core/coons_patch.hpp"
 #include "core/vec3.hpp"
 
 namespace sbrm {
@@ -27,6 +28,7 @@ struct SurfaceMesh {
   std::vector<int> tri_surface;                  ///< size num_tris: surface id
   std::vector<SurfaceInfo> surfaces;             ///< patches first (surface id = patch index), then the sides
   std::vector<std::vector<Index>> curve_points;  ///< per model curve: the point ids of its samples
+  std::vector<StructuredGrid> patch_grids;       ///< per patch: its structured grid (sbrm build writes them)
   size_t num_steiner_side_points = 0;            ///< points the side triangulations added inside the sides
 };
 

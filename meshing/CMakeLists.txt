@@ -14,7 +14,9 @@ add_library(sbrm_meshing
   wells.cpp
   conformity.cpp
   tetgen_backend.cpp  # TetGen: the only file that includes tetgen.h
-  child_process.cpp   # forked guard for the mesher calls
+  child_process.cpp   # forked guard for the mesher calls, and the one codec of their replies
+  face_labels.cpp     # boundary-face labels spread across shared edges (the CGAL meshes)
+  well_snapping.cpp   # CGAL kd-tree: well nodes to the nearest mesh nodes (the CGAL meshes)
   surface_fidelity.cpp  # CGAL AABB trees: Hausdorff distances mesh faces <-> surfaces
 )
 add_library(sbrm::meshing ALIAS sbrm_meshing)
@@ -22,18 +24,19 @@ find_package(Threads REQUIRED)
 target_link_libraries(sbrm_meshing PUBLIC sbrm::core PRIVATE CGAL::CGAL Threads::Threads ${TETGEN_LIBRARY} sbrm_warnings)
 target_include_directories(sbrm_meshing PRIVATE ${TETGEN_INCLUDE_DIR})
 
-# CGAL Mesh_3: the cross-validation mesher (sbrm mesh --mesher cgal, sbrm compare), one TU.
+# CGAL Mesh_3: the cross-validation mesher (sbrm mesh --mesher cgal, sbrm compare), one TU of
+# ~100 s in a library of its own: it includes only core/mesh_options.hpp, core/tet_mesh.hpp and
+# meshing/plc.hpp of ours, so a change to the model or to the rest of meshing does not rebuild it.
 if(SBRM_WITH_CGAL_MESH3)
-  target_sources(sbrm_meshing PRIVATE cgal_mesh3_backend.cpp)
+  add_library(sbrm_cgal_mesh3 STATIC cgal_mesh3_backend.cpp)
+  add_library(sbrm::cgal_mesh3 ALIAS sbrm_cgal_mesh3)
+  target_link_libraries(sbrm_cgal_mesh3 PUBLIC sbrm::meshing PRIVATE CGAL::CGAL sbrm_warnings)
   target_compile_definitions(sbrm_meshing PUBLIC SBRM_WITH_CGAL_MESH3=1)
-  set_source_files_properties(cgal_mesh3_backend.cpp PROPERTIES COMPILE_OPTIONS "-Wno-shadow;-Wno-pedantic")
   if(SBRM_CGAL_TBB)
     find_package(TBB)
     if(TBB_FOUND)
       include(CGAL_TBB_support)
-      target_link_libraries(sbrm_meshing PRIVATE CGAL::TBB_support)
+      target_link_libraries(sbrm_cgal_mesh3 PRIVATE CGAL::TBB_support)
     endif()
   endif()
 endif()
-# CGAL's own headers trip -Wshadow/-Wpedantic; keep our warnings on our code only.
-set_source_files_properties(cdt2.cpp plc_check.cpp tetgen_backend.cpp surface_fidelity.cpp PROPERTIES COMPILE_OPTIONS "-Wno-shadow;-Wno-pedantic")

@@ -25,10 +25,12 @@
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <new>
 #include <unordered_map>
 
 #include "core/error.hpp"
 #include "meshing/child_process.hpp"
+#include "meshing/face_labels.hpp"
 
 namespace sbrm {
 
@@ -118,6 +120,84 @@ Patches make_patches(const Plc& plc) {
   return p;
 }
 
+// In the child: the complex as our TetMesh (regions, positive tets, faces labelled by surface) and
+// its counts: patches, restricted facets off the cells' boundary, boundary faces labelled by
+// neighbours, boundary faces left unlabelled.
+template <class C3t3>
+std::pair<TetMesh, std::vector<std::int64_t>> to_tet_mesh(const C3t3& c3t3, const Plc& plc,
+                                                          const std::vector<int>& patch_surface,
+                                                          std::size_t patches) {
+  using Tr = typename C3t3::Triangulation;
+  const Tr& tr = c3t3.triangulation();
+  TetMesh m;
+  std::unordered_map<typename Tr::Vertex_handle, Index, CGAL::Handle_hash_function> id;
+  auto index = [&](typename Tr::Vertex_handle v) {
+    auto [it, fresh] = id.emplace(v, static_cast<Index>(id.size()));
+    if (fresh) {
+      const auto q = tr.geom_traits().construct_point_3_object()(tr.point(v));
+      m.points.push_back({CGAL::to_double(q.x()), CGAL::to_double(q.y()), CGAL::to_double(q.z())});
+    }
+    return it->second;
+  };
+  const int nr = static_cast<int>(plc.region_names.size());
+  for (auto c = c3t3.cells_in_complex_begin(); c != c3t3.cells_in_complex_end(); ++c) {
+    std::array<Index, 4> v{};
+    for (int k = 0; k < 4; ++k) v[k] = index(c->vertex(k));
+    const int region = static_cast<int>(c3t3.subdomain_index(c)) - 1;
+    if (region < 0 || region >= nr)
+      throw MeshingFailed(fmt::format("CGAL Mesh_3 returned tet {} in subdomain {}, which is no region",
+                                      m.tets.size(), region + 1),
+                          FailureKind::BadMesh);
+    m.tets.push_back(v);
+    m.tet_region.push_back(region);
+  }
+  for (auto& v : m.tets)
+    if (tet_volume(m.points[v[0]], m.points[v[1]], m.points[v[2]], m.points[v[3]]) < 0) std::swap(v[2], v[3]);
+  // The model surfaces in the mesh are the faces between cells of different subdomains (or a cell
+  // and the outside): the boundary of the cells, which the volumes and the control volumes see.
+  // Mesh_3's restricted facets (facets_in_complex) carry the patch ids, but near sharp features
+  // they need not coincide with that boundary (seen: restricted facets overlapping on a box side).
+  // So every boundary face takes its restricted facet's surface where it is one, else the surface
+  // of a neighbouring boundary face with the same two subdomains (spread_face_labels).
+  using Cell = typename Tr::Cell_handle;
+  std::vector<std::array<std::int64_t, 3>> faces;
+  std::vector<std::array<int, 2>> sides;
+  std::vector<int> labels;
+  std::int64_t restricted = 0;
+  for (auto c = c3t3.cells_in_complex_begin(); c != c3t3.cells_in_complex_end(); ++c) {
+    const Cell ch = c;
+    const int si = static_cast<int>(c3t3.subdomain_index(ch));
+    for (int i = 0; i < 4; ++i) {
+      const Cell nb = ch->neighbor(i);
+      const int sn = c3t3.is_in_complex(nb) ? static_cast<int>(c3t3.subdomain_index(nb)) : 0;
+      if (si == sn || (sn != 0 && !(ch < nb))) continue;  // not a surface, or the other cell lists it
+      std::array<std::int64_t, 3> v{};
+      for (int k = 1; k <= 3; ++k) v[k - 1] = index(ch->vertex((i + k) & 3));
+      int label = kUnlabelled;
+      if (const typename C3t3::Facet f(ch, i); c3t3.is_in_complex(f)) {
+        const auto patch = static_cast<size_t>(c3t3.surface_patch_index(f));
+        if (patch < patch_surface.size()) label = patch_surface[patch];
+        ++restricted;
+      }
+      faces.push_back(v);
+      sides.push_back({std::min(si, sn), std::max(si, sn)});
+      labels.push_back(label);
+    }
+  }
+  const FaceLabelSpread spread = spread_face_labels(faces, sides, labels);
+  for (size_t f = 0; f < faces.size(); ++f) {
+    if (labels[f] < 0) continue;
+    m.faces.push_back(
+        {static_cast<Index>(faces[f][0]), static_cast<Index>(faces[f][1]), static_cast<Index>(faces[f][2])});
+    m.face_surface.push_back(labels[f]);
+  }
+  m.point_well.assign(m.points.size(), kNone);
+  const auto in_complex = static_cast<std::int64_t>(c3t3.number_of_facets_in_complex());
+  return {std::move(m),
+          {static_cast<std::int64_t>(patches), in_complex - restricted, spread.labelled_by_neighbours,
+           spread.unlabelled}};
+}
+
 template <class Concurrency>
 void mesh_and_send(PipeWriter& w, const Plc& plc, const CgalMeshOptions& o, const CgalCriteria& cr) {
   using Tr = typename CGAL::Mesh_triangulation_3<Domain, CGAL::Default, Concurrency>::type;
@@ -157,99 +237,8 @@ void mesh_and_send(PipeWriter& w, const Plc& plc, const CgalMeshOptions& o, cons
   if (o.perturb) CGAL::perturb_mesh_3(c3t3, domain, params::time_limit = left());
   if (o.exude) CGAL::exude_mesh_3(c3t3, params::time_limit = left());
 
-  const Tr& tr = c3t3.triangulation();
-  std::unordered_map<typename Tr::Vertex_handle, std::int64_t, CGAL::Handle_hash_function> id;
-  std::vector<double> xyz;
-  auto index = [&](typename Tr::Vertex_handle v) {
-    auto [it, fresh] = id.emplace(v, static_cast<std::int64_t>(id.size()));
-    if (fresh) {
-      const auto q = tr.geom_traits().construct_point_3_object()(tr.point(v));
-      xyz.insert(xyz.end(), {CGAL::to_double(q.x()), CGAL::to_double(q.y()), CGAL::to_double(q.z())});
-    }
-    return it->second;
-  };
-  std::vector<std::int64_t> tets, faces;
-  std::vector<std::int32_t> regions, surfaces;
-  for (auto c = c3t3.cells_in_complex_begin(); c != c3t3.cells_in_complex_end(); ++c) {
-    for (int k = 0; k < 4; ++k) tets.push_back(index(c->vertex(k)));
-    regions.push_back(static_cast<std::int32_t>(c3t3.subdomain_index(c)) - 1);
-  }
-  // The model surfaces in the mesh are the faces between cells of different subdomains (or a cell
-  // and the outside): the boundary of the cells, which the volumes and the control volumes see.
-  // Mesh_3's restricted facets (facets_in_complex) carry the patch ids, but near sharp features
-  // they need not coincide with that boundary (seen: restricted facets overlapping on a box side).
-  // So every boundary face takes its restricted facet's surface where it is one, else the surface
-  // of a neighbouring boundary face with the same two subdomains (across a shared edge).
-  using Cell = typename Tr::Cell_handle;
-  std::vector<std::array<int, 2>> sides;  // subdomains on the two sides, ordered
-  std::map<std::pair<std::int64_t, std::int64_t>, std::vector<size_t>> edge_faces;
-  size_t restricted = 0;
-  for (auto c = c3t3.cells_in_complex_begin(); c != c3t3.cells_in_complex_end(); ++c) {
-    const Cell ch = c;
-    const int si = static_cast<int>(c3t3.subdomain_index(ch));
-    for (int i = 0; i < 4; ++i) {
-      const Cell nb = ch->neighbor(i);
-      const int sn = c3t3.is_in_complex(nb) ? static_cast<int>(c3t3.subdomain_index(nb)) : 0;
-      if (si == sn || (sn != 0 && !(ch < nb))) continue;  // not a surface, or the other cell lists it
-      const size_t id = surfaces.size();
-      std::array<std::int64_t, 3> v{};
-      for (int k = 1; k <= 3; ++k) v[k - 1] = index(ch->vertex((i + k) & 3));
-      faces.insert(faces.end(), v.begin(), v.end());
-      int surface = -2;
-      if (const typename C3t3::Facet f(ch, i); c3t3.is_in_complex(f)) {
-        const auto patch = static_cast<size_t>(c3t3.surface_patch_index(f));
-        if (patch < patch_surface.size()) surface = patch_surface[patch];
-        ++restricted;
-      }
-      surfaces.push_back(surface);
-      sides.push_back({std::min(si, sn), std::max(si, sn)});
-      for (int k = 0; k < 3; ++k)
-        edge_faces[{std::min(v[k], v[(k + 1) % 3]), std::max(v[k], v[(k + 1) % 3])}].push_back(id);
-    }
-  }
-  std::vector<size_t> todo;
-  for (size_t f = 0; f < surfaces.size(); ++f)
-    if (surfaces[f] >= 0) todo.push_back(f);
-  while (!todo.empty()) {
-    const size_t f = todo.back();
-    todo.pop_back();
-    for (int k = 0; k < 3; ++k) {
-      const std::int64_t a = faces[3 * f + k], b = faces[3 * f + (k + 1) % 3];
-      for (size_t g : edge_faces[{std::min(a, b), std::max(a, b)}])
-        if (surfaces[g] == -2 && sides[g] == sides[f]) {
-          surfaces[g] = surfaces[f];
-          todo.push_back(g);
-        }
-    }
-  }
-  std::int64_t unlabelled = 0;
-  for (auto& sf : surfaces)
-    if (sf == -2) {
-      sf = -1;
-      ++unlabelled;
-    }
-  const auto in_complex = static_cast<std::int64_t>(c3t3.number_of_facets_in_complex());
-  w.value<std::int32_t>(0);
-  w.value<std::int32_t>(static_cast<std::int32_t>(p.polyhedra.size()));
-  w.value<std::int64_t>(in_complex -
-                        static_cast<std::int64_t>(restricted));  // restricted facets off the boundary
-  w.value<std::int64_t>(
-      static_cast<std::int64_t>(surfaces.size() - restricted));  // boundary faces labelled by neighbours
-  w.value<std::int64_t>(unlabelled);
-  w.value<std::int64_t>(static_cast<std::int64_t>(xyz.size() / 3));
-  w.bytes(xyz.data(), xyz.size() * sizeof(double));
-  w.value<std::int64_t>(static_cast<std::int64_t>(regions.size()));
-  w.bytes(tets.data(), tets.size() * sizeof(std::int64_t));
-  w.bytes(regions.data(), regions.size() * sizeof(std::int32_t));
-  w.value<std::int64_t>(static_cast<std::int64_t>(surfaces.size()));
-  w.bytes(faces.data(), faces.size() * sizeof(std::int64_t));
-  w.bytes(surfaces.data(), surfaces.size() * sizeof(std::int32_t));
-}
-
-void send_error(PipeWriter& w, const std::string& m) {
-  w.value<std::int32_t>(-2);
-  w.value<std::int64_t>(static_cast<std::int64_t>(m.size()));
-  w.bytes(m.data(), m.size());
+  const auto [mesh, counts] = to_tet_mesh(c3t3, plc, patch_surface, p.polyhedra.size());
+  send_mesh(w, mesh, counts);
 }
 
 }  // namespace
@@ -278,8 +267,12 @@ CgalRun cgal_mesh(const Plc& plc, const CgalMeshOptions& o, double target_edge_l
           }
 #endif
           mesh_and_send<CGAL::Sequential_tag>(w, plc, o, cr);
+        } catch (const MeshingFailed& e) {
+          send_failure(w, e.kind(), e.code(), e.what());
+        } catch (const std::bad_alloc&) {
+          send_failure(w, FailureKind::OutOfMemory, 0, "out of memory");
         } catch (const std::exception& e) {
-          send_error(w, e.what());
+          send_failure(w, FailureKind::Mesher, 0, e.what());
         }
       },
       o.time_limit_s, "CGAL Mesh_3");
@@ -291,61 +284,36 @@ CgalRun cgal_mesh(const Plc& plc, const CgalMeshOptions& o, double target_edge_l
         fmt::format("CGAL Mesh_3 did not finish within the time limit of {:g} s ({}); Mesh_3 can run "
                     "very long near thin wedges and on patches that are not exactly conformal: raise "
                     "mesh.cgal.time_limit, coarsen the criteria or raise edge_size",
-                    o.time_limit_s, run.description));
+                    o.time_limit_s, run.description),
+        FailureKind::MesherTimeLimit);
   if (child.signal != 0)
     throw MeshingFailed(fmt::format("CGAL Mesh_3 stopped with signal {} ({}) while meshing ({}){}",
-                                    child.signal, strsignal(child.signal), run.description, tail));
-  if (child.message.size() < sizeof(std::int32_t))
+                                    child.signal, strsignal(child.signal), run.description, tail),
+                        FailureKind::Mesher, 0, child.signal);
+  if (child.message.empty())
     throw MeshingFailed(fmt::format("the CGAL Mesh_3 process ended without a result (exit status {}){}",
-                                    child.exit_status, tail));
-  PipeReader r{child.message};
-  if (r.value<std::int32_t>() != 0) {
-    std::string text(static_cast<size_t>(r.value<std::int64_t>()), '\0');
-    if (!text.empty()) r.bytes(text.data(), text.size());
-    throw MeshingFailed(fmt::format("CGAL Mesh_3 failed: {}{}", text, tail));
-  }
-  run.patches = r.value<std::int32_t>();
-  run.restricted_facets_off_boundary = r.value<std::int64_t>();
-  run.faces_labelled_by_neighbours = r.value<std::int64_t>();
-  run.faces_unlabelled = r.value<std::int64_t>();
-  TetMesh& m = run.mesh;
-  const auto np = r.value<std::int64_t>();
-  std::vector<double> xyz(static_cast<size_t>(3 * np));
-  r.bytes(xyz.data(), xyz.size() * sizeof(double));
-  const auto nt = r.value<std::int64_t>();
-  std::vector<std::int64_t> tets(static_cast<size_t>(4 * nt));
-  std::vector<std::int32_t> regions(static_cast<size_t>(nt));
-  r.bytes(tets.data(), tets.size() * sizeof(std::int64_t));
-  r.bytes(regions.data(), regions.size() * sizeof(std::int32_t));
-  const auto nf = r.value<std::int64_t>();
-  std::vector<std::int64_t> faces(static_cast<size_t>(3 * nf));
-  std::vector<std::int32_t> surfaces(static_cast<size_t>(nf));
-  r.bytes(faces.data(), faces.size() * sizeof(std::int64_t));
-  r.bytes(surfaces.data(), surfaces.size() * sizeof(std::int32_t));
-  if (nt == 0)
+                                    child.exit_status, tail),
+                        FailureKind::Internal);
+  MesherReply reply = decode_reply(child.message);
+  if (!reply.ok)
+    throw MeshingFailed(fmt::format("CGAL Mesh_3 failed: {}{}", reply.message, tail), reply.kind, reply.code);
+  SBRM_CHECK(reply.counts.size() == 4, "the CGAL Mesh_3 process sent " << reply.counts.size() << " counts");
+  run.patches = static_cast<int>(reply.counts[0]);
+  run.restricted_facets_off_boundary = reply.counts[1];
+  run.faces_labelled_by_neighbours = reply.counts[2];
+  run.faces_unlabelled = reply.counts[3];
+  if (reply.mesh.tets.empty())
     throw MeshingFailed(fmt::format("CGAL Mesh_3 returned no tetrahedra ({}): are the seeds' regions closed?",
-                                    run.description));
-  m.points.resize(static_cast<size_t>(np));
-  for (std::int64_t i = 0; i < np; ++i) m.points[i] = {xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]};
-  m.tets.resize(static_cast<size_t>(nt));
-  m.tet_region.resize(static_cast<size_t>(nt));
-  const int nr = static_cast<int>(plc.region_names.size());
-  for (std::int64_t t = 0; t < nt; ++t) {
-    auto& v = m.tets[t];
-    for (int k = 0; k < 4; ++k) v[k] = static_cast<Index>(tets[4 * t + k]);
-    if (regions[t] < 0 || regions[t] >= nr)
-      throw MeshingFailed(
-          fmt::format("CGAL Mesh_3 returned tet {} in subdomain {}, which is no region", t, regions[t] + 1));
-    m.tet_region[t] = regions[t];
-    if (tet_volume(m.points[v[0]], m.points[v[1]], m.points[v[2]], m.points[v[3]]) < 0) std::swap(v[2], v[3]);
-  }
-  for (std::int64_t f = 0; f < nf; ++f) {
-    if (surfaces[f] < 0) continue;
-    m.faces.push_back({static_cast<Index>(faces[3 * f]), static_cast<Index>(faces[3 * f + 1]),
-                       static_cast<Index>(faces[3 * f + 2])});
-    m.face_surface.push_back(surfaces[f]);
-  }
-  m.point_well.assign(m.points.size(), kNone);
+                                    run.description),
+                        FailureKind::BadMesh);
+  if (run.faces_unlabelled > 0)
+    throw MeshingFailed(
+        fmt::format("CGAL Mesh_3 left {} faces between regions that no model surface reaches; "
+                    "the mesh does not follow the model's surfaces there",
+                    run.faces_unlabelled),
+        FailureKind::BadMesh);
+  TetMesh& m = run.mesh;
+  m = std::move(reply.mesh);
   m.region_names = plc.region_names;
   for (const auto& s : plc.surfaces) m.surface_names.push_back(s.name);
   return run;

@@ -7,7 +7,7 @@
 
 #include <string>
 
-#include "core/model.hpp"
+#include "core/mesh_options.hpp"
 #include "core/tet_mesh.hpp"
 #include "meshing/plc.hpp"
 

@@ -30,6 +30,104 @@ void PipeWriter::bytes(const void* p, std::size_t n) {
 
 namespace {
 
+constexpr std::int32_t kMeshFrame = 0, kFailureFrame = 1;
+
+template <class T, class U>
+void send_array(PipeWriter& w, const std::vector<U>& v, int per_item) {
+  SBRM_CHECK(sizeof(U) == per_item * sizeof(T), "send_array: item size");
+  w.bytes(v.data(), sizeof(U) * v.size());
+}
+
+// n items of per_item values each, checked against what the message still holds before anything
+// is allocated (no count can overflow or ask for more memory than the message has bytes).
+template <class T>
+std::vector<T> receive_array(PipeReader& r, std::int64_t n, const char* what, int per_item = 1) {
+  SBRM_CHECK(n >= 0 && static_cast<std::size_t>(n) <= (r.s.size() - r.pos) / (sizeof(T) * per_item),
+             "malformed message from the mesher process: " << n << " " << what);
+  std::vector<T> v(static_cast<std::size_t>(n) * per_item);
+  r.bytes(v.data(), v.size() * sizeof(T));
+  return v;
+}
+
+}  // namespace
+
+void send_mesh(PipeWriter& w, const TetMesh& m, const std::vector<std::int64_t>& counts) {
+  static_assert(sizeof(Index) == sizeof(std::int32_t) && sizeof(Vec3) == 3 * sizeof(double));
+  w.value<std::int32_t>(kMeshFrame);
+  w.value<std::int64_t>(static_cast<std::int64_t>(m.points.size()));
+  send_array<double>(w, m.points, 3);
+  w.value<std::int64_t>(static_cast<std::int64_t>(m.tets.size()));
+  send_array<std::int32_t>(w, m.tets, 4);
+  send_array<std::int32_t>(w, m.tet_region, 1);
+  w.value<std::int64_t>(static_cast<std::int64_t>(m.faces.size()));
+  send_array<std::int32_t>(w, m.faces, 3);
+  send_array<std::int32_t>(w, m.face_surface, 1);
+  std::vector<std::int32_t> wells(m.points.size(), kNone);
+  for (std::size_t i = 0; i < m.point_well.size() && i < wells.size(); ++i) wells[i] = m.point_well[i];
+  send_array<std::int32_t>(w, wells, 1);
+  w.value<std::int64_t>(static_cast<std::int64_t>(counts.size()));
+  send_array<std::int64_t>(w, counts, 1);
+}
+
+std::string encode_failure(FailureKind kind, int code, std::string_view message) {
+  std::string s;
+  auto put = [&](const auto& v) { s.append(reinterpret_cast<const char*>(&v), sizeof v); };
+  put(kFailureFrame);
+  put(static_cast<std::int32_t>(kind));
+  put(static_cast<std::int32_t>(code));
+  put(static_cast<std::int64_t>(message.size()));
+  s.append(message);
+  return s;
+}
+
+void send_failure(PipeWriter& w, FailureKind kind, int code, std::string_view message) {
+  const std::string f = encode_failure(kind, code, message);
+  w.bytes(f.data(), f.size());
+}
+
+MesherReply decode_reply(const std::string& message) {
+  PipeReader r{message};
+  MesherReply out;
+  const auto frame = r.value<std::int32_t>();
+  if (frame == kFailureFrame) {
+    const auto kind = r.value<std::int32_t>();
+    SBRM_CHECK(kind >= 0 && kind <= static_cast<std::int32_t>(FailureKind::Internal),
+               "malformed message from the mesher process: failure kind " << kind);
+    out.kind = static_cast<FailureKind>(kind);
+    out.code = r.value<std::int32_t>();
+    const std::vector<char> text = receive_array<char>(r, r.value<std::int64_t>(), "message bytes");
+    out.message.assign(text.begin(), text.end());
+    return out;
+  }
+  SBRM_CHECK(frame == kMeshFrame, "malformed message from the mesher process: frame " << frame);
+  TetMesh& m = out.mesh;
+  const auto np = r.value<std::int64_t>();
+  const std::vector<double> xyz = receive_array<double>(r, np, "points", 3);
+  m.points.resize(static_cast<std::size_t>(np));
+  for (std::size_t i = 0; i < m.points.size(); ++i)
+    m.points[i] = {xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]};
+  const auto nt = r.value<std::int64_t>();
+  const std::vector<std::int32_t> tets = receive_array<std::int32_t>(r, nt, "tets", 4);
+  m.tets.resize(static_cast<std::size_t>(nt));
+  for (std::size_t t = 0; t < m.tets.size(); ++t)
+    m.tets[t] = {tets[4 * t], tets[4 * t + 1], tets[4 * t + 2], tets[4 * t + 3]};
+  m.tet_region = receive_array<std::int32_t>(r, nt, "tet regions");
+  const auto nf = r.value<std::int64_t>();
+  const std::vector<std::int32_t> faces = receive_array<std::int32_t>(r, nf, "faces", 3);
+  m.faces.resize(static_cast<std::size_t>(nf));
+  for (std::size_t f = 0; f < m.faces.size(); ++f)
+    m.faces[f] = {faces[3 * f], faces[3 * f + 1], faces[3 * f + 2]};
+  m.face_surface = receive_array<std::int32_t>(r, nf, "face surfaces");
+  m.point_well = receive_array<std::int32_t>(r, np, "point wells");
+  out.counts = receive_array<std::int64_t>(r, r.value<std::int64_t>(), "counts");
+  SBRM_CHECK(r.pos == message.size(), "malformed message from the mesher process: "
+                                          << message.size() - r.pos << " bytes after the mesh");
+  out.ok = true;
+  return out;
+}
+
+namespace {
+
 std::string last_lines(FILE* log, std::size_t max_bytes) {
   if (!log) return {};
   std::fflush(log);

@@ -6,11 +6,15 @@
 /// prints goes to a temporary file whose last lines the parent keeps.
 
 #include <cstddef>
+#include <cstdint>
 #include <cstring>
 #include <functional>
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include "core/error.hpp"
+#include "core/tet_mesh.hpp"
 
 namespace sbrm {
 
@@ -41,6 +45,33 @@ struct PipeReader {
     return v;
   }
 };
+
+// The one message a mesher child sends back: a mesh, or a failure. Every integer has a fixed width
+// (int32 indices, int64 counts), so both meshers use the same frame:
+//   int32 0, mesh: int64 np, 3np float64; int64 nt, 4nt int32, nt int32 regions; int64 nf, 3nf int32,
+//                  nf int32 surfaces; np int32 point wells; int64 nc, nc int64 counts
+//   int32 1, failure: int32 kind (FailureKind), int32 code, int64 length, the message's bytes
+
+/// Sends the mesh (points, tets, tet_region, faces, face_surface, point_well; the names stay
+/// with the parent) and the backend's own figures (`counts`).
+void send_mesh(PipeWriter& w, const TetMesh& mesh, const std::vector<std::int64_t>& counts = {});
+/// The failure frame as bytes: written as it is by send_failure, or kept ready for a signal
+/// handler that may not allocate.
+std::string encode_failure(FailureKind kind, int code, std::string_view message);
+void send_failure(PipeWriter& w, FailureKind kind, int code, std::string_view message);
+
+/// What the parent received.
+struct MesherReply {
+  bool ok = false;  ///< a mesh arrived
+  TetMesh mesh;
+  std::vector<std::int64_t> counts;
+  FailureKind kind = FailureKind::Mesher;  ///< a failure: its kind, the mesher's code, the message
+  int code = 0;
+  std::string message;
+};
+/// Decodes a message; throws sbrm::Error when it is truncated or malformed (a child that died
+/// while writing ends with a signal, which the caller reports first).
+MesherReply decode_reply(const std::string& message);
 
 struct ChildRun {
   std::string message;     ///< everything the child wrote to the pipe

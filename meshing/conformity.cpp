@@ -4,6 +4,8 @@
 #include <cmath>
 #include <unordered_map>
 
+#include "core/error.hpp"
+
 namespace sbrm {
 namespace {
 
@@ -120,6 +122,28 @@ Conformity boundary_conformity(const Plc& plc, const TetMesh& mesh, double tol) 
     c.max_area_rel_error = std::max(c.max_area_rel_error, rel);
   }
   return c;
+}
+
+ConformityTolerance conformity_tolerance(double facet_distance, double box_diagonal) {
+  if (facet_distance > 0) return {facet_distance, 5e-3};
+  return {1e-6 * box_diagonal, 1e-9};
+}
+
+MeshExactness mesh_exactness(const std::vector<double>& mesh_volume, const std::vector<double>& exact,
+                             const Conformity& conformity, const ConformityTolerance& tol) {
+  SBRM_REQUIRE(mesh_volume.size() == exact.size(), "mesh_exactness: " << mesh_volume.size()
+                                                                      << " mesh volumes for " << exact.size()
+                                                                      << " regions");
+  MeshExactness e;
+  for (size_t r = 0; r < exact.size(); ++r) {
+    const double rel = exact[r] > 0 ? std::abs(mesh_volume[r] - exact[r]) / exact[r] : 0.0;
+    if (e.worst_region < 0 || rel > e.worst_volume_rel_error) {
+      e.worst_volume_rel_error = rel;
+      e.worst_region = static_cast<int>(r);
+    }
+  }
+  e.conformity_ok = conformity.ok(tol.area_rel);
+  return e;
 }
 
 }  // namespace sbrm

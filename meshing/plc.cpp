@@ -10,6 +10,7 @@
 #include <set>
 #include <string>
 
+#include "core/model.hpp"
 #include "core/union_find.hpp"
 
 namespace sbrm {

@@ -9,10 +9,11 @@
 #include <string>
 #include <vector>
 
-#include "core/model.hpp"
 #include "core/surface_mesh.hpp"
 
 namespace sbrm {
+
+struct Model;
 
 inline constexpr int kOutside = -1;   ///< outside the model's outer boundary
 inline constexpr int kNoRegion = -2;  ///< a closed cell of space that no seed marks

@@ -68,7 +68,7 @@ SurfaceMesh build_surface_mesh(const Model& m, const CurveSampling& s, const Sur
   // curves' point ids; interior points are new.
   for (size_t p = 0; p < m.patches.size(); ++p) {
     sm.surfaces.push_back({m.patches[p].name, SurfaceKind::Patch, static_cast<Index>(p)});
-    const StructuredGrid g = patch_grid(m, s, static_cast<Index>(p));
+    const StructuredGrid& g = sm.patch_grids.emplace_back(patch_grid(m, s, static_cast<Index>(p)));
     std::vector<Index> id(g.points.size());
     for (size_t k = 0; k < g.points.size(); ++k) id[k] = reg.add(g.points[k]);
     auto at = [&](int i, int j) { return id[i + static_cast<size_t>(g.nu) * j]; };

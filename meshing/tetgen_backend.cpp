@@ -62,10 +62,6 @@ std::string tetgen_switches(const TetgenOptions& o, bool sizing, bool regional_v
 
 namespace {
 
-// Child -> parent message: int32 status; status 0: counts and arrays; else code + text.
-using Writer = PipeWriter;
-using Reader = PipeReader;
-
 // Facet markers. TetGen merges adjacent coplanar facets when their markers are equal and
 // retriangulates the union. On the planar box sides that is exact and lets TetGen treat a side as
 // one polygon: marker = surface id + 1. On the curved patches, "nearly coplanar" merging flattens
@@ -134,52 +130,85 @@ void fill_input(tetgenio& in, const Plc& plc, const TetgenExtras& x) {
   }
 }
 
-// In the child: mesh and send the result.
-Writer* g_child_writer = nullptr;
+// In the child: TetGen's output as our TetMesh (regions, surfaces, well points, positive tets), or
+// the reason it is no mesh of this PLC.
+TetMesh to_tet_mesh(const tetgenio& out, const Plc& plc, const TetgenExtras& x) {
+  if (out.numberoftetrahedra == 0) throw MeshingFailed("TetGen returned no tetrahedra", FailureKind::BadMesh);
+  if (out.numberofcorners != 4)
+    throw MeshingFailed(fmt::format("TetGen returned {}-node tets", out.numberofcorners),
+                        FailureKind::BadMesh);
+  const int nattr = out.numberoftetrahedronattributes;
+  if (nattr < 1) throw MeshingFailed("TetGen returned no region attributes (switch A)", FailureKind::BadMesh);
+  TetMesh m;
+  m.points.resize(static_cast<size_t>(out.numberofpoints));
+  for (size_t i = 0; i < m.points.size(); ++i)
+    m.points[i] = {out.pointlist[3 * i], out.pointlist[3 * i + 1], out.pointlist[3 * i + 2]};
+  // Input points keep their indices (the well nodes' indices depend on it).
+  const size_t nin = plc.points.size() + x.points.size();
+  if (m.points.size() < nin)
+    throw MeshingFailed("TetGen returned fewer points than it was given", FailureKind::BadMesh);
+  for (size_t i = 0; i < plc.points.size(); ++i)
+    if (!(m.points[i] == plc.points[i]))
+      throw MeshingFailed(fmt::format("TetGen moved input point {}", i), FailureKind::BadMesh);
+  for (size_t i = 0; i < x.points.size(); ++i)
+    if (!(m.points[plc.points.size() + i] == x.points[i]))
+      throw MeshingFailed(fmt::format("TetGen moved well node {}", i), FailureKind::BadMesh);
+  const size_t nt = static_cast<size_t>(out.numberoftetrahedra);
+  m.tets.resize(nt);
+  m.tet_region.resize(nt);
+  for (size_t t = 0; t < nt; ++t) {
+    const int* c = out.tetrahedronlist + 4 * t;
+    m.tets[t] = {c[0], c[1], c[2], c[3]};
+    const int a = static_cast<int>(std::lround(out.tetrahedronattributelist[nattr * t]));
+    if (a < 1 || a > static_cast<int>(plc.seeds.size()))
+      throw MeshingFailed(
+          fmt::format("TetGen left tet {} in no region (attribute {}); every cell needs a seed", t, a),
+          FailureKind::BadMesh);
+    m.tet_region[t] = a - 1;
+    // TetGen's tets are positively oriented in its own convention det[b-a, c-a, d-a] < 0: make ours > 0.
+    const auto& v = m.tets[t];
+    if (tet_volume(m.points[v[0]], m.points[v[1]], m.points[v[2]], m.points[v[3]]) < 0)
+      std::swap(m.tets[t][2], m.tets[t][3]);
+  }
+  for (int f = 0; f < out.numberoftrifaces; ++f) {
+    const int s = out.trifacemarkerlist ? surface_of_marker(plc, out.trifacemarkerlist[f]) : -1;
+    if (s < 0) continue;  // on no input facet
+    const int* c = out.trifacelist + 3 * f;
+    m.faces.push_back({c[0], c[1], c[2]});
+    m.face_surface.push_back(s);
+  }
+  m.point_well.assign(m.points.size(), kNone);
+  for (size_t i = 0; i < x.points.size(); ++i) m.point_well[plc.points.size() + i] = x.point_well[i];
+  return m;
+}
 
 // In the child, an allocation that fails ends the process with TetGen's own "out of memory" code:
 // TetGen's error path after a failed allocation crashes (see tetgen_mesh), so the failure is
-// reported before TetGen sees it.
-void out_of_memory() {
-  if (g_child_writer) {
-    const std::string m = tetgen_error_meaning(1);
-    g_child_writer->value<std::int32_t>(1);
-    g_child_writer->value<std::int64_t>(static_cast<std::int64_t>(m.size()));
-    g_child_writer->bytes(m.data(), m.size());
-  }
+// reported before TetGen sees it. TetGen also allocates with malloc, whose failure the new handler
+// does not see; its error path then crashes. A crash with errno = ENOMEM (a failed allocation sets
+// it; glibc's free keeps it) is reported the same way; any other crash keeps its signal. The frame
+// is encoded before meshing: neither handler may allocate.
+std::string g_oom_frame;
+int g_oom_fd = -1;
+
+void write_oom_frame_and_exit() {
+  [[maybe_unused]] const ssize_t n = ::write(g_oom_fd, g_oom_frame.data(), g_oom_frame.size());
   ::_exit(0);
 }
 
-// TetGen also allocates with malloc, whose failure the new handler does not see; its error path
-// then crashes. A crash with errno = ENOMEM (a failed allocation sets it; glibc's free keeps it)
-// is reported as TetGen's "out of memory" code; any other crash keeps its signal.
-char g_oom_message[64];
-size_t g_oom_size = 0;
-int g_oom_fd = -1;
+void out_of_memory() { write_oom_frame_and_exit(); }
 
 extern "C" void crash_handler(int sig) {
-  if (errno == ENOMEM && g_oom_fd >= 0) {
-    [[maybe_unused]] const ssize_t n = ::write(g_oom_fd, g_oom_message, g_oom_size);
-    ::_exit(0);
-  }
+  if (errno == ENOMEM && g_oom_fd >= 0) write_oom_frame_and_exit();
   ::signal(sig, SIG_DFL);
   ::raise(sig);
 }
 
-void child_main(Writer& w, const Plc& plc, const TetgenExtras& x, const std::string& switches) {
-  g_child_writer = &w;
+void child_main(PipeWriter& w, const Plc& plc, const TetgenExtras& x, const std::string& switches) {
+  g_oom_frame = encode_failure(FailureKind::OutOfMemory, 1, tetgen_error_meaning(1));
+  g_oom_fd = w.fd;
   std::set_new_handler(out_of_memory);
-  {
-    const std::string m = tetgen_error_meaning(1);
-    const std::int32_t code = 1;
-    const auto len = static_cast<std::int64_t>(m.size());
-    std::memcpy(g_oom_message, &code, sizeof code);
-    std::memcpy(g_oom_message + sizeof code, &len, sizeof len);
-    std::memcpy(g_oom_message + sizeof code + sizeof len, m.data(), m.size());
-    g_oom_size = sizeof code + sizeof len + m.size();
-    g_oom_fd = w.fd;
-    for (int sig : {SIGSEGV, SIGABRT, SIGBUS}) ::signal(sig, crash_handler);
-  }
+  for (int sig : {SIGSEGV, SIGABRT, SIGBUS}) ::signal(sig, crash_handler);
   try {
     // Never destroyed: after TetGen throws, ~tetgenio may free what TetGen already freed (seen:
     // SIGSEGV during unwinding). This child process ends with _exit() either way.
@@ -189,33 +218,16 @@ void child_main(Writer& w, const Plc& plc, const TetgenExtras& x, const std::str
     std::vector<char> sw(switches.begin(), switches.end());
     sw.push_back('\0');
     tetrahedralize(sw.data(), &in, &out);
-    w.value<std::int32_t>(0);
-    w.value<std::int64_t>(out.numberofpoints);
-    w.bytes(out.pointlist, sizeof(REAL) * 3 * out.numberofpoints);
-    w.value<std::int64_t>(out.numberoftetrahedra);
-    w.value<std::int32_t>(out.numberofcorners);
-    w.value<std::int32_t>(out.numberoftetrahedronattributes);
-    w.bytes(out.tetrahedronlist, sizeof(int) * out.numberofcorners * out.numberoftetrahedra);
-    if (out.numberoftetrahedronattributes > 0)
-      w.bytes(out.tetrahedronattributelist,
-              sizeof(REAL) * out.numberoftetrahedronattributes * out.numberoftetrahedra);
-    w.value<std::int64_t>(out.numberoftrifaces);
-    w.bytes(out.trifacelist, sizeof(int) * 3 * out.numberoftrifaces);
-    w.value<std::int32_t>(out.trifacemarkerlist != nullptr ? 1 : 0);
-    if (out.trifacemarkerlist) w.bytes(out.trifacemarkerlist, sizeof(int) * out.numberoftrifaces);
+    send_mesh(w, to_tet_mesh(out, plc, x));
   } catch (int code) {
-    w.value<std::int32_t>(code == 0 ? -1 : code);
-    const std::string m = tetgen_error_meaning(code);
-    w.value<std::int64_t>(static_cast<std::int64_t>(m.size()));
-    w.bytes(m.data(), m.size());
+    send_failure(w, code == 1 ? FailureKind::OutOfMemory : FailureKind::Mesher, code,
+                 tetgen_error_meaning(code));
+  } catch (const MeshingFailed& e) {
+    send_failure(w, e.kind(), e.code(), e.what());
   } catch (const std::exception& e) {
-    w.value<std::int32_t>(-2);
-    const std::string m = e.what();
-    w.value<std::int64_t>(static_cast<std::int64_t>(m.size()));
-    w.bytes(m.data(), m.size());
+    send_failure(w, FailureKind::Internal, 0, e.what());
   } catch (...) {
-    w.value<std::int32_t>(-2);
-    w.value<std::int64_t>(0);
+    send_failure(w, FailureKind::Internal, 0, "an unknown exception in the TetGen process");
   }
 }
 
@@ -235,19 +247,17 @@ TetgenRun tetgen_mesh(const Plc& plc, const TetgenExtras& x, const TetgenOptions
   run.switches = tetgen_switches(o, !x.point_size.empty(), regional);
 
   const ChildRun child =
-      run_in_child([&](Writer& w) { child_main(w, plc, x, run.switches); }, o.time_limit_s, "TetGen");
+      run_in_child([&](PipeWriter& w) { child_main(w, plc, x, run.switches); }, o.time_limit_s, "TetGen");
   run.seconds = child.seconds;
   run.peak_rss_mb = child.peak_rss_mb;
-  const std::string& msg = child.message;
-  const bool timed_out = child.timed_out;
   const std::string tail =
       child.printed.empty() ? "" : fmt::format(" (TetGen printed: \"{}\")", child.printed);
 
-  if (timed_out)
-    throw MeshingFailed(
-        fmt::format("TetGen did not finish within the time limit of {:g} s (switches -{}); "
-                    "raise mesh.tetgen.time_limit or coarsen the mesh",
-                    o.time_limit_s, run.switches));
+  if (child.timed_out)
+    throw MeshingFailed(fmt::format("TetGen did not finish within the time limit of {:g} s (switches -{}); "
+                                    "raise mesh.tetgen.time_limit or coarsen the mesh",
+                                    o.time_limit_s, run.switches),
+                        FailureKind::MesherTimeLimit);
   if (child.signal != 0) {
     const int sig = child.signal;
     // Debian's TetGen 1.5 crashes in its own error path (terminatetetgen() frees the mesh, then
@@ -258,92 +268,43 @@ TetgenRun tetgen_mesh(const Plc& plc, const TetgenExtras& x, const TetgenOptions
       const PlcCheckResult c = check_plc(plc, 0.0, 3);
       for (const auto& p : c.problems) found += " " + p.message + ";";
     }
-    throw MeshingFailed(fmt::format(
-        "TetGen stopped with signal {} ({}) while meshing with -{}: {}{}{}", sig, strsignal(sig),
-        run.switches,
-        sig == SIGKILL ? "killed (out of memory?)"
-        : sig == SIGABRT
-            ? "an internal assertion; TetGen 1.5 aborts on some nearly degenerate inputs (facets whose "
-              "collinearity depends on rounding)"
-            : "a crash, usually on its error path after it found a problem in the input (the error code "
-              "is lost)",
-        found.empty() ? (sig == SIGKILL ? "" : "; our exact PLC check finds no problem in the input")
-                      : "; our exact PLC check finds:" + found,
-        tail));
-  }
-  if (msg.size() < sizeof(std::int32_t))
     throw MeshingFailed(
-        fmt::format("the TetGen process ended without a result (exit status {}){}", child.exit_status, tail));
-  Reader r{msg};
-  const auto code = r.value<std::int32_t>();
-  if (code != 0) {
-    const auto len = r.value<std::int64_t>();
-    std::string text(static_cast<size_t>(len), '\0');
-    if (len > 0) r.bytes(text.data(), text.size());
+        fmt::format(
+            "TetGen stopped with signal {} ({}) while meshing with -{}: {}{}{}", sig, strsignal(sig),
+            run.switches,
+            sig == SIGKILL ? "killed (out of memory?)"
+            : sig == SIGABRT
+                ? "an internal assertion; TetGen 1.5 aborts on some nearly degenerate inputs (facets whose "
+                  "collinearity depends on rounding)"
+                : "a crash, usually on its error path after it found a problem in the input (the error code "
+                  "is lost)",
+            found.empty() ? (sig == SIGKILL ? "" : "; our exact PLC check finds no problem in the input")
+                          : "; our exact PLC check finds:" + found,
+            tail),
+        FailureKind::Mesher, 0, sig);
+  }
+  if (child.message.empty())
+    throw MeshingFailed(
+        fmt::format("the TetGen process ended without a result (exit status {}){}", child.exit_status, tail),
+        FailureKind::Internal);
+  MesherReply reply = decode_reply(child.message);
+  if (!reply.ok) {
     std::string where;
-    if (code == 3) {
+    if (reply.kind == FailureKind::Mesher && reply.code == 3) {
       // Say which surfaces, and where, in the model's words.
       const PlcCheckResult c = check_plc(plc, 0.0, 3);
       for (const auto& p : c.problems) where += " " + p.message + ";";
       if (where.empty())
         where = " (our exact check finds no intersecting facets: the well nodes may lie on a surface)";
     }
-    throw MeshingFailed(fmt::format("TetGen failed with -{}: {}{}{}", run.switches,
-                                    code > 0 ? fmt::format("{} (code {})", text, code) : text, where, tail));
+    throw MeshingFailed(
+        fmt::format("TetGen failed with -{}: {}{}{}", run.switches,
+                    reply.code > 0 ? fmt::format("{} (code {})", reply.message, reply.code) : reply.message,
+                    where, tail),
+        reply.kind, reply.code);
   }
   TetMesh& m = run.mesh;
-  const auto np = r.value<std::int64_t>();
-  std::vector<double> pts(static_cast<size_t>(3 * np));
-  r.bytes(pts.data(), pts.size() * sizeof(double));
-  const auto nt = r.value<std::int64_t>();
-  const auto corners = r.value<std::int32_t>();
-  const auto nattr = r.value<std::int32_t>();
-  SBRM_CHECK(corners == 4, "TetGen returned " << corners << "-node tets");
-  std::vector<int> tets(static_cast<size_t>(4 * nt));
-  r.bytes(tets.data(), tets.size() * sizeof(int));
-  std::vector<double> attr(static_cast<size_t>(nattr * nt));
-  if (nattr > 0) r.bytes(attr.data(), attr.size() * sizeof(double));
-  const auto nf = r.value<std::int64_t>();
-  std::vector<int> faces(static_cast<size_t>(3 * nf));
-  r.bytes(faces.data(), faces.size() * sizeof(int));
-  const auto has_markers = r.value<std::int32_t>();
-  std::vector<int> markers(static_cast<size_t>(nf), 0);
-  if (has_markers) r.bytes(markers.data(), markers.size() * sizeof(int));
-
-  if (nt == 0)
-    throw MeshingFailed(fmt::format("TetGen returned no tetrahedra (switches -{}){}", run.switches, tail));
-  SBRM_CHECK(nattr >= 1, "TetGen returned no region attributes (switch A)");
-  m.points.resize(static_cast<size_t>(np));
-  for (std::int64_t i = 0; i < np; ++i) m.points[i] = {pts[3 * i], pts[3 * i + 1], pts[3 * i + 2]};
-  // Input points keep their indices: check it (the well nodes' indices depend on it).
-  const size_t nin = plc.points.size() + x.points.size();
-  SBRM_CHECK(static_cast<size_t>(np) >= nin, "TetGen returned fewer points than it was given");
-  for (size_t i = 0; i < plc.points.size(); ++i)
-    SBRM_CHECK(m.points[i] == plc.points[i], "TetGen moved input point " << i);
-  for (size_t i = 0; i < x.points.size(); ++i)
-    SBRM_CHECK(m.points[plc.points.size() + i] == x.points[i], "TetGen moved well node " << i);
-  m.tets.resize(static_cast<size_t>(nt));
-  m.tet_region.resize(static_cast<size_t>(nt));
-  for (std::int64_t t = 0; t < nt; ++t) {
-    m.tets[t] = {tets[4 * t], tets[4 * t + 1], tets[4 * t + 2], tets[4 * t + 3]};
-    const int a = static_cast<int>(std::lround(attr[nattr * t]));
-    if (a < 1 || a > static_cast<int>(plc.seeds.size()))
-      throw MeshingFailed(
-          fmt::format("TetGen left tet {} in no region (attribute {}); every cell needs a seed", t, a));
-    m.tet_region[t] = a - 1;
-    // TetGen's tets are positively oriented in its own convention det[b-a, c-a, d-a] < 0: make ours > 0.
-    const auto& v = m.tets[t];
-    if (tet_volume(m.points[v[0]], m.points[v[1]], m.points[v[2]], m.points[v[3]]) < 0)
-      std::swap(m.tets[t][2], m.tets[t][3]);
-  }
-  for (std::int64_t f = 0; f < nf; ++f) {
-    const int s = surface_of_marker(plc, markers[f]);
-    if (s < 0) continue;  // on no input facet
-    m.faces.push_back({faces[3 * f], faces[3 * f + 1], faces[3 * f + 2]});
-    m.face_surface.push_back(s);
-  }
-  m.point_well.assign(m.points.size(), kNone);
-  for (size_t i = 0; i < x.points.size(); ++i) m.point_well[plc.points.size() + i] = x.point_well[i];
+  m = std::move(reply.mesh);
   m.region_names = plc.region_names;
   for (const auto& s : plc.surfaces) m.surface_names.push_back(s.name);
   return run;

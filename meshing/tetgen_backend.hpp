@@ -7,20 +7,15 @@
 #include <string>
 #include <vector>
 
+#include "core/mesh_options.hpp"
 #include "core/tet_mesh.hpp"
 #include "meshing/plc.hpp"
 
 namespace sbrm {
 
-/// TetGen switches, each documented where tetgen_switches() builds the string.
-struct TetgenOptions {
-  bool quality = true;         ///< -q: refine for quality
-  double radius_edge = 1.5;    ///< -q<r>: maximum radius-edge ratio (TetGen needs > 1.0 with -q)
-  double min_dihedral = 10.0;  ///< -q<r>/<d>: minimum dihedral angle [degrees]
-  double max_volume = 0;       ///< -a<V>: maximum tet volume everywhere [m^3]; 0 = none
-  bool keep_surface = false;   ///< -Y: no Steiner points on the surface mesh (boundary kept exactly)
-  double time_limit_s = 600;   ///< the run is stopped and reported after this many seconds
-};
+/// TetGen's switches are the model file's mesh.tetgen options (core/mesh_options.hpp), each
+/// documented where tetgen_switches() builds the string.
+using TetgenOptions = TetgenMeshOptions;
 
 /// What goes to TetGen besides the PLC.
 struct TetgenExtras {

@@ -1,6 +1,7 @@
 #include "solver/dual_mesh.hpp"
 
 #include <algorithm>
+#include <map>
 #include <unordered_map>
 
 #include "core/error.hpp"
@@ -142,7 +143,7 @@ DualMesh build_dual_mesh(const TetMesh& m) {
       if (!fresh) ++it->second[3];
     }
   }
-  std::unordered_map<long long, size_t> slot;  // (node, surface) -> index in boundary
+  std::map<std::pair<Index, int>, size_t> slot;  // (node, surface) -> index in boundary
   for (const auto& [k, f] : open) {
     if (f[3] != 1) continue;
     const Vec3 area =
@@ -150,8 +151,7 @@ DualMesh build_dual_mesh(const TetMesh& m) {
     auto it = face_surface.find(k);
     const int s = it == face_surface.end() ? -1 : it->second;
     for (int i = 0; i < 3; ++i) {
-      const long long id = static_cast<long long>(f[i]) * 65536 + (s + 1);
-      auto [jt, fresh] = slot.try_emplace(id, d.boundary.size());
+      auto [jt, fresh] = slot.try_emplace({f[i], s}, d.boundary.size());
       if (fresh) d.boundary.push_back({f[i], s, Vec3{}});
       d.boundary[jt->second].area += area / 3.0;
     }

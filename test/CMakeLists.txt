@@ -10,6 +10,8 @@ add_executable(sbrm_unit_tests
   meshing/plc_test.cpp
   meshing/cdt2_test.cpp
   meshing/tetgen_test.cpp
+  meshing/child_process_test.cpp
+  meshing/well_snapping_test.cpp
   core/quality_test.cpp
   solver/buckley_leverett_test.cpp
   solver/dual_mesh_test.cpp
@@ -19,6 +21,7 @@ if(SBRM_WITH_HYPRE)
 endif()
 if(SBRM_WITH_CGAL_MESH3)
   target_sources(sbrm_unit_tests PRIVATE meshing/cgal_mesh3_test.cpp)
+  target_link_libraries(sbrm_unit_tests PRIVATE sbrm::cgal_mesh3)
 endif()
 target_link_libraries(sbrm_unit_tests PRIVATE sbrm::core sbrm::meshing sbrm::solver GTest::gmock GTest::gtest_main Eigen3::Eigen sbrm_warnings)
 target_compile_definitions(sbrm_unit_tests PRIVATE SBRM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -75,37 +75,80 @@ TEST(BatchWorker, TimeLimitKillsTheWholeProcessGroup) {
   EXPECT_TRUE(gone) << "the grandchild " << g << " survived the time limit";
 }
 
-TEST(BatchWorker, ExitCodesAndMessages) {
+// A stage's failure is classified by the error its report.json carries (kind, code, signal,
+// message), never by the text on its stderr: a stderr that says something else changes nothing.
+TEST(BatchWorker, FailuresAreClassifiedByTheReportsError) {
   Sandbox s;
-  ProcessResult p =
-      s.sh("echo 'error: model.yaml: meshing failed: TetGen failed with -pq: x (code 3)' >&2; exit 3");
-  Outcome o = classify_stage("mesh", p, s.err(), nullptr, 10, 0);
+  ProcessResult p = s.sh("echo 'error: the PLC fails its check (open_edge)' >&2; exit 3");
+  auto report = [](const char* kind, const char* code, int signal, const char* message) {
+    return nlohmann::json{
+        {"ok", false}, {"error", {{"kind", kind}, {"code", code}, {"signal", signal}, {"message", message}}}};
+  };
+  Outcome o = classify_stage("mesh", p, s.err(), report("mesher", "3", 0, "TetGen failed"), 10, 0);
   EXPECT_EQ(o.status, status::kMesherError);
   EXPECT_EQ(o.code, "3");
   EXPECT_THAT(o.meaning, HasSubstr("self-intersection"));
-  EXPECT_THAT(o.message, HasSubstr("meshing failed"));
-
-  p = s.sh("echo 'error: std::bad_alloc' >&2; exit 2");
-  EXPECT_EQ(classify_stage("mesh", p, s.err(), nullptr, 10, 100).status, status::kOutOfMemory);
-  p = s.sh("echo 'error: something else' >&2; exit 2");
-  EXPECT_EQ(classify_stage("mesh", p, s.err(), nullptr, 10, 100).status, status::kFailed);
+  EXPECT_EQ(o.message, "TetGen failed");
+  o = classify_stage("mesh", p, s.err(), report("mesher", "", 11, "TetGen stopped"), 10, 0);
+  EXPECT_EQ(o.status, status::kMesherError);
+  EXPECT_EQ(o.code, "SIGSEGV");
+  o = classify_stage("mesh", p, s.err(), report("mesher_time_limit", "", 0, "late"), 10, 0);
+  EXPECT_EQ(o.status, status::kMesherError);
+  EXPECT_EQ(o.code, "time_limit");
+  o = classify_stage("mesh", p, s.err(), report("bad_mesh", "", 0, "no region"), 10, 0);
+  EXPECT_EQ(o.status, status::kMesherError);
+  EXPECT_EQ(o.code, "bad_mesh");
+  o = classify_stage("mesh", p, s.err(), report("out_of_memory", "1", 0, "out of memory"), 10, 100);
+  EXPECT_EQ(o.status, status::kOutOfMemory);
+  EXPECT_EQ(o.code, "mesher");  // exit 3: the mesher's allocation
+  p = s.sh("exit 2");
+  o = classify_stage("mesh", p, s.err(), report("out_of_memory", "", 0, "out of memory"), 10, 100);
+  EXPECT_EQ(o.status, status::kOutOfMemory);
+  EXPECT_EQ(o.code, "");
+  EXPECT_EQ(classify_stage("mesh", p, s.err(), report("internal", "", 0, "x"), 10, 0).status,
+            status::kFailed);
   p = s.sh("exit 4");
-  EXPECT_EQ(classify_stage("simulate", p, s.err(), nullptr, 10, 0).status, status::kNotConverged);
-  // Exit 1 of the check: its report says which kind of invalid input.
+  EXPECT_EQ(classify_stage("simulate", p, "", report("not_converged", "", 0, "CG"), 10, 0).status,
+            status::kNotConverged);
+  // Invalid model: the first located problem, and how many more.
   p = s.sh("exit 1");
-  const nlohmann::json invalid = {
-      {"valid_model", false},
-      {"model_problems",
-       {{{"file", "model.yaml"}, {"line", 3}, {"column", 5}, {"object", "curve 'a'"}, {"message", "bad"}}}}};
+  nlohmann::json invalid = report("invalid_input", "", 0, "model.yaml:3:5: curve 'a': bad");
+  invalid["model_problems"] = {
+      {{"file", "model.yaml"}, {"line", 3}, {"column", 5}, {"object", "curve 'a'"}, {"message", "bad"}},
+      {{"file", "model.yaml"}, {"line", 9}, {"column", 1}, {"object", "curve 'b'"}, {"message", "worse"}}};
   o = classify_stage("check", p, "", invalid, 10, 0);
   EXPECT_EQ(o.status, status::kInvalidModel);
-  EXPECT_EQ(o.message, "model.yaml:3:5: curve 'a': bad");
-  const nlohmann::json plc = {
-      {"valid_model", true},
-      {"plc", {{"check", {{"ok", false}, {"problems", {{{"kind", "open_edge"}, {"message", "gap"}}}}}}}}};
-  o = classify_stage("check", p, "", plc, 10, 0);
+  EXPECT_EQ(o.message, "model.yaml:3:5: curve 'a': bad (and 1 more problem)");
+  o = classify_stage("mesh", p, "", report("plc_check", "open_edge+two_seeds", 0, "gap"), 10, 0);
   EXPECT_EQ(o.status, status::kPlcCheckFailed);
-  EXPECT_EQ(o.code, "open_edge");
+  EXPECT_EQ(o.code, "open_edge+two_seeds");
+  EXPECT_EQ(o.message, "gap");
+  // The quality stage reads a mesh file: any failure of it is an unreadable file.
+  EXPECT_EQ(classify_stage("quality", p, "", invalid, 10, 0).status, status::kFailed);
+}
+
+TEST(BatchWorker, WithoutAReportTheProcessDecides) {
+  Sandbox s;
+  // The text on stderr is only quoted: "bad_alloc" there no longer makes an out-of-memory status.
+  ProcessResult p = s.sh("echo 'error: std::bad_alloc' >&2; exit 2");
+  Outcome o = classify_stage("mesh", p, s.err(), nullptr, 10, 100);
+  EXPECT_EQ(o.status, status::kFailed);
+  EXPECT_EQ(o.message, "std::bad_alloc");
+  p = s.sh("exit 3");
+  EXPECT_EQ(classify_stage("mesh", p, s.err(), nullptr, 10, 0).status, status::kMesherError);
+  p = s.sh("exit 4");
+  EXPECT_EQ(classify_stage("simulate", p, s.err(), nullptr, 10, 0).status, status::kNotConverged);
+  p = s.sh("exit 1");
+  EXPECT_EQ(classify_stage("check", p, s.err(), nullptr, 10, 0).status, status::kInvalidModel);
+  p = s.sh("kill -SEGV $$");
+  o = classify_stage("mesh", p, s.err(), nullptr, 10, 0);
+  EXPECT_EQ(o.status, status::kCrashed);
+  EXPECT_EQ(o.code, "SIGSEGV");
+  // A sanitizer's report ends the process with kSanitizerExitCode, whatever its report says.
+  p = s.sh("echo '==1==ERROR: AddressSanitizer: heap-use-after-free' >&2; exit 86");
+  o = classify_stage("mesh", p, s.err(), nlohmann::json{{"ok", true}}, 10, 0);
+  EXPECT_EQ(o.status, status::kCrashed);
+  EXPECT_EQ(o.code, "sanitizer");
 }
 
 TEST(BatchWorker, ProgramThatCannotStart) {

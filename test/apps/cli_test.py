@@ -33,8 +33,22 @@ elif case == "failed_build_leaves_nothing":
     out = os.path.join(work, "out")
     r = run("build", os.path.join(src, "data/broken/corners_do_not_meet.yaml"), "-o", out)
     assert r.returncode == 1, (r.returncode, r.stderr)
-    assert "corner (u=1,v=0)" in r.stderr and "nothing was written" in r.stderr, r.stderr
-    assert not os.path.exists(out) or os.listdir(out) == [], os.listdir(out)
+    # The folder holds the failure report and nothing else: it never looks like a successful build.
+    assert "corner (u=1,v=0)" in r.stderr and "no results were written" in r.stderr, r.stderr
+    assert os.listdir(out) == ["report.json"], os.listdir(out)
+    rep = json.load(open(os.path.join(out, "report.json")))
+    assert rep["ok"] is False and rep["error"]["kind"] == "invalid_input", rep
+    assert rep["model_problems"] and rep["model_problems"][0]["line"] > 0, rep["model_problems"]
+    assert rep["error"]["message"].startswith(rep["model_problems"][0]["file"]), rep["error"]
+    # A failed rerun into the folder of a successful build replaces its report.json: the folder
+    # then says the current model failed, not that the earlier one succeeded.
+    good = os.path.join(work, "good")
+    assert run("build", os.path.join(src, "data/paper/model.yaml"), "-o", good).returncode == 0
+    assert json.load(open(os.path.join(good, "report.json")))["ok"] is True
+    r = run("build", os.path.join(src, "data/broken/corners_do_not_meet.yaml"), "-o", good)
+    assert r.returncode == 1, (r.returncode, r.stderr)
+    rep = json.load(open(os.path.join(good, "report.json")))
+    assert rep["ok"] is False and rep["error"]["kind"] == "invalid_input", rep
     # An output folder that cannot be created is an error with a message, not a crash.
     blocker = os.path.join(work, "file")
     open(blocker, "w").write("x")
@@ -102,8 +116,13 @@ elif case == "mesher_failure_is_reported":
     out = os.path.join(work, "out")
     r = run("mesh", path, "-o", out)
     assert r.returncode == 3, (r.returncode, r.stderr)
-    assert "did not finish within the time limit" in r.stderr and "nothing was written" in r.stderr, r.stderr
-    assert not os.path.exists(out) or [f for f in os.listdir(out) if not f.startswith(".")] == [], os.listdir(out)
+    assert "did not finish within the time limit" in r.stderr and "no results were written" in r.stderr, r.stderr
+    # Only the failure report, with the failure as values (what sbrm batch classifies by).
+    assert [f for f in os.listdir(out) if not f.startswith(".")] == ["report.json"], os.listdir(out)
+    rep = json.load(open(os.path.join(out, "report.json")))
+    assert rep["ok"] is False, rep
+    assert rep["error"]["kind"] == "mesher_time_limit" and rep["error"]["signal"] == 0, rep["error"]
+    assert "did not finish within the time limit" in rep["error"]["message"], rep["error"]
 else:
     sys.exit(f"unknown case {case}")
 print("ok:", case)

@@ -50,7 +50,10 @@ TEST(Tetgen, SelfIntersectingPlcGivesOurErrorNotAnExit) {
   } catch (const MeshingFailed& e) {
     const std::string what = e.what();
     EXPECT_THAT(what, HasSubstr("surfaces 'horizon' and 'fault' intersect"));
-    EXPECT_TRUE(what.find("code 3") != std::string::npos || what.find("signal") != std::string::npos) << what;
+    // The failure as values: TetGen's code 3 when it threw, the signal when its error path crashed.
+    EXPECT_EQ(e.kind(), FailureKind::Mesher);
+    EXPECT_TRUE((e.code() == 3 && e.signal() == 0) || (e.code() == 0 && e.signal() != 0))
+        << "code " << e.code() << ", signal " << e.signal();
   }
 }
 

@@ -1,0 +1,152 @@
+#include "apps/failure.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <iostream>
+#include <new>
+#include <system_error>
+
+#include "apps/pipeline.hpp"
+#include "core/io/output_dir.hpp"
+
+namespace sbrm::app {
+
+namespace {
+
+std::string written_note(const std::string& out_dir) {
+  return fmt::format("no results were written; {}/report.json holds the error", out_dir);
+}
+
+// The report's spelling of a PLC problem's kind.
+std::string plc_problem_kind_name(const PlcProblem& p) { return p.kind; }
+
+}  // namespace
+
+nlohmann::ordered_json failure_json(const Failure& f) {
+  return {{"kind", to_string(f.kind)}, {"code", f.code}, {"signal", f.signal}, {"message", f.message}};
+}
+
+nlohmann::ordered_json problems_json(const InvalidInput& e) {
+  nlohmann::ordered_json d = nlohmann::ordered_json::array();
+  for (const auto& p : e.diagnostics())
+    d.push_back({{"file", p.where.file},
+                 {"line", p.where.line},
+                 {"column", p.where.column},
+                 {"object", p.object},
+                 {"message", p.message}});
+  return d;
+}
+
+Failure failure_of(const std::exception_ptr& ep) {
+  Failure f;
+  try {
+    std::rethrow_exception(ep);
+  } catch (const InvalidInput& e) {
+    f.kind = FailureKind::InvalidInput;
+    f.exit_code = 1;
+    f.message = e.diagnostics().empty() ? e.what() : e.diagnostics().front().str();
+    f.details["model_problems"] = problems_json(e);
+  } catch (const MeshingFailed& e) {
+    f.kind = e.kind();
+    f.code = e.code() != 0 ? std::to_string(e.code()) : "";
+    f.signal = e.signal();
+    f.message = e.what();
+    f.exit_code = 3;
+  } catch (const NotConverged& e) {
+    f.kind = FailureKind::NotConverged;
+    f.message = e.what();
+    f.exit_code = 4;
+  } catch (const std::bad_alloc& e) {
+    f.kind = FailureKind::OutOfMemory;
+    f.message = fmt::format("out of memory ({})", e.what());
+  } catch (const std::system_error& e) {
+    // A thread that cannot start under a memory limit: EAGAIN from pthread_create.
+    f.kind = e.code() == std::errc::resource_unavailable_try_again ? FailureKind::OutOfMemory
+                                                                   : FailureKind::Internal;
+    f.message = e.what();
+  } catch (const std::exception& e) {
+    f.kind = FailureKind::Internal;
+    f.message = e.what();
+  } catch (...) {
+    f.kind = FailureKind::Internal;
+    f.message = "unknown failure";
+  }
+  return f;
+}
+
+void write_failure_report(const std::string& out_dir, const std::string& command, const std::string& input,
+                          const Failure& f) {
+  if (out_dir.empty()) return;
+  try {
+    nlohmann::ordered_json r;
+    r["sbrm_version"] = SBRM_VERSION;
+    r["command"] = command;
+    r["model"] = {{"file", input}};
+    r["ok"] = false;
+    r["error"] = failure_json(f);
+    for (const auto& [k, v] : f.details.items()) r[k] = v;
+    std::filesystem::create_directories(out_dir);
+    OutputDir out(out_dir);
+    write_text_file(out.file("report.json"), r.dump(2) + "\n");
+    out.commit();
+  } catch (const std::exception& e) {
+    std::cerr << fmt::format("error: {}: cannot write the failure report: {}\n", out_dir, e.what());
+  }
+}
+
+int fail(const std::string& command, const std::string& input, const std::string& out_dir, const Failure& f) {
+  write_failure_report(out_dir, command, input, f);
+  return f.exit_code;
+}
+
+int fail_plc_check(const Model& m, const SurfaceStages& st, const std::string& command,
+                   const std::string& out_dir) {
+  report_plc_problems(m, st, command.c_str(),
+                      out_dir.empty() ? "nothing was written" : written_note(out_dir));
+  Failure f = plc_check_failure(st);
+  f.details["valid_model"] = true;
+  f.details["plc"] = plc_json(st);
+  return fail(command, m.file, out_dir, f);
+}
+
+Failure plc_check_failure(const SurfaceStages& st) {
+  Failure f;
+  f.kind = FailureKind::PlcCheck;
+  f.exit_code = 1;
+  std::vector<std::string> kinds;
+  for (const auto& p : st.check.problems)
+    if (std::find(kinds.begin(), kinds.end(), plc_problem_kind_name(p)) == kinds.end())
+      kinds.push_back(plc_problem_kind_name(p));
+  std::sort(kinds.begin(), kinds.end());
+  for (const auto& k : kinds) f.code += (f.code.empty() ? "" : "+") + k;
+  f.message = st.check.problems.empty() ? "the PLC fails its check" : st.check.problems.front().message;
+  return f;
+}
+
+int run_command(const std::string& command, const std::string& input, const std::string& out_dir,
+                const std::function<int()>& body) {
+  try {
+    return body();
+  } catch (...) {
+    const std::exception_ptr ep = std::current_exception();
+    const Failure f = failure_of(ep);
+    const std::string written = out_dir.empty() ? "nothing was written" : written_note(out_dir);
+    try {
+      std::rethrow_exception(ep);
+    } catch (const InvalidInput& e) {
+      report_invalid(e, input, command.c_str(), written);
+    } catch (...) {
+      const char* what = f.kind == FailureKind::NotConverged  ? "the simulation did not converge"
+                         : f.exit_code == 3                   ? "meshing failed"
+                         : f.kind == FailureKind::OutOfMemory ? "out of memory"
+                                                              : "failed";
+      std::cerr << "error: " << input << ": " << what << ": " << f.message << "\n";
+      std::cerr << fmt::format("sbrm {}: {}\n", command, written);
+    }
+    return fail(command, input, out_dir, f);
+  }
+}
+
+}  // namespace sbrm::app
