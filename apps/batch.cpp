@@ -179,14 +179,14 @@ json execute_run(const std::string& exe, const RunSpec& r, const fs::path& runs,
                         {"folder", folder},
                         {"exit_code", p.exited ? json(p.exit_code) : json(nullptr)},
                         {"signal", p.signal ? json(signal_name(p.signal)) : json(nullptr)},
-                        {"status", o.status},
+                        {"status", to_string(o.status)},
                         {"seconds", p.seconds},
                         {"max_rss_mb", p.max_rss_mb}});
       const std::string tkey = std::string(st.name) + "_s";
       times[tkey] = times.value(tkey, 0.0) + p.seconds;
       if (report.is_object() && report.contains("timings") && report["timings"].contains("tetgen_s"))
         tetgen_s += report["timings"]["tetgen_s"].get<double>();
-      if (o.status != status::kOk) {
+      if (o.status != RunStatus::Ok) {
         outcome = o;
         stop = true;
         break;
@@ -198,12 +198,12 @@ json execute_run(const std::string& exe, const RunSpec& r, const fs::path& runs,
   // The mesh stage's verdict on its own mesh (report.json "exactness", meshing/conformity.hpp): for a
   // mesher that keeps the PLC (TetGen), a volume or conformity mismatch is a mesher error; CGAL
   // Mesh_3 approximates curved surfaces (its figures are in the summary, not a failure).
-  if (outcome.status == status::kOk && !r.meshers.empty()) {
+  if (outcome.status == RunStatus::Ok && !r.meshers.empty()) {
     const nlohmann::json mesh = read_json(dir / ("mesh." + r.meshers[0]) / "report.json");
     if (mesh.is_object() && mesh.contains("exactness")) {
       const nlohmann::json& e = mesh["exactness"];
       if (e.value("exact_mesher", false) && !e.value("ok", true)) {
-        outcome.status = status::kMesherError;
+        outcome.status = RunStatus::MesherError;
         outcome.code = e.value("code", "");
         if (outcome.code != "conformity") {
           outcome.meaning =
@@ -235,7 +235,7 @@ json execute_run(const std::string& exe, const RunSpec& r, const fs::path& runs,
   json res;
   res["sbrm_version"] = SBRM_VERSION;
   res["id"] = r.id;
-  res["status"] = outcome.status;
+  res["status"] = to_string(outcome.status);
   res["code"] = outcome.code;
   res["meaning"] = outcome.meaning;
   res["message"] = outcome.message;
@@ -323,7 +323,7 @@ int run_all(const Manifest& m, const std::vector<size_t>& todo, const fs::path& 
       --running;
       if (end != RunEnd::Cancelled && error.empty()) {
         ++done;
-        if (res.is_object() && res.value("status", "") != status::kOk) ++failed;
+        if (res.is_object() && parse_run_status(res.value("status", "")) != RunStatus::Ok) ++failed;
       }
     }
   };
@@ -467,7 +467,7 @@ int BatchCommand::run() const {
     for (size_t i : todo)
       if (const auto res = read_json(runs / m.runs[i].id / "result.json"); res.is_object()) {
         ++already;
-        already_failed += res.value("status", "") != status::kOk;
+        already_failed += parse_run_status(res.value("status", "")) != RunStatus::Ok;
       } else {
         left.push_back(i);
       }
@@ -490,7 +490,7 @@ int BatchCommand::run() const {
   }
   const json s = write_summaries(m, out);
   std::cout << summary_text(s, out);
-  return s["counts"].contains(status::kMissing) ? 2 : 0;
+  return s["counts"].contains(to_string(RunStatus::Missing)) ? 2 : 0;
 }
 
 }  // namespace sbrm::app

@@ -49,12 +49,6 @@ const char* const kColumns[] = {"index",
                                 "tetgen_s",
                                 "total_s"};
 
-// Statuses in the order the roll-up lists them.
-const char* const kStatusOrder[] = {status::kOk,          status::kInvalidModel, status::kPlcCheckFailed,
-                                    status::kMesherError, status::kTimeout,      status::kOutOfMemory,
-                                    status::kCrashed,     status::kNotConverged, status::kFailed,
-                                    status::kMissing};
-
 json read_json(const fs::path& p) {
   std::ifstream in(p);
   if (!in) return nullptr;
@@ -138,7 +132,7 @@ json write_summaries(const Manifest& m, const fs::path& out) {
       const json& t = res.contains("times") ? res["times"] : json::object();
       for (const char* k : kTimingColumns) row[k] = t.contains(k) ? t[k] : json(nullptr);
     } else {
-      row["status"] = status::kMissing;
+      row["status"] = to_string(RunStatus::Missing);
       row["code"] = row["meaning"] = "";
       row["message"] = "no result: the run has not finished (rerun the batch, or run its --task)";
     }
@@ -151,7 +145,8 @@ json write_summaries(const Manifest& m, const fs::path& out) {
   s["rows"] = rows.size();
   s["distinct_runs"] = m.distinct.size();
   json counts = json::object();
-  for (const char* st : kStatusOrder) {
+  for (const RunStatus status : kAllRunStatuses) {
+    const char* st = to_string(status);
     const auto n = std::count_if(rows.begin(), rows.end(), [&](const json& r) { return r["status"] == st; });
     if (n > 0) counts[st] = n;
   }
@@ -192,7 +187,7 @@ json write_summaries(const Manifest& m, const fs::path& out) {
         ++n;
         const std::string st = r["status"];
         c[st] = c.value(st, 0) + 1;
-        if (st == status::kOk) continue;
+        if (parse_run_status(st) == RunStatus::Ok) continue;
         ++failed;
         const std::string why = fmt::format("{}{}{}", st, r["code"].get<std::string>().empty() ? "" : ": ",
                                             r["code"].get<std::string>());

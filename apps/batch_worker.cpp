@@ -37,6 +37,38 @@ namespace sbrm::app::batch {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
+const char* to_string(RunStatus s) {
+  switch (s) {
+    case RunStatus::Ok:
+      return "ok";
+    case RunStatus::InvalidModel:
+      return "invalid_model";
+    case RunStatus::PlcCheckFailed:
+      return "plc_check_failed";
+    case RunStatus::MesherError:
+      return "mesher_error";
+    case RunStatus::Timeout:
+      return "timeout";
+    case RunStatus::OutOfMemory:
+      return "out_of_memory";
+    case RunStatus::Crashed:
+      return "crashed";
+    case RunStatus::NotConverged:
+      return "not_converged";
+    case RunStatus::Failed:
+      return "failed";
+    case RunStatus::Missing:
+      break;
+  }
+  return "missing";
+}
+
+std::optional<RunStatus> parse_run_status(std::string_view s) {
+  for (RunStatus r : kAllRunStatuses)
+    if (s == to_string(r)) return r;
+  return std::nullopt;
+}
+
 std::string signal_name(int sig) {
   const char* abbrev = ::sigabbrev_np(sig);
   return abbrev ? std::string("SIG") + abbrev : fmt::format("signal {}", sig);
@@ -189,22 +221,22 @@ Outcome from_report(const std::string& stage, const ProcessResult& p, const nloh
   const int sig = e.value("signal", 0);
   const std::optional<FailureKind> kind = parse_failure_kind(e.value("kind", ""));
   if (stage == "quality") {  // the stage reads a mesh file: any failure is an unreadable file
-    o.status = status::kFailed;
+    o.status = RunStatus::Failed;
     o.meaning = "the mesh file is not readable";
     return o;
   }
   switch (kind.value_or(FailureKind::Internal)) {
     case FailureKind::InvalidInput:
-      o.status = status::kInvalidModel;
+      o.status = RunStatus::InvalidModel;
       o.meaning = "the model file is invalid";
       o.message = model_problems_message(report, o.message);
       return o;
     case FailureKind::PlcCheck:
-      o.status = status::kPlcCheckFailed;
+      o.status = RunStatus::PlcCheckFailed;
       o.meaning = "the PLC fails its exact check (caught before meshing)";
       return o;
     case FailureKind::Mesher:
-      o.status = status::kMesherError;
+      o.status = RunStatus::MesherError;
       if (sig > 0) {
         o.code = signal_name(sig);
         o.meaning = "the mesher crashed (" + std::string(::strsignal(sig)) + "), caught by its guard";
@@ -214,17 +246,17 @@ Outcome from_report(const std::string& stage, const ProcessResult& p, const nloh
       }
       return o;
     case FailureKind::MesherTimeLimit:
-      o.status = status::kMesherError;
+      o.status = RunStatus::MesherError;
       o.code = "time_limit";
       o.meaning = "the mesher's own time limit (mesh.tetgen.time_limit, mesh.cgal.time_limit)";
       return o;
     case FailureKind::BadMesh:
-      o.status = status::kMesherError;
+      o.status = RunStatus::MesherError;
       o.code = "bad_mesh";
       o.meaning = "the mesher returned a mesh that does not fit the model";
       return o;
     case FailureKind::OutOfMemory:
-      o.status = status::kOutOfMemory;
+      o.status = RunStatus::OutOfMemory;
       o.code = p.exit_code == 3 ? "mesher" : "";
       o.meaning =
           memory_mb > 0
@@ -232,13 +264,13 @@ Outcome from_report(const std::string& stage, const ProcessResult& p, const nloh
               : "an allocation failed";
       return o;
     case FailureKind::NotConverged:
-      o.status = status::kNotConverged;
+      o.status = RunStatus::NotConverged;
       o.meaning = "the simulation did not converge";
       return o;
     case FailureKind::Internal:
       break;
   }
-  o.status = status::kFailed;
+  o.status = RunStatus::Failed;
   o.code = fmt::format("exit {}", p.exit_code);
   o.meaning = "an unexpected failure of the stage";
   return o;
@@ -250,13 +282,13 @@ Outcome classify_stage(const std::string& stage, const ProcessResult& p, const s
                        const nlohmann::json& report, double time_limit_s, double memory_mb) {
   Outcome o;
   if (!p.started) {
-    o.status = status::kFailed;
+    o.status = RunStatus::Failed;
     o.meaning = "the worker could not start";
     o.message = p.start_error;
     return o;
   }
   if (p.timed_out) {
-    o.status = status::kTimeout;
+    o.status = RunStatus::Timeout;
     o.code = "time_limit";
     o.meaning = "killed at the run's wall-time limit";
     o.message = fmt::format(
@@ -266,7 +298,7 @@ Outcome classify_stage(const std::string& stage, const ProcessResult& p, const s
     return o;
   }
   if (!p.exited) {
-    o.status = status::kCrashed;
+    o.status = RunStatus::Crashed;
     o.code = signal_name(p.signal);
     o.meaning = ::strsignal(p.signal);
     o.message =
@@ -277,7 +309,7 @@ Outcome classify_stage(const std::string& stage, const ProcessResult& p, const s
   // A sanitizer build's report (AddressSanitizer, LeakSanitizer, UBSan) ends the process with its
   // own exit code (set in apps/sanitizer_options.cpp): a bug, whatever the stage wrote.
   if (p.exit_code == kSanitizerExitCode) {
-    o.status = status::kCrashed;
+    o.status = RunStatus::Crashed;
     o.code = "sanitizer";
     o.meaning = "a sanitizer found a bug in the stage";
     o.message = fmt::format("stage {}: {} (see the stage's log)", stage, first_error(err));
@@ -290,19 +322,19 @@ Outcome classify_stage(const std::string& stage, const ProcessResult& p, const s
   o.message = first_error(err);
   switch (p.exit_code) {
     case 1:
-      o.status = stage == "quality" ? status::kFailed : status::kInvalidModel;
+      o.status = stage == "quality" ? RunStatus::Failed : RunStatus::InvalidModel;
       o.meaning = stage == "quality" ? "the mesh file is not readable" : "the input is invalid";
       return o;
     case 3:
-      o.status = status::kMesherError;
+      o.status = RunStatus::MesherError;
       o.meaning = "the mesher failed";
       return o;
     case 4:
-      o.status = status::kNotConverged;
+      o.status = RunStatus::NotConverged;
       o.meaning = "the simulation did not converge";
       return o;
     default:
-      o.status = status::kFailed;
+      o.status = RunStatus::Failed;
       o.code = fmt::format("exit {}", p.exit_code);
       o.meaning = p.exit_code == 2 ? "an unexpected failure of the stage" : "the stage failed";
       return o;

@@ -9,24 +9,36 @@
 #include <atomic>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace sbrm::app::batch {
 
-/// Run statuses, as they appear in result.json and the summaries.
-namespace status {
-inline constexpr const char* kOk = "ok";
-inline constexpr const char* kInvalidModel = "invalid_model";
-inline constexpr const char* kPlcCheckFailed = "plc_check_failed";
-inline constexpr const char* kMesherError = "mesher_error";
-inline constexpr const char* kTimeout = "timeout";
-inline constexpr const char* kOutOfMemory = "out_of_memory";
-inline constexpr const char* kCrashed = "crashed";
-inline constexpr const char* kNotConverged = "not_converged";
-inline constexpr const char* kFailed = "failed";    ///< any other failure (exit code 2, a bad mesh file, ...)
-inline constexpr const char* kMissing = "missing";  ///< no result yet (summaries only)
-}  // namespace status
+/// How a run (or one of its stages) ended. Spelled by to_string in result.json and the summaries.
+enum class RunStatus {
+  Ok,
+  InvalidModel,
+  PlcCheckFailed,
+  MesherError,
+  Timeout,
+  OutOfMemory,
+  Crashed,
+  NotConverged,
+  Failed,   ///< any other failure (exit code 2, a bad mesh file, ...)
+  Missing,  ///< no result yet (summaries only)
+};
+/// "ok", "invalid_model", "plc_check_failed", "mesher_error", "timeout", "out_of_memory",
+/// "crashed", "not_converged", "failed", "missing".
+const char* to_string(RunStatus s);
+/// The inverse of to_string; std::nullopt for any other text (a result.json of another version).
+std::optional<RunStatus> parse_run_status(std::string_view s);
+/// Every status, in the order the summaries list them.
+inline constexpr RunStatus kAllRunStatuses[] = {
+    RunStatus::Ok,      RunStatus::InvalidModel, RunStatus::PlcCheckFailed, RunStatus::MesherError,
+    RunStatus::Timeout, RunStatus::OutOfMemory,  RunStatus::Crashed,        RunStatus::NotConverged,
+    RunStatus::Failed,  RunStatus::Missing};
 
 /// The exit code a sanitizer build's runtime ends a process with when it reports a bug
 /// (apps/sanitizer_options.cpp), so that the batch tells it from sbrm's own exit codes.
@@ -61,7 +73,7 @@ ProcessResult run_process(const std::string& exe, const std::vector<std::string>
 std::string signal_name(int sig);
 
 struct Outcome {
-  std::string status = status::kOk;
+  RunStatus status = RunStatus::Ok;
   std::string code;     ///< mesher_error: TetGen's code, SIGxxx or time_limit; plc_check_failed: the problem
                         ///< kinds; crashed: SIGxxx
   std::string meaning;  ///< the code in words

@@ -10,6 +10,7 @@
 
 #include <chrono>
 #include <fstream>
+#include <set>
 #include <thread>
 
 #include "apps/batch_manifest.hpp"
@@ -47,7 +48,7 @@ TEST(BatchWorker, CrashIsClassifiedWithTheSignalName) {
     ASSERT_TRUE(p.started) << p.start_error;
     EXPECT_FALSE(p.exited);
     const Outcome o = classify_stage("mesh", p, s.err(), nullptr, 10, 0);
-    EXPECT_EQ(o.status, status::kCrashed);
+    EXPECT_EQ(o.status, RunStatus::Crashed);
     EXPECT_EQ(o.code, name);
     EXPECT_THAT(o.message, HasSubstr(name));
   }
@@ -61,7 +62,7 @@ TEST(BatchWorker, TimeLimitKillsTheWholeProcessGroup) {
   const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_TRUE(p.timed_out);
   EXPECT_LT(took, 10.0);
-  EXPECT_EQ(classify_stage("simulate", p, s.err(), nullptr, 0.5, 0).status, status::kTimeout);
+  EXPECT_EQ(classify_stage("simulate", p, s.err(), nullptr, 0.5, 0).status, RunStatus::Timeout);
   std::ifstream in(s.dir / "grandchild.pid");
   pid_t g = 0;
   ASSERT_TRUE(in >> g);
@@ -85,31 +86,31 @@ TEST(BatchWorker, FailuresAreClassifiedByTheReportsError) {
         {"ok", false}, {"error", {{"kind", kind}, {"code", code}, {"signal", signal}, {"message", message}}}};
   };
   Outcome o = classify_stage("mesh", p, s.err(), report("mesher", "3", 0, "TetGen failed"), 10, 0);
-  EXPECT_EQ(o.status, status::kMesherError);
+  EXPECT_EQ(o.status, RunStatus::MesherError);
   EXPECT_EQ(o.code, "3");
   EXPECT_THAT(o.meaning, HasSubstr("self-intersection"));
   EXPECT_EQ(o.message, "TetGen failed");
   o = classify_stage("mesh", p, s.err(), report("mesher", "", 11, "TetGen stopped"), 10, 0);
-  EXPECT_EQ(o.status, status::kMesherError);
+  EXPECT_EQ(o.status, RunStatus::MesherError);
   EXPECT_EQ(o.code, "SIGSEGV");
   o = classify_stage("mesh", p, s.err(), report("mesher_time_limit", "", 0, "late"), 10, 0);
-  EXPECT_EQ(o.status, status::kMesherError);
+  EXPECT_EQ(o.status, RunStatus::MesherError);
   EXPECT_EQ(o.code, "time_limit");
   o = classify_stage("mesh", p, s.err(), report("bad_mesh", "", 0, "no region"), 10, 0);
-  EXPECT_EQ(o.status, status::kMesherError);
+  EXPECT_EQ(o.status, RunStatus::MesherError);
   EXPECT_EQ(o.code, "bad_mesh");
   o = classify_stage("mesh", p, s.err(), report("out_of_memory", "1", 0, "out of memory"), 10, 100);
-  EXPECT_EQ(o.status, status::kOutOfMemory);
+  EXPECT_EQ(o.status, RunStatus::OutOfMemory);
   EXPECT_EQ(o.code, "mesher");  // exit 3: the mesher's allocation
   p = s.sh("exit 2");
   o = classify_stage("mesh", p, s.err(), report("out_of_memory", "", 0, "out of memory"), 10, 100);
-  EXPECT_EQ(o.status, status::kOutOfMemory);
+  EXPECT_EQ(o.status, RunStatus::OutOfMemory);
   EXPECT_EQ(o.code, "");
   EXPECT_EQ(classify_stage("mesh", p, s.err(), report("internal", "", 0, "x"), 10, 0).status,
-            status::kFailed);
+            RunStatus::Failed);
   p = s.sh("exit 4");
   EXPECT_EQ(classify_stage("simulate", p, "", report("not_converged", "", 0, "CG"), 10, 0).status,
-            status::kNotConverged);
+            RunStatus::NotConverged);
   // Invalid model: the first located problem, and how many more.
   p = s.sh("exit 1");
   nlohmann::json invalid = report("invalid_input", "", 0, "model.yaml:3:5: curve 'a': bad");
@@ -117,14 +118,14 @@ TEST(BatchWorker, FailuresAreClassifiedByTheReportsError) {
       {{"file", "model.yaml"}, {"line", 3}, {"column", 5}, {"object", "curve 'a'"}, {"message", "bad"}},
       {{"file", "model.yaml"}, {"line", 9}, {"column", 1}, {"object", "curve 'b'"}, {"message", "worse"}}};
   o = classify_stage("check", p, "", invalid, 10, 0);
-  EXPECT_EQ(o.status, status::kInvalidModel);
+  EXPECT_EQ(o.status, RunStatus::InvalidModel);
   EXPECT_EQ(o.message, "model.yaml:3:5: curve 'a': bad (and 1 more problem)");
   o = classify_stage("mesh", p, "", report("plc_check", "open_edge+two_seeds", 0, "gap"), 10, 0);
-  EXPECT_EQ(o.status, status::kPlcCheckFailed);
+  EXPECT_EQ(o.status, RunStatus::PlcCheckFailed);
   EXPECT_EQ(o.code, "open_edge+two_seeds");
   EXPECT_EQ(o.message, "gap");
   // The quality stage reads a mesh file: any failure of it is an unreadable file.
-  EXPECT_EQ(classify_stage("quality", p, "", invalid, 10, 0).status, status::kFailed);
+  EXPECT_EQ(classify_stage("quality", p, "", invalid, 10, 0).status, RunStatus::Failed);
 }
 
 TEST(BatchWorker, WithoutAReportTheProcessDecides) {
@@ -132,22 +133,22 @@ TEST(BatchWorker, WithoutAReportTheProcessDecides) {
   // The text on stderr is only quoted: "bad_alloc" there no longer makes an out-of-memory status.
   ProcessResult p = s.sh("echo 'error: std::bad_alloc' >&2; exit 2");
   Outcome o = classify_stage("mesh", p, s.err(), nullptr, 10, 100);
-  EXPECT_EQ(o.status, status::kFailed);
+  EXPECT_EQ(o.status, RunStatus::Failed);
   EXPECT_EQ(o.message, "std::bad_alloc");
   p = s.sh("exit 3");
-  EXPECT_EQ(classify_stage("mesh", p, s.err(), nullptr, 10, 0).status, status::kMesherError);
+  EXPECT_EQ(classify_stage("mesh", p, s.err(), nullptr, 10, 0).status, RunStatus::MesherError);
   p = s.sh("exit 4");
-  EXPECT_EQ(classify_stage("simulate", p, s.err(), nullptr, 10, 0).status, status::kNotConverged);
+  EXPECT_EQ(classify_stage("simulate", p, s.err(), nullptr, 10, 0).status, RunStatus::NotConverged);
   p = s.sh("exit 1");
-  EXPECT_EQ(classify_stage("check", p, s.err(), nullptr, 10, 0).status, status::kInvalidModel);
+  EXPECT_EQ(classify_stage("check", p, s.err(), nullptr, 10, 0).status, RunStatus::InvalidModel);
   p = s.sh("kill -SEGV $$");
   o = classify_stage("mesh", p, s.err(), nullptr, 10, 0);
-  EXPECT_EQ(o.status, status::kCrashed);
+  EXPECT_EQ(o.status, RunStatus::Crashed);
   EXPECT_EQ(o.code, "SIGSEGV");
   // A sanitizer's report ends the process with kSanitizerExitCode, whatever its report says.
   p = s.sh("echo '==1==ERROR: AddressSanitizer: heap-use-after-free' >&2; exit 86");
   o = classify_stage("mesh", p, s.err(), nlohmann::json{{"ok", true}}, 10, 0);
-  EXPECT_EQ(o.status, status::kCrashed);
+  EXPECT_EQ(o.status, RunStatus::Crashed);
   EXPECT_EQ(o.code, "sanitizer");
 }
 
@@ -156,7 +157,18 @@ TEST(BatchWorker, ProgramThatCannotStart) {
   const ProcessResult p = run_process("/no/such/program", {}, s.dir, s.dir / "o", s.dir / "e", {});
   EXPECT_FALSE(p.started);
   EXPECT_THAT(p.start_error, HasSubstr("No such file"));
-  EXPECT_EQ(classify_stage("check", p, "", nullptr, 10, 0).status, status::kFailed);
+  EXPECT_EQ(classify_stage("check", p, "", nullptr, 10, 0).status, RunStatus::Failed);
+}
+
+TEST(BatchWorker, RunStatusesSpellAndParseBack) {
+  std::set<std::string> spelled;
+  for (RunStatus s : kAllRunStatuses) {
+    EXPECT_EQ(parse_run_status(to_string(s)), s);
+    spelled.insert(to_string(s));
+  }
+  EXPECT_EQ(spelled.size(), std::size(kAllRunStatuses));  // no two statuses spelled alike
+  EXPECT_EQ(std::string(to_string(RunStatus::PlcCheckFailed)), "plc_check_failed");
+  EXPECT_FALSE(parse_run_status("OK").has_value());
 }
 
 TEST(BatchManifest, Fnv1a64KnownValues) {
