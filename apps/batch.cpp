@@ -130,6 +130,80 @@ enum class RunEnd { Done, AlreadyDone, Cancelled };
 
 // Executes one run into OUT/runs/ID: the stages in a staging folder, result.json last, then one
 // rename. Returns the result (null when cancelled).
+// The mesh stage's verdict on its own mesh (report.json "exactness", meshing/conformity.hpp): for a
+// mesher that keeps the PLC (TetGen), a volume or conformity mismatch is a mesher error; CGAL
+// Mesh_3 approximates curved surfaces (its figures are in the summary, not a failure).
+Outcome exactness_outcome(const fs::path& dir, const RunSpec& r) {
+  Outcome outcome;
+  if (!r.meshers.empty()) {
+    const nlohmann::json mesh = read_json(dir / ("mesh." + r.meshers[0]) / "report.json");
+    if (mesh.is_object() && mesh.contains("exactness")) {
+      const nlohmann::json& e = mesh["exactness"];
+      if (e.value("exact_mesher", false) && !e.value("ok", true)) {
+        outcome.status = RunStatus::MesherError;
+        outcome.code = e.value("code", "");
+        if (outcome.code != "conformity") {
+          outcome.meaning =
+              "the mesh's region volumes differ from the exact PLC volumes: tets carry the wrong region";
+          outcome.message = fmt::format(
+              "worst region volume error {:.3g} relative to the exact PLC volumes (region '{}'; healthy "
+              "meshes: "
+              "about 1e-14; the limit is {:g}); see mesh.{}/report.json, mesh.regions",
+              e.value("worst_volume_rel_error", 0.0), e.value("worst_region", ""),
+              e.value("region_volume_tolerance", 0.0), r.meshers[0]);
+        } else {
+          outcome.meaning = "the mesh does not conform to the PLC: its faces do not cover every facet";
+          outcome.message =
+              fmt::format("conformity failed; see mesh.{}/report.json, conformity.surfaces", r.meshers[0]);
+        }
+      }
+    }
+  }
+  return outcome;
+}
+
+// keep: reports: every stage folder keeps its report.json only.
+void keep_reports_only(const fs::path& dir) {
+  std::error_code ec;
+  std::vector<fs::path> drop;
+  for (const auto& sub : fs::directory_iterator(dir, ec))
+    if (sub.is_directory() && sub.path().filename() != "logs")
+      for (const auto& f : fs::directory_iterator(sub.path(), ec))
+        if (f.path().filename() != "report.json") drop.push_back(f.path());
+  for (const auto& f : drop) fs::remove_all(f, ec);
+}
+
+json result_json(const RunSpec& r, const Outcome& outcome, const json& figures, const json& times,
+                 const json& stages, const fs::path& final_dir) {
+  json res;
+  res["sbrm_version"] = SBRM_VERSION;
+  res["id"] = r.id;
+  res["status"] = to_string(outcome.status);
+  res["code"] = outcome.code;
+  res["meaning"] = outcome.meaning;
+  res["message"] = outcome.message;
+  res["figures"] = figures;
+  res["times"] = times;
+  res["stages"] = stages;
+  res["spec"] = {{"model", r.model},
+                 {"label", r.label},
+                 {"amplitude_m", r.amplitude ? json(*r.amplitude) : json(nullptr)},
+                 {"variant", r.variant ? json(*r.variant) : json(nullptr)},
+                 {"mesh_size_m", r.mesh_size ? json(*r.mesh_size) : json(nullptr)},
+                 {"generated_model", r.generated},
+                 {"stages", r.stages},
+                 {"meshers", r.meshers},
+                 {"limits", {{"time_s", r.limits.time_s}, {"memory_mb", r.limits.memory_mb}}}};
+  res["host"] = host_name();
+  if (const char* job = std::getenv("SLURM_ARRAY_JOB_ID"))  // run as a task of a Slurm array
+    res["slurm"] = {
+        {"array_job_id", job},
+        {"array_task_id", std::getenv("SLURM_ARRAY_TASK_ID") ? std::getenv("SLURM_ARRAY_TASK_ID") : ""},
+        {"job_id", std::getenv("SLURM_JOB_ID") ? std::getenv("SLURM_JOB_ID") : ""}};
+  res["reproduce"] = fmt::format("cd {} && sbrm check model.yaml", final_dir.string());
+  return res;
+}
+
 json execute_run(const std::string& exe, const RunSpec& r, const fs::path& runs, RunEnd& end) {
   const fs::path final_dir = runs / r.id;
   if (fs::exists(final_dir / "result.json")) {
@@ -195,69 +269,11 @@ json execute_run(const std::string& exe, const RunSpec& r, const fs::path& runs,
   }
   if (tetgen_s > 0) times["tetgen_s"] = tetgen_s;
   json figures = figures_of(dir, r);
-  // The mesh stage's verdict on its own mesh (report.json "exactness", meshing/conformity.hpp): for a
-  // mesher that keeps the PLC (TetGen), a volume or conformity mismatch is a mesher error; CGAL
-  // Mesh_3 approximates curved surfaces (its figures are in the summary, not a failure).
-  if (outcome.status == RunStatus::Ok && !r.meshers.empty()) {
-    const nlohmann::json mesh = read_json(dir / ("mesh." + r.meshers[0]) / "report.json");
-    if (mesh.is_object() && mesh.contains("exactness")) {
-      const nlohmann::json& e = mesh["exactness"];
-      if (e.value("exact_mesher", false) && !e.value("ok", true)) {
-        outcome.status = RunStatus::MesherError;
-        outcome.code = e.value("code", "");
-        if (outcome.code != "conformity") {
-          outcome.meaning =
-              "the mesh's region volumes differ from the exact PLC volumes: tets carry the wrong region";
-          outcome.message = fmt::format(
-              "worst region volume error {:.3g} relative to the exact PLC volumes (region '{}'; healthy "
-              "meshes: "
-              "about 1e-14; the limit is {:g}); see mesh.{}/report.json, mesh.regions",
-              e.value("worst_volume_rel_error", 0.0), e.value("worst_region", ""),
-              e.value("region_volume_tolerance", 0.0), r.meshers[0]);
-        } else {
-          outcome.meaning = "the mesh does not conform to the PLC: its faces do not cover every facet";
-          outcome.message =
-              fmt::format("conformity failed; see mesh.{}/report.json, conformity.surfaces", r.meshers[0]);
-        }
-      }
-    }
-  }
-  if (r.keep_reports_only) {  // keep: reports: every stage folder keeps its report.json only
-    std::vector<fs::path> drop;
-    for (const auto& sub : fs::directory_iterator(dir, ec))
-      if (sub.is_directory() && sub.path().filename() != "logs")
-        for (const auto& f : fs::directory_iterator(sub.path(), ec))
-          if (f.path().filename() != "report.json") drop.push_back(f.path());
-    for (const auto& f : drop) fs::remove_all(f, ec);
-  }
+  if (outcome.status == RunStatus::Ok) outcome = exactness_outcome(dir, r);
+  if (r.keep_reports_only) keep_reports_only(dir);  // keep: reports
   times["total_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-  json res;
-  res["sbrm_version"] = SBRM_VERSION;
-  res["id"] = r.id;
-  res["status"] = to_string(outcome.status);
-  res["code"] = outcome.code;
-  res["meaning"] = outcome.meaning;
-  res["message"] = outcome.message;
-  res["figures"] = figures;
-  res["times"] = times;
-  res["stages"] = stages;
-  res["spec"] = {{"model", r.model},
-                 {"label", r.label},
-                 {"amplitude_m", r.amplitude ? json(*r.amplitude) : json(nullptr)},
-                 {"variant", r.variant ? json(*r.variant) : json(nullptr)},
-                 {"mesh_size_m", r.mesh_size ? json(*r.mesh_size) : json(nullptr)},
-                 {"generated_model", r.generated},
-                 {"stages", r.stages},
-                 {"meshers", r.meshers},
-                 {"limits", {{"time_s", r.limits.time_s}, {"memory_mb", r.limits.memory_mb}}}};
-  res["host"] = host_name();
-  if (const char* job = std::getenv("SLURM_ARRAY_JOB_ID"))  // run as a task of a Slurm array
-    res["slurm"] = {
-        {"array_job_id", job},
-        {"array_task_id", std::getenv("SLURM_ARRAY_TASK_ID") ? std::getenv("SLURM_ARRAY_TASK_ID") : ""},
-        {"job_id", std::getenv("SLURM_JOB_ID") ? std::getenv("SLURM_JOB_ID") : ""}};
-  res["reproduce"] = fmt::format("cd {} && sbrm check model.yaml", final_dir.string());
+  const json res = result_json(r, outcome, figures, times, stages, final_dir);
   write_text_file(dir / "result.json", res.dump(2) + "\n");  // last: its presence says the run is complete
   fs::rename(dir, final_dir, ec);
   if (ec && !fs::exists(final_dir / "result.json")) {  // a leftover without a result (removed by hand)

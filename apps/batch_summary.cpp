@@ -105,7 +105,8 @@ void write_atomic(const fs::path& path, const std::string& text) {
 
 }  // namespace
 
-json write_summaries(const Manifest& m, const fs::path& out) {
+// One row per manifest row, from its run's result.json (a run two rows share is read once).
+json summary_rows(const Manifest& m, const fs::path& out) {
   json rows = json::array();
   std::map<std::string, json> results;
   for (const RunSpec& r : m.runs) {
@@ -139,6 +140,72 @@ json write_summaries(const Manifest& m, const fs::path& out) {
     rows.push_back(std::move(row));
   }
 
+  return rows;
+}
+
+// Quality across the meshed runs (each distinct run once).
+json quality_distributions(const json& rows) {
+  json quality = json::object();
+  for (const char* k : {"nodes", "tets", "aspect_ratio_max", "fraction_aspect_above_6", "dihedral_min_deg",
+                        "dihedral_max_deg", "radius_edge_max", "volume_rel_error"}) {
+    std::vector<double> v;
+    std::map<std::string, bool> seen;
+    for (const json& r : rows)
+      if (r.contains(k) && r[k].is_number() && !seen[r["run_id"].get<std::string>()]) {
+        seen[r["run_id"].get<std::string>()] = true;
+        v.push_back(r[k].get<double>());
+      }
+    if (!v.empty()) quality[k] = distribution(v);
+  }
+  return quality;
+}
+
+// For a sweep: per amplitude, the counts and the reasons of the failures.
+json sweep_summary(const json& rows) {
+  std::vector<double> amps;
+  for (const json& r : rows)
+    if (r["amplitude_m"].is_number() &&
+        std::find(amps.begin(), amps.end(), r["amplitude_m"].get<double>()) == amps.end())
+      amps.push_back(r["amplitude_m"].get<double>());
+  std::sort(amps.begin(), amps.end());
+  json per = json::array();
+  json first_failure = nullptr;
+  for (double a : amps) {
+    json e;
+    e["amplitude_m"] = a;
+    size_t n = 0, failed = 0;
+    json c = json::object();
+    std::map<std::string, size_t> reasons;
+    std::vector<std::string> reason_order;
+    for (const json& r : rows) {
+      if (!r["amplitude_m"].is_number() || r["amplitude_m"].get<double>() != a) continue;
+      ++n;
+      const std::string st = r["status"];
+      c[st] = c.value(st, 0) + 1;
+      if (parse_run_status(st) == RunStatus::Ok) continue;
+      ++failed;
+      const std::string why = fmt::format("{}{}{}", st, r["code"].get<std::string>().empty() ? "" : ": ",
+                                          r["code"].get<std::string>());
+      if (!reasons.count(why)) reason_order.push_back(why);
+      ++reasons[why];
+    }
+    std::sort(reason_order.begin(), reason_order.end(), [&](const std::string& x, const std::string& y) {
+      return reasons[x] != reasons[y] ? reasons[x] > reasons[y] : x < y;
+    });
+    json rs = json::array();
+    for (const auto& w : reason_order) rs.push_back({{"reason", w}, {"runs", reasons[w]}});
+    e["runs"] = n;
+    e["failed"] = failed;
+    e["counts"] = c;
+    e["reasons"] = rs;
+    if (failed > 0 && first_failure.is_null()) first_failure = a;
+    per.push_back(std::move(e));
+  }
+  return {{"first_failing_amplitude_m", first_failure}, {"per_amplitude", per}};
+}
+
+json write_summaries(const Manifest& m, const fs::path& out) {
+  const json rows = summary_rows(m, out);
   json s;
   s["manifest"] = m.file;
   s["name"] = m.name;
@@ -151,63 +218,8 @@ json write_summaries(const Manifest& m, const fs::path& out) {
     if (n > 0) counts[st] = n;
   }
   s["counts"] = counts;
-  // Quality across the meshed runs (each distinct run once).
-  json quality = json::object();
-  for (const char* k : {"nodes", "tets", "aspect_ratio_max", "fraction_aspect_above_6", "dihedral_min_deg",
-                        "dihedral_max_deg", "radius_edge_max", "volume_rel_error"}) {
-    std::vector<double> v;
-    std::map<std::string, bool> seen;
-    for (const json& r : rows)
-      if (r[k].is_number() && !seen[r["run_id"].get<std::string>()]) {
-        seen[r["run_id"].get<std::string>()] = true;
-        v.push_back(r[k].get<double>());
-      }
-    if (!v.empty()) quality[k] = distribution(v);
-  }
-  s["quality"] = quality;
-  // For a sweep: per amplitude, the counts and the reasons of the failures.
-  if (m.has_sweep) {
-    std::vector<double> amps;
-    for (const json& r : rows)
-      if (r["amplitude_m"].is_number() &&
-          std::find(amps.begin(), amps.end(), r["amplitude_m"].get<double>()) == amps.end())
-        amps.push_back(r["amplitude_m"].get<double>());
-    std::sort(amps.begin(), amps.end());
-    json per = json::array();
-    json first_failure = nullptr;
-    for (double a : amps) {
-      json e;
-      e["amplitude_m"] = a;
-      size_t n = 0, failed = 0;
-      json c = json::object();
-      std::map<std::string, size_t> reasons;
-      std::vector<std::string> reason_order;
-      for (const json& r : rows) {
-        if (!r["amplitude_m"].is_number() || r["amplitude_m"].get<double>() != a) continue;
-        ++n;
-        const std::string st = r["status"];
-        c[st] = c.value(st, 0) + 1;
-        if (parse_run_status(st) == RunStatus::Ok) continue;
-        ++failed;
-        const std::string why = fmt::format("{}{}{}", st, r["code"].get<std::string>().empty() ? "" : ": ",
-                                            r["code"].get<std::string>());
-        if (!reasons.count(why)) reason_order.push_back(why);
-        ++reasons[why];
-      }
-      std::sort(reason_order.begin(), reason_order.end(), [&](const std::string& x, const std::string& y) {
-        return reasons[x] != reasons[y] ? reasons[x] > reasons[y] : x < y;
-      });
-      json rs = json::array();
-      for (const auto& w : reason_order) rs.push_back({{"reason", w}, {"runs", reasons[w]}});
-      e["runs"] = n;
-      e["failed"] = failed;
-      e["counts"] = c;
-      e["reasons"] = rs;
-      if (failed > 0 && first_failure.is_null()) first_failure = a;
-      per.push_back(std::move(e));
-    }
-    s["sweep"] = {{"first_failing_amplitude_m", first_failure}, {"per_amplitude", per}};
-  }
+  s["quality"] = quality_distributions(rows);
+  if (m.has_sweep) s["sweep"] = sweep_summary(rows);
   s["columns"] = kColumns;
   s["timing_columns"] = kTimingColumns;
   s["table"] = rows;

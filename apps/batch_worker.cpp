@@ -74,6 +74,47 @@ std::string signal_name(int sig) {
   return abbrev ? std::string("SIG") + abbrev : fmt::format("signal {}", sig);
 }
 
+namespace {
+
+// Waits for the worker `pid`, killing its whole process group at the time limit or when `cancel` is
+// set; then removes whatever the group still holds (a mesher child of a worker that crashed or was
+// killed). Fills r's timing, limits and memory; returns the wait status.
+int wait_for_group(pid_t pid, const ProcessLimits& limits, const std::atomic<bool>* cancel,
+                   Clock::time_point t0, ProcessResult& r) {
+  int st = 0;
+  rusage ru{};
+  auto sleep_ms = std::chrono::milliseconds(2);
+  for (;;) {
+    const pid_t w = ::wait4(pid, &st, WNOHANG, &ru);
+    if (w == pid) break;
+    if (w < 0 && errno != EINTR) break;
+    const double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
+    const bool over = limits.time_s > 0 && elapsed >= limits.time_s;
+    const bool stop = cancel && cancel->load();
+    if (over || stop) {
+      r.timed_out = over;
+      r.cancelled = stop && !over;
+      ::killpg(pid, SIGKILL);  // the worker and every process it started (TetGen's child)
+      while (::wait4(pid, &st, 0, &ru) < 0 && errno == EINTR) {
+      }
+      break;
+    }
+    std::this_thread::sleep_for(sleep_ms);
+    sleep_ms = std::min(sleep_ms * 2, std::chrono::milliseconds(50));
+  }
+  r.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  // Whatever the worker left in its process group (a mesher child of a worker that crashed or was
+  // killed) goes too, and the run ends only when the group is gone (at most 5 s: a zombie whose
+  // new parent does not reap it would otherwise hold the batch).
+  ::killpg(pid, SIGKILL);
+  for (int k = 0; k < 1000 && ::killpg(pid, 0) == 0; ++k)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  r.max_rss_mb = ru.ru_maxrss / 1024.0;
+  return st;
+}
+
+}  // namespace
+
 ProcessResult run_process(const std::string& exe, const std::vector<std::string>& args, const fs::path& cwd,
                           const fs::path& out_file, const fs::path& err_file, const ProcessLimits& limits,
                           const std::atomic<bool>* cancel) {
@@ -142,35 +183,7 @@ ProcessResult run_process(const std::string& exe, const std::vector<std::string>
   else
     r.started = true;
 
-  int st = 0;
-  rusage ru{};
-  auto sleep_ms = std::chrono::milliseconds(2);
-  for (;;) {
-    const pid_t w = ::wait4(pid, &st, WNOHANG, &ru);
-    if (w == pid) break;
-    if (w < 0 && errno != EINTR) break;
-    const double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
-    const bool over = limits.time_s > 0 && elapsed >= limits.time_s;
-    const bool stop = cancel && cancel->load();
-    if (over || stop) {
-      r.timed_out = over;
-      r.cancelled = stop && !over;
-      ::killpg(pid, SIGKILL);  // the worker and every process it started (TetGen's child)
-      while (::wait4(pid, &st, 0, &ru) < 0 && errno == EINTR) {
-      }
-      break;
-    }
-    std::this_thread::sleep_for(sleep_ms);
-    sleep_ms = std::min(sleep_ms * 2, std::chrono::milliseconds(50));
-  }
-  r.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-  // Whatever the worker left in its process group (a mesher child of a worker that crashed or was
-  // killed) goes too, and the run ends only when the group is gone (at most 5 s: a zombie whose
-  // new parent does not reap it would otherwise hold the batch).
-  ::killpg(pid, SIGKILL);
-  for (int k = 0; k < 1000 && ::killpg(pid, 0) == 0; ++k)
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  r.max_rss_mb = ru.ru_maxrss / 1024.0;
+  const int st = wait_for_group(pid, limits, cancel, t0, r);
   if (WIFEXITED(st)) {
     r.exited = true;
     r.exit_code = WEXITSTATUS(st);

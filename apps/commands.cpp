@@ -66,6 +66,125 @@ int check(const std::string& path, const std::string& out_dir) {
   }
 }
 
+namespace {
+
+// curves.vtu: each curve a chain of line cells (cell field curve_id).
+VtuMesh curves_vtu(const Model& m, const CurveSampling& s) {
+  VtuMesh cv;
+  std::vector<std::int32_t> curve_id;
+  for (size_t c = 0; c < m.curves.size(); ++c) {
+    const auto base = static_cast<std::int64_t>(cv.points.size());
+    const auto& pts = s.curves[c].points;
+    cv.points.insert(cv.points.end(), pts.begin(), pts.end());
+    for (size_t i = 0; i + 1 < pts.size(); ++i) {
+      cv.add_cell(kVtkLine, {base + static_cast<std::int64_t>(i), base + static_cast<std::int64_t>(i) + 1});
+      curve_id.push_back(static_cast<std::int32_t>(c));
+    }
+  }
+  cv.cell_fields.push_back(int_field("curve_id", std::move(curve_id)));
+  return cv;
+}
+
+// patches.vtu: the Coons grids as quads (cell field patch_id).
+VtuMesh patches_vtu(const std::vector<StructuredGrid>& grids, size_t& quads) {
+  VtuMesh pv;
+  std::vector<std::int32_t> patch_id;
+  quads = 0;
+  for (size_t p = 0; p < grids.size(); ++p) {
+    const StructuredGrid& g = grids[p];
+    const auto base = static_cast<std::int64_t>(pv.points.size());
+    pv.points.insert(pv.points.end(), g.points.begin(), g.points.end());
+    auto id = [&](int i, int j) { return base + i + static_cast<std::int64_t>(g.nu) * j; };
+    for (int j = 0; j + 1 < g.nv; ++j)
+      for (int i = 0; i + 1 < g.nu; ++i) {
+        pv.add_cell(kVtkQuad, {id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)});
+        patch_id.push_back(static_cast<std::int32_t>(p));
+      }
+    quads += g.num_quads();
+  }
+  pv.cell_fields.push_back(int_field("patch_id", std::move(patch_id)));
+  return pv;
+}
+
+nlohmann::ordered_json build_report(const std::string& path, const Model& m, const SurfaceStages& st,
+                                    const VtuMesh& cv, const VtuMesh& pv, size_t quads,
+                                    const nlohmann::ordered_json& timings) {
+  const CurveSampling& s = st.sampling;
+  const std::vector<StructuredGrid>& grids = st.surface.patch_grids;
+  nlohmann::ordered_json r;
+  r["sbrm_version"] = SBRM_VERSION;
+  r["command"] = "build";
+  r["model"] = {{"file", path}, {"name", m.name}};
+  r["ok"] = true;
+  r["box"] = {{"x", {m.box.min.x, m.box.max.x}},
+              {"y", {m.box.min.y, m.box.max.y}},
+              {"z", {m.box.min.z, m.box.max.z}}};
+  r["counts"] = {{"curves", m.curves.size()},        {"patches", m.patches.size()},
+                 {"regions", m.regions.size()},      {"wells", m.wells.size()},
+                 {"curve_points", cv.points.size()}, {"curve_segments", cv.num_cells()},
+                 {"patch_points", pv.points.size()}, {"patch_quads", quads}};
+  r["mesh_options"] = {
+      {"target_edge_length_m", m.edge_length()},
+      {"tolerance_m", m.mesh.tolerance},
+      {"curve_sampling", m.mesh.sampling == CurveSamplingRule::ArcLength ? "arc_length" : "parameter"}};
+  auto& jc = r["curves"] = nlohmann::ordered_json::array();
+  for (size_t c = 0; c < m.curves.size(); ++c) {
+    const auto& cd = m.curves[c];
+    jc.push_back({{"id", c},
+                  {"name", cd.name},
+                  {"degree", cd.curve.degree()},
+                  {"control_points", cd.curve.num_control_points()},
+                  {"rational", cd.curve.is_rational()},
+                  {"source", cd.source},
+                  {"length_m", cd.curve.length()},
+                  {"samples", s.curves[c].points.size()}});
+  }
+  auto& jp = r["patches"] = nlohmann::ordered_json::array();
+  for (size_t p = 0; p < m.patches.size(); ++p) {
+    const auto& pd = m.patches[p];
+    nlohmann::ordered_json names = nlohmann::ordered_json::array(), rev = nlohmann::ordered_json::array();
+    for (int e = 0; e < 4; ++e) {
+      names.push_back(m.curves[pd.curves[e]].name);
+      rev.push_back(pd.patch.reversed(e));
+    }
+    jp.push_back({{"id", p},
+                  {"name", pd.name},
+                  {"role", to_string(pd.role)},
+                  {"curves", names},
+                  {"reversed", rev},
+                  {"grid", {grids[p].nu, grids[p].nv}},
+                  {"quads", grids[p].num_quads()},
+                  {"max_corner_gap_m", pd.patch.orientation().max_gap()}});
+  }
+  r["plc"] = plc_json(st);
+  r["timings"] = timings;
+  r["files"] = {"curves.vtu", "patches.vtu", "surface.vtu", "model.poly", "report.json"};
+  return r;
+}
+
+void print_build_summary(const std::string& path, const std::string& out_dir, const Model& m,
+                         const SurfaceStages& st, const VtuMesh& cv, const VtuMesh& pv, size_t quads,
+                         Clock::time_point t_start) {
+  const std::vector<StructuredGrid>& grids = st.surface.patch_grids;
+  std::cout << "sbrm build " << path << " -> " << out_dir << "\n";
+  print_model_line(m);
+  std::cout << fmt::format(
+      "  curves    {} sample points, {} segments (target edge length {:g} m, {})\n", cv.points.size(),
+      cv.num_cells(), m.edge_length(),
+      m.mesh.sampling == CurveSamplingRule::ArcLength ? "along arc length" : "uniform in parameter");
+  std::string grid_list;
+  for (size_t p = 0; p < grids.size(); ++p)
+    grid_list += fmt::format("{}{} {}x{}", p ? ", " : "", m.patches[p].name, grids[p].nu, grids[p].nv);
+  std::cout << fmt::format("  patches   {} quads on {} grid points: {}\n", quads, pv.points.size(),
+                           grid_list);
+  print_plc_lines(st);
+  std::cout << fmt::format("  wrote     {}/curves.vtu, patches.vtu, surface.vtu, model.poly, report.json\n",
+                           out_dir);
+  std::cout << fmt::format("  time      {:.3f} s\n", seconds_since(t_start));
+}
+
+}  // namespace
+
 int build(const std::string& path, const std::string& out_dir) {
   return run_command("build", path, out_dir, [&] {
     const auto t_start = Clock::now();
@@ -73,140 +192,84 @@ int build(const std::string& path, const std::string& out_dir) {
     const auto t_parse = Clock::now();
     const Model m = read_model(path);
     timings["parse_s"] = seconds_since(t_parse);
-
     const SurfaceStages st = surface_stages(m, timings);
     if (!st.check.ok()) return fail_plc_check(m, st, "build", out_dir);
-    const CurveSampling& s = st.sampling;
 
-    const std::vector<StructuredGrid>& grids = st.surface.patch_grids;  // made by build_surface_mesh
-
-    auto t0 = Clock::now();
+    const auto t_write = Clock::now();
     OutputDir out(out_dir);
-    VtuMesh cv;
-    std::vector<std::int32_t> curve_id;
-    for (size_t c = 0; c < m.curves.size(); ++c) {
-      const auto base = static_cast<std::int64_t>(cv.points.size());
-      const auto& pts = s.curves[c].points;
-      cv.points.insert(cv.points.end(), pts.begin(), pts.end());
-      for (size_t i = 0; i + 1 < pts.size(); ++i) {
-        cv.add_cell(kVtkLine, {base + static_cast<std::int64_t>(i), base + static_cast<std::int64_t>(i) + 1});
-        curve_id.push_back(static_cast<std::int32_t>(c));
-      }
-    }
-    cv.cell_fields.push_back(int_field("curve_id", std::move(curve_id)));
+    const VtuMesh cv = curves_vtu(m, st.sampling);
     write_vtu(out.file("curves.vtu"), cv);
-
-    VtuMesh pv;
-    std::vector<std::int32_t> patch_id;
     size_t quads = 0;
-    for (size_t p = 0; p < grids.size(); ++p) {
-      const StructuredGrid& g = grids[p];
-      const auto base = static_cast<std::int64_t>(pv.points.size());
-      pv.points.insert(pv.points.end(), g.points.begin(), g.points.end());
-      auto id = [&](int i, int j) { return base + i + static_cast<std::int64_t>(g.nu) * j; };
-      for (int j = 0; j + 1 < g.nv; ++j)
-        for (int i = 0; i + 1 < g.nu; ++i) {
-          pv.add_cell(kVtkQuad, {id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)});
-          patch_id.push_back(static_cast<std::int32_t>(p));
-        }
-      quads += g.num_quads();
-    }
-    pv.cell_fields.push_back(int_field("patch_id", std::move(patch_id)));
+    const VtuMesh pv = patches_vtu(st.surface.patch_grids, quads);  // the grids build_surface_mesh made
     write_vtu(out.file("patches.vtu"), pv);
     write_surface_vtu(out.file("surface.vtu"), st.surface, st.plc);
     write_poly(out.file("model.poly"), st.plc);
-    timings["write_s"] = seconds_since(t0);
+    timings["write_s"] = seconds_since(t_write);
     timings["total_s"] = seconds_since(t_start);
-
-    nlohmann::ordered_json r;
-    r["sbrm_version"] = SBRM_VERSION;
-    r["command"] = "build";
-    r["model"] = {{"file", path}, {"name", m.name}};
-    r["ok"] = true;
-    r["box"] = {{"x", {m.box.min.x, m.box.max.x}},
-                {"y", {m.box.min.y, m.box.max.y}},
-                {"z", {m.box.min.z, m.box.max.z}}};
-    r["counts"] = {{"curves", m.curves.size()},        {"patches", m.patches.size()},
-                   {"regions", m.regions.size()},      {"wells", m.wells.size()},
-                   {"curve_points", cv.points.size()}, {"curve_segments", cv.num_cells()},
-                   {"patch_points", pv.points.size()}, {"patch_quads", quads}};
-    r["mesh_options"] = {
-        {"target_edge_length_m", m.edge_length()},
-        {"tolerance_m", m.mesh.tolerance},
-        {"curve_sampling", m.mesh.sampling == CurveSamplingRule::ArcLength ? "arc_length" : "parameter"}};
-    auto& jc = r["curves"] = nlohmann::ordered_json::array();
-    for (size_t c = 0; c < m.curves.size(); ++c) {
-      const auto& cd = m.curves[c];
-      jc.push_back({{"id", c},
-                    {"name", cd.name},
-                    {"degree", cd.curve.degree()},
-                    {"control_points", cd.curve.num_control_points()},
-                    {"rational", cd.curve.is_rational()},
-                    {"source", cd.source},
-                    {"length_m", cd.curve.length()},
-                    {"samples", s.curves[c].points.size()}});
-    }
-    auto& jp = r["patches"] = nlohmann::ordered_json::array();
-    for (size_t p = 0; p < m.patches.size(); ++p) {
-      const auto& pd = m.patches[p];
-      nlohmann::ordered_json names = nlohmann::ordered_json::array(), rev = nlohmann::ordered_json::array();
-      for (int e = 0; e < 4; ++e) {
-        names.push_back(m.curves[pd.curves[e]].name);
-        rev.push_back(pd.patch.reversed(e));
-      }
-      jp.push_back({{"id", p},
-                    {"name", pd.name},
-                    {"role", to_string(pd.role)},
-                    {"curves", names},
-                    {"reversed", rev},
-                    {"grid", {grids[p].nu, grids[p].nv}},
-                    {"quads", grids[p].num_quads()},
-                    {"max_corner_gap_m", pd.patch.orientation().max_gap()}});
-    }
-    r["plc"] = plc_json(st);
-    r["timings"] = timings;
-    r["files"] = {"curves.vtu", "patches.vtu", "surface.vtu", "model.poly", "report.json"};
+    const nlohmann::ordered_json r = build_report(path, m, st, cv, pv, quads, timings);
     write_text_file(out.file("report.json"), r.dump(2) + "\n");
     out.commit();
-
-    std::cout << "sbrm build " << path << " -> " << out_dir << "\n";
-    print_model_line(m);
-    std::cout << fmt::format(
-        "  curves    {} sample points, {} segments (target edge length {:g} m, {})\n", cv.points.size(),
-        cv.num_cells(), m.edge_length(),
-        m.mesh.sampling == CurveSamplingRule::ArcLength ? "along arc length" : "uniform in parameter");
-    std::string grid_list;
-    for (size_t p = 0; p < grids.size(); ++p)
-      grid_list += fmt::format("{}{} {}x{}", p ? ", " : "", m.patches[p].name, grids[p].nu, grids[p].nv);
-    std::cout << fmt::format("  patches   {} quads on {} grid points: {}\n", quads, pv.points.size(),
-                             grid_list);
-    print_plc_lines(st);
-    std::cout << fmt::format("  wrote     {}/curves.vtu, patches.vtu, surface.vtu, model.poly, report.json\n",
-                             out_dir);
-    std::cout << fmt::format("  time      {:.3f} s\n", seconds_since(t_start));
+    print_build_summary(path, out_dir, m, st, cv, pv, quads, t_start);
     return 0;
   });
 }
 
+namespace {
+
+const PatchDef& find_patch(const Model& m, const std::string& path, const std::string& patch_name) {
+  std::string list;
+  for (const auto& p : m.patches) {
+    if (p.name == patch_name) return p;
+    list += (list.empty() ? "" : ", ") + p.name;
+  }
+  throw InvalidInput({{{path, 0, 0},
+                       fmt::format("patch '{}'", patch_name),
+                       fmt::format("no such patch; expected one of: {}", list)}});
+}
+
+// One of appendix A's two meshes of the patch: written as surface_NAME.vtu, its aspect ratios
+// as a histogram series; returns the report's entry for it.
+nlohmann::ordered_json mesh_one_way(OutputDir& out, const PatchDef& pd, SurfaceCoordinates coords,
+                                    const char* name, const CurvedSurfaceOptions& o,
+                                    const std::vector<double>& edges, std::vector<HistogramSeries>& series) {
+  const CurvedSurfaceMesh sm = mesh_curved_patch(pd.patch, coords, o);
+  std::vector<double> ar;
+  for (const auto& t : sm.triangles)
+    ar.push_back(triangle_aspect_ratio(sm.points[t[0]], sm.points[t[1]], sm.points[t[2]]));
+  VtuMesh v;
+  v.points = sm.points;
+  std::vector<double> c2;
+  for (const auto& c : sm.coords) c2.insert(c2.end(), {c[0], c[1], 0.0});
+  for (const auto& t : sm.triangles) v.add_cell(kVtkTriangle, {t[0], t[1], t[2]});
+  v.cell_fields.push_back(real_field("aspect_ratio", ar));
+  v.point_fields.push_back(real_field("coords_2d", c2, 3));
+  write_vtu(out.file(fmt::format("surface_{}.vtu", name)), v);
+  const size_t below2 = std::count_if(ar.begin(), ar.end(), [](double a) { return a < 2.0; });
+  double sum = 0, mx = 0;
+  for (double a : ar) {
+    sum += a;
+    mx = std::max(mx, a);
+  }
+  Histogram h = make_histogram(ar, edges);
+  nlohmann::ordered_json j = {
+      {"points", sm.points.size()},
+      {"triangles", sm.triangles.size()},
+      {"fraction_below_2", ar.empty() ? 0.0 : static_cast<double>(below2) / ar.size()},
+      {"aspect_ratio_max", mx},
+      {"aspect_ratio_mean", ar.empty() ? 0.0 : sum / ar.size()},
+      {"histogram", {{"edges", h.edges}, {"counts", h.counts}}}};
+  series.push_back({name, std::move(h)});
+  return j;
+}
+
+}  // namespace
+
 int surface(const std::string& path, const std::string& patch_name, const std::string& out_dir, int gu,
             int gv) {
-  const auto t_start = Clock::now();
-  try {
+  return run_command("surface", path, out_dir, [&] {
+    const auto t_start = Clock::now();
     const Model m = read_model(path);
-    Index pi = kNone;
-    std::vector<std::string> names;
-    for (size_t p = 0; p < m.patches.size(); ++p) {
-      names.push_back(m.patches[p].name);
-      if (m.patches[p].name == patch_name) pi = static_cast<Index>(p);
-    }
-    if (pi == kNone) {
-      std::string list;
-      for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
-      throw InvalidInput({{{path, 0, 0},
-                           fmt::format("patch '{}'", patch_name),
-                           fmt::format("no such patch; expected one of: {}", list)}});
-    }
-    const PatchDef& pd = m.patches[pi];
+    const PatchDef& pd = find_patch(m, path, patch_name);
     CurvedSurfaceOptions o;
     if (gu > 0) {
       o.grid_u = gu;
@@ -221,44 +284,14 @@ int surface(const std::string& path, const std::string& patch_name, const std::s
     r["sbrm_version"] = SBRM_VERSION;
     r["command"] = "surface";
     r["model"] = {{"file", path}, {"name", m.name}, {"patch", patch_name}};
+    r["ok"] = true;
     r["grid"] = {o.grid_u, o.grid_v};
     r["min_angle_deg"] = o.min_angle_deg;
     r["aspect_ratio_definition"] = "circumradius / (2 inradius) = abc / (8 (s-a)(s-b)(s-c)); 1 = equilateral";
     const std::vector<double> edges = linear_edges(1.0, 5.0, 40);
     std::vector<HistogramSeries> series;
-    struct Kind {
-      SurfaceCoordinates c;
-      const char* name;
-    };
-    for (const Kind k : {Kind{SurfaceCoordinates::Parametric, "parametric"},
-                         Kind{SurfaceCoordinates::Distance, "distance"}}) {
-      const CurvedSurfaceMesh sm = mesh_curved_patch(pd.patch, k.c, o);
-      std::vector<double> ar;
-      for (const auto& t : sm.triangles)
-        ar.push_back(triangle_aspect_ratio(sm.points[t[0]], sm.points[t[1]], sm.points[t[2]]));
-      VtuMesh v;
-      v.points = sm.points;
-      std::vector<double> c2;
-      for (const auto& c : sm.coords) c2.insert(c2.end(), {c[0], c[1], 0.0});
-      for (const auto& t : sm.triangles) v.add_cell(kVtkTriangle, {t[0], t[1], t[2]});
-      v.cell_fields.push_back(real_field("aspect_ratio", ar));
-      v.point_fields.push_back(real_field("coords_2d", c2, 3));
-      write_vtu(out.file(fmt::format("surface_{}.vtu", k.name)), v);
-      const size_t below2 = std::count_if(ar.begin(), ar.end(), [](double a) { return a < 2.0; });
-      double sum = 0, mx = 0;
-      for (double a : ar) {
-        sum += a;
-        mx = std::max(mx, a);
-      }
-      Histogram h = make_histogram(ar, edges);
-      r[k.name] = {{"points", sm.points.size()},
-                   {"triangles", sm.triangles.size()},
-                   {"fraction_below_2", ar.empty() ? 0.0 : static_cast<double>(below2) / ar.size()},
-                   {"aspect_ratio_max", mx},
-                   {"aspect_ratio_mean", ar.empty() ? 0.0 : sum / ar.size()},
-                   {"histogram", {{"edges", h.edges}, {"counts", h.counts}}}};
-      series.push_back({k.name, std::move(h)});
-    }
+    r["parametric"] = mesh_one_way(out, pd, SurfaceCoordinates::Parametric, "parametric", o, edges, series);
+    r["distance"] = mesh_one_way(out, pd, SurfaceCoordinates::Distance, "distance", o, edges, series);
     std::string csv = "bin_lo,bin_hi,parametric,distance\n";
     for (size_t b = 0; b + 1 < edges.size(); ++b)
       csv += fmt::format("{:g},{:g},{},{}\n", edges[b], edges[b + 1], series[0].h.counts[b],
@@ -286,9 +319,7 @@ int surface(const std::string& path, const std::string& patch_name, const std::s
         "report.json\n",
         out_dir);
     return 0;
-  } catch (const InvalidInput& e) {
-    return report_invalid(e, path, "surface");
-  }
+  });
 }
 
 }  // namespace sbrm::app

@@ -50,6 +50,43 @@ Measured measure(MesherRun run, const Plc& plc, const Model& m, const PlacedWell
   return x;
 }
 
+// CGAL at the model's criteria, then its sizes scaled by (count ratio)^(1/3) until its tet count
+// is within kMatch of TetGen's; every attempt goes into `attempts`.
+MesherRun cgal_at_matched_count(const Model& m, const Plc& plc, size_t tetgen_tets,
+                                nlohmann::ordered_json& attempts) {
+  const PlacedWells none;
+  CgalMeshOptions o = m.mesh.cgal;
+  const CgalCriteria base = cgal_criteria(o, m.edge_length());
+  o.edge_size = base.edge_size;
+  o.facet_size = base.facet_size;
+  o.cell_size = base.cell_size;
+  o.facet_distance = base.facet_distance;
+  MesherRun cg;
+  for (int k = 0;; ++k) {
+    cg = run_cgal(m, plc, none, &o);
+    const double ratio = static_cast<double>(cg.mesh.tets.size()) / static_cast<double>(tetgen_tets);
+    attempts.push_back({{"facet_size_m", o.facet_size},
+                        {"cell_size_m", o.cell_size},
+                        {"edge_size_m", o.edge_size},
+                        {"tets", cg.mesh.tets.size()},
+                        {"ratio_to_tetgen", ratio},
+                        {"seconds", cg.seconds}});
+    std::cerr << fmt::format("sbrm compare: CGAL run {}: {} tets ({:.2f} x TetGen's {})\n", k + 1,
+                             cg.mesh.tets.size(), ratio, tetgen_tets);
+    if (std::abs(ratio - 1) <= kMatch) break;
+    if (k + 1 == kMaxAttempts)
+      throw MeshingFailed(
+          fmt::format("CGAL's tet count did not come within {:.0f}% of TetGen's ({}) in {} runs "
+                      "(last: {}); set mesh.cgal sizes by hand",
+                      100 * kMatch, tetgen_tets, kMaxAttempts, cg.mesh.tets.size()));
+    const double f = std::clamp(std::cbrt(ratio), 0.5, 2.0);
+    o.facet_size *= f;
+    o.cell_size *= f;
+    o.edge_size *= f;
+  }
+  return cg;
+}
+
 std::string markdown(const Model& m, const std::string& path, const Measured& t, const Measured& c,
                      const nlohmann::ordered_json& attempts) {
   std::string s = fmt::format(
@@ -122,39 +159,9 @@ int compare(const std::string& path, const std::string& out_dir) {
     m.wells.clear();  // the same PLC for both meshers: Mesh_3 takes no interior well points
     const PlacedWells none;
     Measured tet = measure(run_tetgen(m, st.plc, none), st.plc, m, none);
-    // CGAL at the model's criteria, then sizes scaled by (count ratio)^(1/3) until the counts match.
-    CgalMeshOptions o = m.mesh.cgal;
-    const CgalCriteria base = cgal_criteria(o, m.edge_length());
-    o.edge_size = base.edge_size;
-    o.facet_size = base.facet_size;
-    o.cell_size = base.cell_size;
-    o.facet_distance = base.facet_distance;
     nlohmann::ordered_json attempts = nlohmann::ordered_json::array();
-    MesherRun cg;
-    for (int k = 0;; ++k) {
-      cg = run_cgal(m, st.plc, none, &o);
-      const double ratio =
-          static_cast<double>(cg.mesh.tets.size()) / static_cast<double>(tet.run.mesh.tets.size());
-      attempts.push_back({{"facet_size_m", o.facet_size},
-                          {"cell_size_m", o.cell_size},
-                          {"edge_size_m", o.edge_size},
-                          {"tets", cg.mesh.tets.size()},
-                          {"ratio_to_tetgen", ratio},
-                          {"seconds", cg.seconds}});
-      std::cerr << fmt::format("sbrm compare: CGAL run {}: {} tets ({:.2f} x TetGen's {})\n", k + 1,
-                               cg.mesh.tets.size(), ratio, tet.run.mesh.tets.size());
-      if (std::abs(ratio - 1) <= kMatch) break;
-      if (k + 1 == kMaxAttempts)
-        throw MeshingFailed(
-            fmt::format("CGAL's tet count did not come within {:.0f}% of TetGen's ({}) in {} runs "
-                        "(last: {}); set mesh.cgal sizes by hand",
-                        100 * kMatch, tet.run.mesh.tets.size(), kMaxAttempts, cg.mesh.tets.size()));
-      const double f = std::clamp(std::cbrt(ratio), 0.5, 2.0);
-      o.facet_size *= f;
-      o.cell_size *= f;
-      o.edge_size *= f;
-    }
-    Measured cgx = measure(std::move(cg), st.plc, m, none);
+    Measured cgx =
+        measure(cgal_at_matched_count(m, st.plc, tet.run.mesh.tets.size(), attempts), st.plc, m, none);
 
     OutputDir out(out_dir);
     nlohmann::ordered_json j;

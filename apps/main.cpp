@@ -14,31 +14,41 @@
 #include <cstdio>
 #include <exception>
 #include <iostream>
+#include <memory>
 
 #include "apps/batch.hpp"
 #include "apps/commands.hpp"
 
-int main(int argc, char** argv) {
+namespace {
+
+// The command line: every subcommand, its options, and where they go.
+struct Cli {
   CLI::App app{"sbrm " SBRM_VERSION
                ": surface-based reservoir models from NURBS curves, Coons patches and tetrahedral meshes"};
+  std::string model, out, patch, mesher = "tetgen", mesh_file;
+  std::vector<int> grid;
+  CLI::App *check = nullptr, *build = nullptr, *surface = nullptr, *mesh = nullptr, *compare = nullptr,
+           *simulate = nullptr, *run = nullptr, *quality = nullptr;
+  std::unique_ptr<sbrm::app::BatchCommand>
+      batch;  // sbrm batch MANIFEST -o OUT [-j N] [--task I | --gather | --emit-slurm]
+  Cli();
+};
+
+Cli::Cli() {
   app.require_subcommand(1);
   app.set_version_flag("--version", SBRM_VERSION);
-  std::string model, out;
 
-  auto* check =
-      app.add_subcommand("check", "Read and validate a model file (YAML or JSON); report every problem");
+  check = app.add_subcommand("check", "Read and validate a model file (YAML or JSON); report every problem");
   check->add_option("MODEL", model, "model file")->required();
   check->add_option("-o,--output", out, "also write OUT/report.json (whatever the verdict)");
 
-  auto* build = app.add_subcommand("build",
-                                   "Validate, sample the curves once, build the Coons patch grids; "
-                                   "write OUT/curves.vtu, OUT/patches.vtu, OUT/report.json");
+  build = app.add_subcommand("build",
+                             "Validate, sample the curves once, build the Coons patch grids; "
+                             "write OUT/curves.vtu, OUT/patches.vtu, OUT/report.json");
   build->add_option("MODEL", model, "model file")->required();
   build->add_option("-o,--output", out, "output folder (created if missing)")->required();
 
-  std::string patch;
-  std::vector<int> grid;
-  auto* surface = app.add_subcommand(
+  surface = app.add_subcommand(
       "surface",
       "Mesh one curved Coons patch with constrained Delaunay in parametric and in distance coordinates "
       "(paper appendix A); write both meshes and their triangle aspect-ratio histograms");
@@ -48,8 +58,7 @@ int main(int argc, char** argv) {
       ->expected(2);
   surface->add_option("-o,--output", out, "output folder (created if missing)")->required();
 
-  std::string mesher = "tetgen";
-  auto* mesh = app.add_subcommand(
+  mesh = app.add_subcommand(
       "mesh",
       "Validate, build and check the PLC, place the wells, mesh with TetGen; write "
       "mesh.vtu, mesh.msh, mesh.node/.ele/.face, quality.csv/.svg, wells.csv, report.json");
@@ -58,53 +67,56 @@ int main(int argc, char** argv) {
   mesh->add_option("--mesher", mesher,
                    "tetgen (the main path) or cgal (CGAL Mesh_3, the cross-validation mesher)")
       ->check(CLI::IsMember({"tetgen", "cgal"}));
-  auto* compare =
-      app.add_subcommand("compare",
-                         "TetGen and CGAL Mesh_3 on the same PLC at matched tet counts, measured by "
-                         "the same code: compare.md, compare.json, compare.svg");
+  compare = app.add_subcommand("compare",
+                               "TetGen and CGAL Mesh_3 on the same PLC at matched tet counts, measured by "
+                               "the same code: compare.md, compare.json, compare.svg");
   compare->add_option("MODEL", model, "model file")->required();
   compare->add_option("-o,--output", out, "output folder (created if missing)")->required();
-  auto* simulate =
-      app.add_subcommand("simulate",
-                         "Everything `mesh` does, then the CVFEM/IMPES waterflood: solution.pvd, "
-                         "profile.csv, profile.svg (Buckley-Leverett cases), report.json");
+  simulate = app.add_subcommand("simulate",
+                                "Everything `mesh` does, then the CVFEM/IMPES waterflood: solution.pvd, "
+                                "profile.csv, profile.svg (Buckley-Leverett cases), report.json");
   simulate->add_option("MODEL", model, "model file")->required();
   simulate->add_option("-o,--output", out, "output folder (created if missing)")->required();
   simulate->add_option("--mesher", mesher, "tetgen (default) or cgal")
       ->check(CLI::IsMember({"tetgen", "cgal"}));
-  auto* run = app.add_subcommand(
-      "run", "Run every stage: mesh, and simulate when the model sets simulation.end_time");
+  run = app.add_subcommand("run",
+                           "Run every stage: mesh, and simulate when the model sets simulation.end_time");
   run->add_option("MODEL", model, "model file")->required();
   run->add_option("-o,--output", out, "output folder (created if missing)")->required();
   run->add_option("--mesher", mesher, "tetgen (default) or cgal")->check(CLI::IsMember({"tetgen", "cgal"}));
 
-  std::string mesh_file;
-  auto* quality = app.add_subcommand("quality",
-                                     "Measure a tet mesh written by sbrm (mesh.vtu, mesh.msh or TetGen "
-                                     "mesh.node/.ele): aspect ratio, dihedral angles, radius-edge, volumes");
+  quality = app.add_subcommand("quality",
+                               "Measure a tet mesh written by sbrm (mesh.vtu, mesh.msh or TetGen "
+                               "mesh.node/.ele): aspect ratio, dihedral angles, radius-edge, volumes");
   quality->add_option("MESH", mesh_file, "mesh file")->required();
   quality->add_option("-o,--output", out, "also write OUT/quality.csv, quality.svg, report.json");
 
-  sbrm::app::BatchCommand batch(
-      app);  // sbrm batch MANIFEST -o OUT [-j N] [--task I | --gather | --emit-slurm]
+  batch = std::make_unique<sbrm::app::BatchCommand>(app);
+}
 
+}  // namespace
+
+int main(int argc, char** argv) {
+  Cli c;
   try {
-    app.parse(argc, argv);
+    c.app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? 0 : 2;
+    return c.app.exit(e) == 0 ? 0 : 2;
   }
   try {
-    if (*check) return sbrm::app::check(model, out);
-    if (*build) return sbrm::app::build(model, out);
-    if (*quality) return sbrm::app::quality(mesh_file, out);
+    if (*c.check) return sbrm::app::check(c.model, c.out);
+    if (*c.build) return sbrm::app::build(c.model, c.out);
+    if (*c.quality) return sbrm::app::quality(c.mesh_file, c.out);
     using sbrm::app::MeshCommand;
-    if (*mesh) return sbrm::app::mesh(model, out, sbrm::app::parse_mesher(mesher), MeshCommand::Mesh);
-    if (*compare) return sbrm::app::compare(model, out);
-    if (*run) return sbrm::app::mesh(model, out, sbrm::app::parse_mesher(mesher), MeshCommand::Run);
-    if (*simulate) return sbrm::app::mesh(model, out, sbrm::app::parse_mesher(mesher), MeshCommand::Simulate);
-    if (batch.chosen()) return batch.run();
-    if (*surface)
-      return sbrm::app::surface(model, patch, out, grid.empty() ? 0 : grid[0], grid.empty() ? 0 : grid[1]);
+    if (*c.mesh) return sbrm::app::mesh(c.model, c.out, sbrm::app::parse_mesher(c.mesher), MeshCommand::Mesh);
+    if (*c.compare) return sbrm::app::compare(c.model, c.out);
+    if (*c.run) return sbrm::app::mesh(c.model, c.out, sbrm::app::parse_mesher(c.mesher), MeshCommand::Run);
+    if (*c.simulate)
+      return sbrm::app::mesh(c.model, c.out, sbrm::app::parse_mesher(c.mesher), MeshCommand::Simulate);
+    if (c.batch->chosen()) return c.batch->run();
+    if (*c.surface)
+      return sbrm::app::surface(c.model, c.patch, c.out, c.grid.empty() ? 0 : c.grid[0],
+                                c.grid.empty() ? 0 : c.grid[1]);
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 2;
