@@ -56,18 +56,11 @@ Csr build_csr(Index rows, const std::vector<std::pair<Index, Index>>& pairs) {
 
 }  // namespace
 
-DualMesh build_dual_mesh(const TetMesh& m) {
-  DualMesh d;
+namespace {
+
+// Nodes surrounding nodes and the unique edges (edges-from-points, appendix B).
+void add_node_nodes_and_edges(DualMesh& d, const TetMesh& m) {
   const Index np = static_cast<Index>(m.points.size());
-  const size_t nt = m.tets.size();
-  // Elements surrounding nodes.
-  {
-    std::vector<std::pair<Index, Index>> pairs;
-    pairs.reserve(4 * nt);
-    for (size_t t = 0; t < nt; ++t)
-      for (Index v : m.tets[t]) pairs.emplace_back(v, static_cast<Index>(t));
-    d.node_tets = build_csr(np, pairs);
-  }
   // Nodes surrounding nodes and the unique edges (edges-from-points, appendix B): for each node,
   // the neighbours from its tets, sorted and made unique.
   d.node_nodes.offsets.assign(np + 1, 0);
@@ -84,6 +77,12 @@ DualMesh build_dual_mesh(const TetMesh& m) {
     for (Index w : nb)
       if (v < w) d.edges.push_back({v, w});
   }
+}
+
+// Per tet its edges, per edge the dual-face vector area, per node the control-volume volume.
+void add_dual_faces_and_volumes(DualMesh& d, const TetMesh& m) {
+  const Index np = static_cast<Index>(m.points.size());
+  const size_t nt = m.tets.size();
   // Edge index of (v, w), v < w: position of w in v's row among neighbours > v.
   std::vector<Index> first_edge(np + 1, 0);
   for (const auto& e : d.edges) ++first_edge[e[0] + 1];
@@ -111,6 +110,11 @@ DualMesh build_dual_mesh(const TetMesh& m) {
       d.edge_area[id] += (i < j) ? s[e] : -s[e];
     }
   }
+}
+
+// Per (node, surface) on the outer boundary: the outward area of the node's share of the faces.
+void add_boundary_areas(DualMesh& d, const TetMesh& m) {
+  const size_t nt = m.tets.size();
   // Boundary faces: tet faces that belong to one tet only; their surface from the mesh's faces.
   struct Key {
     Index a, b, c;
@@ -159,6 +163,25 @@ DualMesh build_dual_mesh(const TetMesh& m) {
   std::sort(d.boundary.begin(), d.boundary.end(), [](const BoundaryArea& x, const BoundaryArea& y) {
     return x.node != y.node ? x.node < y.node : x.surface < y.surface;
   });
+}
+
+}  // namespace
+
+DualMesh build_dual_mesh(const TetMesh& m) {
+  DualMesh d;
+  const Index np = static_cast<Index>(m.points.size());
+  const size_t nt = m.tets.size();
+  // Elements surrounding nodes.
+  {
+    std::vector<std::pair<Index, Index>> pairs;
+    pairs.reserve(4 * nt);
+    for (size_t t = 0; t < nt; ++t)
+      for (Index v : m.tets[t]) pairs.emplace_back(v, static_cast<Index>(t));
+    d.node_tets = build_csr(np, pairs);
+  }
+  add_node_nodes_and_edges(d, m);
+  add_dual_faces_and_volumes(d, m);
+  add_boundary_areas(d, m);
   return d;
 }
 

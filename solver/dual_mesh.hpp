@@ -39,8 +39,6 @@ struct DualMesh {
   std::vector<std::array<Index, 6>> tet_edges;  ///< per tet: its edges 01, 02, 03, 12, 13, 23
   std::vector<double> cv_volume;                ///< per node [m^3]
   std::vector<BoundaryArea> boundary;           ///< per (node, surface) on the mesh's outer boundary
-  /// Per tet: the 4x4 coefficients a_ij = -sum_k (K grad N_j) . S_ik of the flux out of control
-  /// volume i, assembled from the dual faces S_ik of the tet (K = identity); see cvfem.hpp.
 };
 
 DualMesh build_dual_mesh(const TetMesh& mesh);
