@@ -229,8 +229,11 @@ int mesh(const std::string& path, const std::string& out_dir, Mesher mesher, Mes
 
     const auto t_write = Clock::now();
     OutputDir out(out_dir);
+    // `a` is declared before the writers that read it: when an exception (std::bad_alloc under a
+    // memory limit) leaves this scope, the writers are joined before `a` is freed.
+    Assessment a;
     MeshWriters writers(out, m, st, ms);
-    const Assessment a = assess(ms.run, ms.plc, m, {.fidelity = mesher == Mesher::Cgal}, &timings);
+    a = assess(ms.run, ms.plc, m, {.fidelity = mesher == Mesher::Cgal}, &timings);
     writers.add_quality(ms.run.mesh, a.quality, m.name.empty() ? "mesh" : m.name);
     writers.wait();
     timings["write_s"] = seconds_since(t_write);
