@@ -7,8 +7,6 @@ add_library(sbrm_solver
 )
 add_library(sbrm::solver ALIAS sbrm_solver)
 target_link_libraries(sbrm_solver PUBLIC sbrm::core PRIVATE Eigen3::Eigen sbrm_warnings)
-# Eigen's headers trip -Wshadow.
-set_source_files_properties(impes.cpp PROPERTIES COMPILE_OPTIONS "-Wno-shadow")
 
 # Algebraic multigrid for the pressure (hypre's BoomerAMG; hypre needs MPI, run as a singleton).
 if(SBRM_WITH_HYPRE)

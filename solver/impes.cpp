@@ -304,10 +304,10 @@ FlowResult run_impes(const TetMesh& m, const DualMesh& d, const FlowProblem& pb,
           std::vector<double> p_best;
           Method chosen = Method::Cg;
           std::string failures;
-          for (const Method m : candidates) {
+          for (const Method candidate : candidates) {
             std::vector<double> p_try = p;
             size_t it_try = 0;
-            ps.set_method(m);
+            ps.set_method(candidate);
             const auto tc = Clock::now();
             try {
               const double res_try = ps.solve(c, pb.inflow, p_try, it_try);
@@ -315,12 +315,12 @@ FlowResult run_impes(const TetMesh& m, const DualMesh& d, const FlowProblem& pb,
               if (t_try < best) {
                 best = t_try;
                 p_best = std::move(p_try);
-                chosen = m;
+                chosen = candidate;
                 res = res_try;
                 it = it_try;
               }
             } catch (const NotConverged& e) {
-              failures += fmt::format("; {}: {}", method_name(m), e.what());
+              failures += fmt::format("; {}: {}", method_name(candidate), e.what());
             }
           }
           if (p_best.empty())
