@@ -2,19 +2,13 @@
 
 #include <fmt/format.h>
 
-#include <Eigen/IterativeLinearSolvers>
-#include <Eigen/Sparse>
-#include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <bit>
 #include <chrono>
 #include <cmath>
-#include <memory>
 
 #include "core/error.hpp"
-#ifdef SBRM_WITH_HYPRE
-#include "solver/amg.hpp"
-#endif
+#include "solver/pressure_solver.hpp"
 
 namespace sbrm {
 namespace {
@@ -37,175 +31,6 @@ struct Mobility {
     const double w = water(s), t = w + oil(s);
     return t > 0 ? w / t : 1.0;
   }
-};
-
-enum class Method { Cg, Ldlt, Amg };
-
-const char* method_name(Method m) {
-  switch (m) {
-    case Method::Ldlt:
-      return "Eigen SimplicialLDLT (symbolic analysis reused)";
-    case Method::Amg:
-      return "hypre BoomerAMG-preconditioned CG";
-    case Method::Cg:
-      break;
-  }
-  return "Eigen ConjugateGradient + IncompleteCholesky";
-}
-
-// The pressure system on the free nodes, with its sparsity pattern built once.
-class PressureSolver {
- public:
-  PressureSolver(const DualMesh& d, const std::vector<double>& dirichlet) : d_(d), dir_(dirichlet) {
-    const size_t np = dirichlet.size();
-    unknown_.assign(np, kNone);
-    for (size_t i = 0; i < np; ++i)
-      if (std::isnan(dirichlet[i])) unknown_[i] = n_++;
-    SBRM_REQUIRE(n_ < static_cast<Index>(np),
-                 "the pressure needs at least one fixed (Dirichlet) node: a well or an outlet");
-    std::vector<Eigen::Triplet<double>> trip;
-    for (size_t i = 0; i < np; ++i)
-      if (unknown_[i] != kNone) trip.emplace_back(unknown_[i], unknown_[i], 1.0);
-    for (const auto& e : d.edges) {
-      const Index a = unknown_[e[0]], b = unknown_[e[1]];
-      if (a != kNone && b != kNone) {
-        trip.emplace_back(a, b, 1.0);
-        trip.emplace_back(b, a, 1.0);
-      }
-    }
-    A_.resize(n_, n_);
-    A_.setFromTriplets(trip.begin(), trip.end());
-    A_.makeCompressed();
-    diag_.resize(n_);
-    for (Index i = 0; i < n_; ++i) diag_[i] = &A_.coeffRef(i, i);
-    off_.resize(d.edges.size(), {nullptr, nullptr});
-    for (size_t e = 0; e < d.edges.size(); ++e) {
-      const Index a = unknown_[d.edges[e][0]], b = unknown_[d.edges[e][1]];
-      if (a != kNone && b != kNone) off_[e] = {&A_.coeffRef(a, b), &A_.coeffRef(b, a)};
-    }
-  }
-
-  // Solves sum_j c_ij (p_i - p_j) = q_i on the free nodes; returns the true relative residual.
-  double solve(const std::vector<double>& c, const std::vector<double>& q, std::vector<double>& p,
-               size_t& iterations) {
-    for (Index i = 0; i < n_; ++i) *diag_[i] = 0;
-    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n_);
-    for (size_t i = 0; i < unknown_.size(); ++i)
-      if (unknown_[i] != kNone) rhs[unknown_[i]] += q[i];
-    for (size_t e = 0; e < d_.edges.size(); ++e) {
-      const Index i = d_.edges[e][0], j = d_.edges[e][1];
-      const Index a = unknown_[i], b = unknown_[j];
-      if (a != kNone) *diag_[a] += c[e];
-      if (b != kNone) *diag_[b] += c[e];
-      if (a != kNone && b != kNone) {
-        *off_[e][0] = -c[e];
-        *off_[e][1] = -c[e];
-      } else if (a != kNone) {
-        rhs[a] += c[e] * dir_[j];
-      } else if (b != kNone) {
-        rhs[b] += c[e] * dir_[i];
-      }
-    }
-    if (method_ == Method::Ldlt) {
-      // Direct LDL^T with the symbolic analysis done once (the pattern never changes).
-      if (!ldlt_analyzed_) {
-        ldlt_.analyzePattern(A_);
-        ldlt_analyzed_ = true;
-      }
-      ldlt_.factorize(A_);
-      if (ldlt_.info() != Eigen::Success)
-        throw NotConverged("the LDL^T factorisation of the pressure matrix failed");
-      const Eigen::VectorXd x = ldlt_.solve(rhs);
-      iterations = 0;
-      return finish(x, rhs, p);
-    }
-    Eigen::VectorXd x(n_);
-    for (size_t i = 0; i < unknown_.size(); ++i)
-      if (unknown_[i] != kNone) x[unknown_[i]] = std::isfinite(p[i]) ? p[i] : 0.0;
-    // Both iterative methods keep their preconditioner (incomplete Cholesky factor, multigrid
-    // hierarchy) for later matrices: it is rebuilt on the first solve, every 20 solves, and when
-    // the iteration count has doubled since it was built; in between the preconditioner of a
-    // nearby matrix serves (the pattern is the same, only the mobilities change).
-    const bool rebuild =
-        !precond_ready_ || solves_since_factor_ >= 20 || last_iterations_ > 2 * factor_iterations_ + 10;
-    if (rebuild) {
-      solves_since_factor_ = 0;
-      factor_iterations_ = 0;
-    }
-#ifdef SBRM_WITH_HYPRE
-    if (method_ == Method::Amg) {
-      if (!amg_) amg_ = std::make_unique<AmgCg>();
-      amg_->set_matrix(static_cast<int>(n_), A_.outerIndexPtr(), A_.innerIndexPtr(),
-                       A_.valuePtr());  // symmetric: CSC = CSR
-      if (rebuild) amg_->refresh();
-      precond_ready_ = true;
-      ++solves_since_factor_;
-      iterations = amg_->solve(rhs.data(), x.data(), tol_);
-      last_iterations_ = iterations;
-      if (factor_iterations_ == 0) factor_iterations_ = iterations;
-      return finish(x, rhs, p);
-    }
-#endif
-    if (rebuild) {
-      cg_.setTolerance(tol_);
-      cg_.setMaxIterations(20000);
-      cg_.compute(A_);
-      precond_ready_ = true;
-    }
-    ++solves_since_factor_;
-    auto& cg = cg_;
-    const Eigen::VectorXd x0 = x;
-    x = cg.solveWithGuess(rhs, x0);
-    iterations = static_cast<size_t>(cg.iterations());
-    last_iterations_ = iterations;
-    if (factor_iterations_ == 0) factor_iterations_ = iterations;
-    if (cg.info() != Eigen::Success) {
-      // Not an M-matrix (wrong-sign edges) can defeat CG: fall back to a direct factorisation.
-      Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(A_);
-      if (ldlt.info() != Eigen::Success)
-        throw NotConverged("the pressure system could not be solved (CG and LDLT failed)");
-      x = ldlt.solve(rhs);
-      fallback_used_ = true;
-    }
-    return finish(x, rhs, p);
-  }
-  void set_tolerance(double t) { tol_ = t; }
-  void set_method(Method m) {
-    if (m != method_) precond_ready_ = false;
-    method_ = m;
-  }
-  Method method() const { return method_; }
-  Index unknowns() const { return n_; }
-  bool fallback_used() const { return fallback_used_; }
-
- private:
-  // Writes the solution into p (the fixed values at the Dirichlet nodes); the true relative residual.
-  double finish(const Eigen::VectorXd& x, const Eigen::VectorXd& rhs, std::vector<double>& p) const {
-    for (size_t i = 0; i < unknown_.size(); ++i) p[i] = unknown_[i] != kNone ? x[unknown_[i]] : dir_[i];
-    const double bn = rhs.norm(), rn = (A_ * x - rhs).norm();
-    return bn > 0 ? rn / bn : rn;
-  }
-
-  const DualMesh& d_;
-  const std::vector<double>& dir_;
-  std::vector<Index> unknown_;
-  Index n_ = 0;
-  Eigen::SparseMatrix<double> A_;
-  std::vector<double*> diag_;
-  std::vector<std::array<double*, 2>> off_;
-  double tol_ = 1e-10;
-  bool fallback_used_ = false;
-  Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper,
-                           Eigen::IncompleteCholesky<double>>
-      cg_;
-  bool precond_ready_ = false;
-  Method method_ = Method::Cg;
-  bool ldlt_analyzed_ = false;
-#ifdef SBRM_WITH_HYPRE
-  std::unique_ptr<AmgCg> amg_;
-#endif
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt_;
-  size_t solves_since_factor_ = 0, last_iterations_ = 0, factor_iterations_ = 0;
 };
 
 }  // namespace
@@ -235,21 +60,12 @@ FlowResult run_impes(const TetMesh& m, const DualMesh& d, const FlowProblem& pb,
     if (!std::isnan(pb.dirichlet[i])) p[i] = pb.dirichlet[i];
   PressureSolver ps(d, pb.dirichlet);
   ps.set_tolerance(pb.solver_tolerance);
-#ifdef SBRM_WITH_HYPRE
-  constexpr bool amg_built = true;
-#else
-  constexpr bool amg_built = false;
-#endif
-  if (pb.linear_solver == "amg" && !amg_built)
-    throw Error(
-        "simulation.linear_solver: 'amg' needs hypre, and this sbrm was built without it "
-        "(install libhypre-dev and rebuild; or choose auto, cg or ldlt)");
   const bool large = ps.unknowns() > kTryDirectMaxUnknowns;
-  ps.set_method(pb.linear_solver == "ldlt"  ? Method::Ldlt
-                : pb.linear_solver == "amg" ? Method::Amg
-                : pb.linear_solver == "cg"  ? Method::Cg
-                : large && amg_built        ? Method::Amg
-                                            : Method::Cg);
+  ps.set_method(pb.linear_solver == "ldlt"  ? LinearSolver::Ldlt
+                : pb.linear_solver == "amg" ? LinearSolver::Amg
+                : pb.linear_solver == "cg"  ? LinearSolver::Cg
+                : large && amg_built()      ? LinearSolver::Amg
+                                            : LinearSolver::Cg);
   bool choose = pb.linear_solver == "auto" && !large;
   double in_place0 = 0;
   for (size_t i = 0; i < np; ++i) in_place0 += pore[i] * sw[i];
@@ -298,29 +114,28 @@ FlowResult run_impes(const TetMesh& m, const DualMesh& d, const FlowProblem& pb,
         double res = 0;
         if (choose) {
           // Measure every solver on this first solve and keep the fastest that succeeded.
-          std::vector<Method> candidates{Method::Cg, Method::Ldlt};
-          if (amg_built) candidates.push_back(Method::Amg);
+          std::vector<LinearSolver> candidates{LinearSolver::Cg, LinearSolver::Ldlt};
+          if (amg_built()) candidates.push_back(LinearSolver::Amg);
           double best = INFINITY;
           std::vector<double> p_best;
-          Method chosen = Method::Cg;
+          LinearSolver chosen = LinearSolver::Cg;
           std::string failures;
-          for (const Method candidate : candidates) {
+          for (const LinearSolver candidate : candidates) {
             std::vector<double> p_try = p;
-            size_t it_try = 0;
             ps.set_method(candidate);
             const auto tc = Clock::now();
             try {
-              const double res_try = ps.solve(c, pb.inflow, p_try, it_try);
+              const PressureSolve s_try = ps.solve(c, pb.inflow, p_try);
               const double t_try = since(tc);
               if (t_try < best) {
                 best = t_try;
                 p_best = std::move(p_try);
                 chosen = candidate;
-                res = res_try;
-                it = it_try;
+                res = s_try.residual;
+                it = s_try.iterations;
               }
             } catch (const NotConverged& e) {
-              failures += fmt::format("; {}: {}", method_name(candidate), e.what());
+              failures += fmt::format("; {}: {}", ps.description(), e.what());
             }
           }
           if (p_best.empty())
@@ -329,7 +144,9 @@ FlowResult run_impes(const TetMesh& m, const DualMesh& d, const FlowProblem& pb,
           ps.set_method(chosen);
           choose = false;
         } else {
-          res = ps.solve(c, pb.inflow, p, it);
+          const PressureSolve s = ps.solve(c, pb.inflow, p);
+          res = s.residual;
+          it = s.iterations;
         }
         r.max_pressure_residual = std::max(r.max_pressure_residual, res);
         r.max_solver_iterations = std::max(r.max_solver_iterations, it);
@@ -416,7 +233,7 @@ FlowResult run_impes(const TetMesh& m, const DualMesh& d, const FlowProblem& pb,
       throw NotConverged("more than 10 million time steps; the explicit step has collapsed");
   }
   r.time = t;
-  r.solver = method_name(ps.method());
+  r.solver = ps.description();
   if (pb.linear_solver == "auto") r.solver += large ? " (large system)" : " (fastest on the first solve)";
   if (ps.fallback_used()) r.solver += " (with SimplicialLDLT where CG failed)";
   return r;

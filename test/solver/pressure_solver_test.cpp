@@ -1,0 +1,249 @@
+// The pressure solver (solver/pressure_solver.hpp) alone, on structured tet meshes: exact linear
+// fields, manufactured solutions of random systems, a reused pattern with new values.
+#include "solver/pressure_solver.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include "core/error.hpp"
+#include "solver/cvfem.hpp"
+#include "solver/dual_mesh.hpp"
+
+namespace sbrm {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// nx x ny x nz cubes of edge h, each split into the six tets of its main diagonal (Kuhn); the
+// tets of neighbouring cubes share their faces. Node (i, j, k) is i + (nx+1) (j + (ny+1) k).
+TetMesh box_mesh(int nx, int ny, int nz, double h = 1.0) {
+  TetMesh m;
+  for (int k = 0; k <= nz; ++k)
+    for (int j = 0; j <= ny; ++j)
+      for (int i = 0; i <= nx; ++i) m.points.push_back({i * h, j * h, k * h});
+  auto id = [&](int i, int j, int k) { return static_cast<Index>(i + (nx + 1) * (j + (ny + 1) * k)); };
+  const int axes[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i)
+        for (const auto& a : axes) {
+          int c[3] = {i, j, k};
+          std::array<Index, 4> t{};
+          t[0] = id(c[0], c[1], c[2]);
+          for (int s = 0; s < 3; ++s) {
+            ++c[a[s]];
+            t[s + 1] = id(c[0], c[1], c[2]);
+          }
+          if (tet_volume(m.points[t[0]], m.points[t[1]], m.points[t[2]], m.points[t[3]]) < 0)
+            std::swap(t[2], t[3]);
+          m.tets.push_back(t);
+        }
+  m.tet_region.assign(m.tets.size(), 0);
+  m.region_names = {"box"};
+  return m;
+}
+
+// The residual of sum_j c_e (p_i - p_j) = q_i at the free nodes, relative to |q + Dirichlet terms|,
+// computed here from the equation (not from the solver's matrix).
+double relative_residual(const DualMesh& d, const std::vector<double>& dirichlet,
+                         const std::vector<double>& c, const std::vector<double>& q,
+                         const std::vector<double>& p) {
+  std::vector<double> r(p.size(), 0.0), b(p.size(), 0.0);
+  for (size_t i = 0; i < p.size(); ++i) r[i] = b[i] = -q[i];
+  for (size_t e = 0; e < d.edges.size(); ++e) {
+    const Index i = d.edges[e][0], j = d.edges[e][1];
+    r[i] += c[e] * (p[i] - p[j]);
+    r[j] -= c[e] * (p[i] - p[j]);
+    if (!std::isnan(dirichlet[j])) b[i] -= c[e] * p[j];
+    if (!std::isnan(dirichlet[i])) b[j] -= c[e] * p[i];
+  }
+  double rn = 0, bn = 0;
+  for (size_t i = 0; i < p.size(); ++i)
+    if (std::isnan(dirichlet[i])) {
+      rn += r[i] * r[i];
+      bn += b[i] * b[i];
+    }
+  return std::sqrt(rn / bn);
+}
+
+double max_relative_difference(const std::vector<double>& a, const std::vector<double>& b) {
+  double worst = 0, scale = 0;
+  for (size_t i = 0; i < a.size(); ++i) {
+    worst = std::max(worst, std::abs(a[i] - b[i]));
+    scale = std::max(scale, std::abs(b[i]));
+  }
+  return worst / scale;
+}
+
+std::vector<LinearSolver> methods() {
+  std::vector<LinearSolver> v{LinearSolver::Ldlt, LinearSolver::Cg};
+  if (amg_built()) v.push_back(LinearSolver::Amg);
+  return v;
+}
+
+// A random system on the mesh with a known solution: c_e in [0.5, 2], p* in [1, 2] everywhere,
+// the nodes at x = 0 fixed to p*, and q = A p* at the free nodes.
+struct Manufactured {
+  std::vector<double> c, q, exact, dirichlet;
+};
+Manufactured manufactured(const TetMesh& m, const DualMesh& d, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> uc(0.5, 2.0), up(1.0, 2.0);
+  Manufactured s;
+  for (size_t e = 0; e < d.edges.size(); ++e) s.c.push_back(uc(rng));
+  for (size_t i = 0; i < m.points.size(); ++i) s.exact.push_back(up(rng));
+  s.dirichlet.assign(m.points.size(), kNaN);
+  for (size_t i = 0; i < m.points.size(); ++i)
+    if (m.points[i].x == 0) s.dirichlet[i] = s.exact[i];
+  s.q.assign(m.points.size(), 0.0);
+  for (size_t e = 0; e < d.edges.size(); ++e) {
+    const Index i = d.edges[e][0], j = d.edges[e][1];
+    s.q[i] += s.c[e] * (s.exact[i] - s.exact[j]);
+    s.q[j] -= s.c[e] * (s.exact[i] - s.exact[j]);
+  }
+  return s;
+}
+
+TEST(PressureSolver, LinearPressureBetweenDirichletEndsIsExactForEveryMethod) {
+  // p = 3e5 at x = 0 and 1e5 at x = L, no flow through the other faces, K = diag(kh, kh, kv) by
+  // horizontal layer (contrast 1000): the P1/CVFEM solution is the linear p(x) exactly (its flux
+  // is along x, normal to every layer interface and side face).
+  const int nx = 12, ny = 5, nz = 4;
+  const TetMesh m = box_mesh(nx, ny, nz);
+  const DualMesh d = build_dual_mesh(m);
+  Permeability k;
+  for (size_t t = 0; t < m.tets.size(); ++t) {
+    const double z = (m.points[m.tets[t][0]].z + m.points[m.tets[t][1]].z + m.points[m.tets[t][2]].z +
+                      m.points[m.tets[t][3]].z) /
+                     4;
+    k.kh.push_back(std::pow(10.0, std::floor(z) - 1));
+    k.kv.push_back(k.kh.back());
+  }
+  const std::vector<double> c = edge_transmissibility(m, d, k);
+  auto exact = [&](const Vec3& x) { return 3e5 - 2e5 * x.x / nx; };
+  std::vector<double> dirichlet(m.points.size(), kNaN), q(m.points.size(), 0.0), want;
+  for (size_t i = 0; i < m.points.size(); ++i) {
+    if (m.points[i].x == 0 || m.points[i].x == nx) dirichlet[i] = exact(m.points[i]);
+    want.push_back(exact(m.points[i]));
+  }
+  for (const LinearSolver method : methods()) {
+    PressureSolver ps(d, dirichlet);
+    EXPECT_EQ(ps.unknowns(), static_cast<Index>(m.points.size() - 2 * (ny + 1) * (nz + 1)));
+    ps.set_method(method);
+    ps.set_tolerance(1e-12);
+    std::vector<double> p(m.points.size(), kNaN);
+    const PressureSolve s = ps.solve(c, q, p);
+    EXPECT_LT(max_relative_difference(p, want), 1e-10) << to_string(method);
+    EXPECT_LT(s.residual, 1e-12) << to_string(method);
+    EXPECT_LT(relative_residual(d, dirichlet, c, q, p), 1e-11) << to_string(method);
+    EXPECT_EQ(ps.method(), method);
+    EXPECT_FALSE(ps.fallback_used());
+  }
+}
+
+TEST(PressureSolver, EveryMethodFindsTheManufacturedSolution) {
+  const TetMesh m = box_mesh(10, 6, 5);
+  const DualMesh d = build_dual_mesh(m);
+  const Manufactured s = manufactured(m, d, 11);
+  std::vector<std::vector<double>> answers;
+  for (const LinearSolver method : methods()) {
+    PressureSolver ps(d, s.dirichlet);
+    ps.set_method(method);
+    ps.set_tolerance(1e-12);
+    std::vector<double> p(m.points.size(), 0.0);
+    const PressureSolve r = ps.solve(s.c, s.q, p);
+    EXPECT_LT(max_relative_difference(p, s.exact), 1e-9) << to_string(method);
+    EXPECT_LT(relative_residual(d, s.dirichlet, s.c, s.q, p), 1e-11) << to_string(method);
+    EXPECT_LT(r.residual, 1e-11) << to_string(method);
+    if (method == LinearSolver::Ldlt) {
+      EXPECT_EQ(r.iterations, 0u);
+    } else {
+      EXPECT_GT(r.iterations, 0u) << to_string(method);
+    }
+    for (size_t i = 0; i < p.size(); ++i) {
+      if (!std::isnan(s.dirichlet[i])) {
+        EXPECT_EQ(p[i], s.dirichlet[i]);
+      }
+    }
+    answers.push_back(p);
+  }
+  for (size_t a = 1; a < answers.size(); ++a)
+    EXPECT_LT(max_relative_difference(answers[a], answers[0]), 1e-9) << to_string(methods()[a]);
+}
+
+TEST(PressureSolver, TheReusedPatternTakesNewCoefficientValues) {
+  // One solver per method, a sequence of unrelated systems on the same mesh, each solution the
+  // start of the next solve (as in a run): the symbolic analysis, incomplete Cholesky factor and
+  // multigrid hierarchy of an earlier matrix must not leak into the answers.
+  const TetMesh m = box_mesh(9, 7, 4);
+  const DualMesh d = build_dual_mesh(m);
+  const Manufactured first = manufactured(m, d, 1);
+  for (const LinearSolver method : methods()) {
+    PressureSolver ps(d, first.dirichlet);
+    ps.set_method(method);
+    ps.set_tolerance(1e-12);
+    std::vector<double> p(m.points.size(), 0.0);
+    for (unsigned seed : {1u, 2u, 3u, 1u, 4u}) {
+      Manufactured s = manufactured(m, d, seed);
+      // The fixed nodes keep the first system's values (they are referenced by the solver):
+      // move the difference into q.
+      for (size_t i = 0; i < s.exact.size(); ++i)
+        if (!std::isnan(first.dirichlet[i])) s.exact[i] = first.dirichlet[i];
+      std::fill(s.q.begin(), s.q.end(), 0.0);
+      for (size_t e = 0; e < d.edges.size(); ++e) {
+        const Index i = d.edges[e][0], j = d.edges[e][1];
+        s.q[i] += s.c[e] * (s.exact[i] - s.exact[j]);
+        s.q[j] -= s.c[e] * (s.exact[i] - s.exact[j]);
+      }
+      ps.solve(s.c, s.q, p);
+      EXPECT_LT(max_relative_difference(p, s.exact), 1e-9) << to_string(method) << " system " << seed;
+      EXPECT_LT(relative_residual(d, first.dirichlet, s.c, s.q, p), 1e-11) << to_string(method);
+    }
+  }
+}
+
+TEST(PressureSolver, ConjugateGradientsThatFailFallBackToTheDirectSolve) {
+  // A tolerance CG cannot reach within its 20000 iterations: the direct factorisation answers.
+  const TetMesh m = box_mesh(4, 3, 3);
+  const DualMesh d = build_dual_mesh(m);
+  const Manufactured s = manufactured(m, d, 5);
+  PressureSolver ps(d, s.dirichlet);
+  ps.set_method(LinearSolver::Cg);
+  ps.set_tolerance(1e-300);
+  std::vector<double> p(m.points.size(), 0.0);
+  ps.solve(s.c, s.q, p);
+  EXPECT_TRUE(ps.fallback_used());
+  EXPECT_LT(max_relative_difference(p, s.exact), 1e-12);
+}
+
+TEST(PressureSolver, RejectsASystemWithoutAFixedNodeAndAnAbsentMethod) {
+  const TetMesh m = box_mesh(2, 2, 2);
+  const DualMesh d = build_dual_mesh(m);
+  const std::vector<double> none(m.points.size(), kNaN);
+  EXPECT_THROW(PressureSolver(d, none), InvalidInput);
+  std::vector<double> one = none;
+  one[0] = 1.0;
+  PressureSolver ps(d, one);
+  EXPECT_EQ(ps.unknowns(), static_cast<Index>(m.points.size() - 1));
+  EXPECT_THROW(ps.set_method(LinearSolver::Auto), Error);
+  if (!amg_built()) {
+    EXPECT_THROW(ps.set_method(LinearSolver::Amg), Error);
+  }
+}
+
+TEST(LinearSolverNames, RoundTripAndRejectOthers) {
+  for (const LinearSolver s : {LinearSolver::Auto, LinearSolver::Ldlt, LinearSolver::Cg, LinearSolver::Amg})
+    EXPECT_EQ(parse_linear_solver(to_string(s)), s);
+  EXPECT_EQ(to_string(LinearSolver::Ldlt), "ldlt");
+  EXPECT_EQ(parse_linear_solver("amg"), LinearSolver::Amg);
+  EXPECT_THROW(parse_linear_solver("hypre"), InvalidInput);
+  EXPECT_THROW(parse_linear_solver("LDLT"), InvalidInput);
+}
+
+}  // namespace
+}  // namespace sbrm
