@@ -76,7 +76,7 @@ nlohmann::ordered_json simulate_stage(const Model& m, const TetMesh& tm,
   pb.initial_sw = so.initial_sw;
   pb.end_time = so.end_time_s;
   pb.fixed_pressure = so.fixed_pressure;
-  pb.linear_solver = so.linear_solver;
+  pb.linear_solver = parse_linear_solver(so.linear_solver);  // the model keeps the name (core has no solver)
   pb.cfl = so.cfl;
   pb.outputs = so.outputs;
 

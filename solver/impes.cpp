@@ -61,12 +61,10 @@ FlowResult run_impes(const TetMesh& m, const DualMesh& d, const FlowProblem& pb,
   PressureSolver ps(d, pb.dirichlet);
   ps.set_tolerance(pb.solver_tolerance);
   const bool large = ps.unknowns() > kTryDirectMaxUnknowns;
-  ps.set_method(pb.linear_solver == "ldlt"  ? LinearSolver::Ldlt
-                : pb.linear_solver == "amg" ? LinearSolver::Amg
-                : pb.linear_solver == "cg"  ? LinearSolver::Cg
-                : large && amg_built()      ? LinearSolver::Amg
-                                            : LinearSolver::Cg);
-  bool choose = pb.linear_solver == "auto" && !large;
+  ps.set_method(pb.linear_solver != LinearSolver::Auto ? pb.linear_solver
+                : large && amg_built()                 ? LinearSolver::Amg
+                                                       : LinearSolver::Cg);
+  bool choose = pb.linear_solver == LinearSolver::Auto && !large;
   double in_place0 = 0;
   for (size_t i = 0; i < np; ++i) in_place0 += pore[i] * sw[i];
   std::vector<double> c(ne), flux(ne), out(np), ext(np), dS(np), fw(np), lam(np), leave(np), lo(np), hi(np);
@@ -234,7 +232,8 @@ FlowResult run_impes(const TetMesh& m, const DualMesh& d, const FlowProblem& pb,
   }
   r.time = t;
   r.solver = ps.description();
-  if (pb.linear_solver == "auto") r.solver += large ? " (large system)" : " (fastest on the first solve)";
+  if (pb.linear_solver == LinearSolver::Auto)
+    r.solver += large ? " (large system)" : " (fastest on the first solve)";
   if (ps.fallback_used()) r.solver += " (with SimplicialLDLT where CG failed)";
   return r;
 }

@@ -13,6 +13,7 @@
 #include "core/tet_mesh.hpp"
 #include "solver/cvfem.hpp"
 #include "solver/dual_mesh.hpp"
+#include "solver/pressure_solver.hpp"
 #include "solver/relperm.hpp"
 
 namespace sbrm {
@@ -30,8 +31,8 @@ struct FlowProblem {
   double cfl = 0.9;
   int outputs = 10;                 ///< snapshots at end_time * k / outputs, k = 1..outputs
   double solver_tolerance = 1e-10;  ///< relative residual of the pressure solves (CG)
-  std::string linear_solver =
-      "auto";  ///< "ldlt" (direct), "cg" (CG + incomplete Cholesky), "amg" (hypre BoomerAMG + CG), "auto"
+  /// Ldlt (direct), Cg (CG + incomplete Cholesky), Amg (hypre BoomerAMG + CG) or Auto.
+  LinearSolver linear_solver = LinearSolver::Auto;
 };
 
 struct FlowSnapshot {

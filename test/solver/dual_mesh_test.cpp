@@ -120,11 +120,9 @@ TEST_P(DualOnMeshes, LinearPressureIsReproducedWithTheExactFlux) {
   pb.end_time = 1e-9;
   pb.fixed_pressure = true;
   pb.outputs = 1;
-  std::vector<const char*> solvers{"ldlt", "cg", "auto"};
-#ifdef SBRM_WITH_HYPRE
-  solvers.push_back("amg");
-#endif
-  for (const char* solver : solvers) {
+  std::vector<LinearSolver> solvers{LinearSolver::Ldlt, LinearSolver::Cg, LinearSolver::Auto};
+  if (amg_built()) solvers.push_back(LinearSolver::Amg);
+  for (const LinearSolver solver : solvers) {
     pb.linear_solver = solver;
     const FlowResult r = run_impes(m, d, pb);
     double worst = 0, scale = 0;
@@ -132,7 +130,7 @@ TEST_P(DualOnMeshes, LinearPressureIsReproducedWithTheExactFlux) {
       worst = std::max(worst, std::abs(r.pressure[i] - exact(m.points[i])));
       scale = std::max(scale, std::abs(exact(m.points[i])));
     }
-    EXPECT_LT(worst / scale, 1e-9) << solver;
+    EXPECT_LT(worst / scale, 1e-9) << to_string(solver);
     // Flux: out_i = sum_j T_ij (p_i - p_j) equals (K grad p) . A_boundary,i.
     const Vec3 kg{2.0 * a.x, 2.0 * a.y, 0.5 * a.z};
     std::vector<double> out(m.points.size(), 0.0), expect(m.points.size(), 0.0);
@@ -148,7 +146,7 @@ TEST_P(DualOnMeshes, LinearPressureIsReproducedWithTheExactFlux) {
       fworst = std::max(fworst, std::abs(out[i] - expect[i]));
       fscale = std::max(fscale, std::abs(expect[i]));
     }
-    EXPECT_LT(fworst / fscale, 1e-12) << solver;
+    EXPECT_LT(fworst / fscale, 1e-12) << to_string(solver);
   }
 }
 
