@@ -3,6 +3,7 @@ add_library(sbrm_solver
   buckley_leverett.cpp
   dual_mesh.cpp
   cvfem.cpp
+  fractional_flow.cpp
   pressure_solver.cpp
   impes.cpp
 )

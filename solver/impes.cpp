@@ -3,11 +3,12 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <bit>
 #include <chrono>
 #include <cmath>
+#include <string>
 
 #include "core/error.hpp"
+#include "solver/fractional_flow.hpp"
 #include "solver/pressure_solver.hpp"
 
 namespace sbrm {
@@ -22,36 +23,176 @@ constexpr Index kTryDirectMaxUnknowns = 60000;
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-struct Mobility {
-  const FlowProblem& p;
-  double water(double s) const { return p.relperm.krw(s) / p.mu_w; }
-  double oil(double s) const { return p.relperm.kro(s) / p.mu_o; }
-  double total(double s) const { return water(s) + oil(s); }
-  double fw(double s) const {
-    const double w = water(s), t = w + oil(s);
-    return t > 0 ? w / t : 1.0;
+// The fields of a run beside the pressure and saturation: per node and per edge, with the work
+// arrays of the steps (allocated once).
+struct Fields {
+  std::vector<double> trans;    // per edge: T_ij
+  std::vector<double> pore;     // per node: pore volume of the control volume [m^3]
+  std::vector<double> c, flux;  // per edge: coefficient of the last pressure system, total flux i -> j
+  std::vector<double> ext;      // per node: total flow out of the model at fixed-pressure nodes
+  std::vector<double> fw, lam;  // per node: f_w and the total mobility at the current S_w
+  std::vector<double> out, leave, lo, hi, dS;  // per node: work arrays
+
+  Fields(const TetMesh& m, const DualMesh& d, const FlowProblem& pb)
+      : trans(edge_transmissibility(m, d, pb.k)) {
+    const size_t np = m.points.size(), ne = d.edges.size();
+    pore.assign(np, 0.0);
+    for (size_t t = 0; t < m.tets.size(); ++t) {
+      const auto& v = m.tets[t];
+      const double vol = tet_volume(m.points[v[0]], m.points[v[1]], m.points[v[2]], m.points[v[3]]);
+      for (Index k : v) pore[k] += 0.25 * vol * pb.porosity[t];
+    }
+    for (auto* v : {&c, &flux}) v->assign(ne, 0.0);
+    for (auto* v : {&ext, &fw, &lam, &out, &leave, &lo, &hi, &dS}) v->assign(np, 0.0);
   }
 };
+
+// "auto" on small systems: the first pressure solve is done by every solver and the fastest
+// that succeeded is kept (and set on ps).
+PressureSolve solve_fastest(PressureSolver& ps, const std::vector<double>& c, const std::vector<double>& q,
+                            std::vector<double>& p) {
+  std::vector<LinearSolver> candidates{LinearSolver::Cg, LinearSolver::Ldlt};
+  if (amg_built()) candidates.push_back(LinearSolver::Amg);
+  double best = INFINITY;
+  std::vector<double> p_best;
+  LinearSolver chosen = LinearSolver::Cg;
+  PressureSolve s_best;
+  std::string failures;
+  for (const LinearSolver candidate : candidates) {
+    std::vector<double> p_try = p;
+    ps.set_method(candidate);
+    const auto tc = Clock::now();
+    try {
+      const PressureSolve s_try = ps.solve(c, q, p_try);
+      const double t_try = since(tc);
+      if (t_try < best) {
+        best = t_try;
+        p_best = std::move(p_try);
+        chosen = candidate;
+        s_best = s_try;
+      }
+    } catch (const NotConverged& e) {
+      failures += fmt::format("; {}: {}", ps.description(), e.what());
+    }
+  }
+  if (p_best.empty()) throw NotConverged("no linear solver solved the first pressure system" + failures);
+  p = std::move(p_best);
+  ps.set_method(chosen);
+  return s_best;
+}
+
+// The pressure with the total mobility upwinded per edge (by the last potential difference), then
+// the total fluxes i -> j. The first step has no flow direction yet: it solves with the mean
+// mobilities first, then upwinds.
+void pressure_step(const DualMesh& d, const FlowProblem& pb, bool first, bool& choose, PressureSolver& ps,
+                   Fields& f, std::vector<double>& p, FlowResult& r) {
+  const auto t0 = Clock::now();
+  for (int pass = 0; pass < (first ? 2 : 1); ++pass) {
+    for (size_t e = 0; e < d.edges.size(); ++e) {
+      const Index i = d.edges[e][0], j = d.edges[e][1];
+      f.c[e] = (first && pass == 0 ? 0.5 * (f.lam[i] + f.lam[j]) : f.lam[p[i] >= p[j] ? i : j]) * f.trans[e];
+    }
+    PressureSolve s;
+    if (choose) {
+      s = solve_fastest(ps, f.c, pb.inflow, p);
+      choose = false;
+    } else {
+      s = ps.solve(f.c, pb.inflow, p);
+    }
+    r.max_pressure_residual = std::max(r.max_pressure_residual, s.residual);
+    r.max_solver_iterations = std::max(r.max_solver_iterations, s.iterations);
+    ++r.pressure_solves;
+  }
+  r.pressure_s += since(t0);
+  // The fluxes of the system just solved (its upwinding), so that every free control volume
+  // is exactly balanced; the saturation is then upwinded by the sign of these fluxes.
+  std::fill(f.out.begin(), f.out.end(), 0.0);
+  for (size_t e = 0; e < d.edges.size(); ++e) {
+    const Index i = d.edges[e][0], j = d.edges[e][1];
+    f.flux[e] = f.c[e] * (p[i] - p[j]);
+    f.out[i] += f.flux[e];
+    f.out[j] -= f.flux[e];
+  }
+  for (size_t i = 0; i < p.size(); ++i)
+    f.ext[i] = std::isnan(pb.dirichlet[i]) ? 0.0 : f.out[i] - pb.inflow[i];
+}
+
+// Stable step, at most dt_max: dt <= cfl * pore / (outflow * L), with outflow every flux leaving
+// the control volume (to neighbours and, produced, to the outside) and L the largest slope of f_w
+// between the saturations the update mixes (its own, its upstream neighbours', 1 where water enters).
+double stable_dt(const DualMesh& d, const FlowProblem& pb, const FractionalFlowTable& slopes,
+                 const std::vector<double>& sw, Fields& f, double dt_max) {
+  std::fill(f.leave.begin(), f.leave.end(), 0.0);
+  for (size_t i = 0; i < sw.size(); ++i) {
+    f.lo[i] = f.hi[i] = sw[i];
+    if (pb.inflow[i] > 0 || f.ext[i] > 0) f.hi[i] = 1.0;
+  }
+  for (size_t e = 0; e < d.edges.size(); ++e) {
+    const Index i = d.edges[e][0], j = d.edges[e][1];
+    const Index up = f.flux[e] >= 0 ? i : j, down = f.flux[e] >= 0 ? j : i;
+    f.leave[up] += std::abs(f.flux[e]);
+    f.lo[down] = std::min(f.lo[down], sw[up]);
+    f.hi[down] = std::max(f.hi[down], sw[up]);
+  }
+  double dt = dt_max;
+  for (size_t i = 0; i < sw.size(); ++i) {
+    const double o = std::max(f.leave[i] + std::max(0.0, -f.ext[i]), pb.inflow[i] + std::max(0.0, f.ext[i]));
+    const double L = slopes.max_slope(f.lo[i], f.hi[i]);
+    if (o > 0 && L > 0) dt = std::min(dt, pb.cfl * f.pore[i] / (o * L));
+  }
+  return dt;
+}
+
+// Explicit single-point upstream update of the water saturation over dt, and the water balance:
+// injected, produced, the change in place since in_place0, the worst relative imbalance.
+void transport_step(const DualMesh& d, const FlowProblem& pb, double dt, double in_place0, Fields& f,
+                    std::vector<double>& sw, FlowResult& r) {
+  std::fill(f.dS.begin(), f.dS.end(), 0.0);
+  double inj = 0, prod = 0;
+  for (size_t e = 0; e < d.edges.size(); ++e) {
+    const Index i = d.edges[e][0], j = d.edges[e][1];
+    const double w = f.flux[e] * f.fw[f.flux[e] >= 0 ? i : j];
+    f.dS[i] -= w;
+    f.dS[j] += w;
+  }
+  for (size_t i = 0; i < sw.size(); ++i) {
+    double q = pb.inflow[i];          // water through the inflow boundary
+    if (f.ext[i] > 0) q += f.ext[i];  // injected at a fixed-pressure node (water)
+    inj += q;
+    if (f.ext[i] < 0) {
+      const double pw = -f.ext[i] * f.fw[i];  // produced by fractional flow
+      q -= pw;
+      prod += pw;
+    }
+    f.dS[i] += q;
+  }
+  double in_place = 0;
+  for (size_t i = 0; i < sw.size(); ++i) {
+    if (f.pore[i] > 0) sw[i] += dt * f.dS[i] / f.pore[i];
+    r.sw_min = std::min(r.sw_min, sw[i]);
+    r.sw_max = std::max(r.sw_max, sw[i]);
+    in_place += f.pore[i] * sw[i];
+  }
+  r.injected += dt * inj;
+  r.produced += dt * prod;
+  r.in_place_change = in_place - in_place0;
+  if (r.injected > 0)
+    r.mass_balance_rel =
+        std::max(r.mass_balance_rel, std::abs(r.injected - r.produced - r.in_place_change) / r.injected);
+}
 
 }  // namespace
 
 FlowResult run_impes(const TetMesh& m, const DualMesh& d, const FlowProblem& pb,
                      const std::function<void(const FlowSnapshot&)>& snapshot) {
-  const size_t np = m.points.size(), ne = d.edges.size();
+  const size_t np = m.points.size();
   SBRM_REQUIRE(pb.dirichlet.size() == np && pb.inflow.size() == np, "boundary data must be given per node");
   SBRM_REQUIRE(pb.porosity.size() == m.tets.size(), "one porosity per tet is needed");
   SBRM_REQUIRE(pb.end_time > 0, "the simulated time must be positive (simulation.end_time)");
-  const Mobility mob{pb};
+  const Mobility mob{pb.relperm, pb.mu_w, pb.mu_o};
   FlowResult r;
-  const auto trans = edge_transmissibility(m, d, pb.k);
-  r.wrong_sign = count_wrong_sign_edges(m, d, trans);
-  // Pore volume per control volume.
-  std::vector<double> pore(np, 0.0);
-  for (size_t t = 0; t < m.tets.size(); ++t) {
-    const auto& v = m.tets[t];
-    const double vol = tet_volume(m.points[v[0]], m.points[v[1]], m.points[v[2]], m.points[v[3]]);
-    for (Index k : v) pore[k] += 0.25 * vol * pb.porosity[t];
-  }
+  Fields f(m, d, pb);
+  r.wrong_sign = count_wrong_sign_edges(m, d, f.trans);
   std::vector<double>& sw = r.sw;
   sw.assign(np, pb.initial_sw);
   std::vector<double>& p = r.pressure;
@@ -66,161 +207,28 @@ FlowResult run_impes(const TetMesh& m, const DualMesh& d, const FlowProblem& pb,
                                                        : LinearSolver::Cg);
   bool choose = pb.linear_solver == LinearSolver::Auto && !large;
   double in_place0 = 0;
-  for (size_t i = 0; i < np; ++i) in_place0 += pore[i] * sw[i];
-  std::vector<double> c(ne), flux(ne), out(np), ext(np), dS(np), fw(np), lam(np), leave(np), lo(np), hi(np);
-  // Secant slopes of f_w on a grid of [S_iw, 1]: the local Lipschitz bound of the explicit step.
-  constexpr int kBins = 1000;
-  const double s_lo = pb.relperm.swi, s_w = (1 - pb.relperm.swi) / kBins;
-  std::vector<double> slope(kBins);
-  for (int k = 0; k < kBins; ++k)
-    slope[k] = 1.02 * std::abs(mob.fw(s_lo + s_w * (k + 1)) - mob.fw(s_lo + s_w * k)) / s_w;
-  // Range maxima of the slopes in O(1) (sparse table): table[l][k] = max of slope[k .. k + 2^l).
-  std::vector<std::vector<double>> table{slope};
-  for (int l = 1; (1 << l) <= kBins; ++l) {
-    const auto& prev = table.back();
-    std::vector<double> next(kBins - (1 << l) + 1);
-    for (size_t k = 0; k < next.size(); ++k) next[k] = std::max(prev[k], prev[k + (1 << (l - 1))]);
-    table.push_back(std::move(next));
-  }
-  auto lipschitz = [&](double a, double b) {
-    // One bin more on each side: a secant inside a bin can exceed that bin's own secant slope.
-    const int ka = std::clamp(static_cast<int>((a - s_lo) / s_w) - 1, 0, kBins - 1);
-    const int kb = std::clamp(static_cast<int>((b - s_lo) / s_w) + 1, 0, kBins - 1);
-    const int l = std::bit_width(static_cast<unsigned>(kb - ka + 1)) - 1;
-    return std::max(table[l][ka], table[l][kb - (1 << l) + 1]);
-  };
+  for (size_t i = 0; i < np; ++i) in_place0 += f.pore[i] * sw[i];
+  const FractionalFlowTable slopes(mob);
   if (snapshot) snapshot({0.0, &p, &sw});
   int next_output = 1;
   double t = 0;
   bool first = true;
   while (t < pb.end_time * (1 - 1e-14)) {
     for (size_t i = 0; i < np; ++i) {
-      fw[i] = mob.fw(sw[i]);
-      lam[i] = mob.total(sw[i]);
+      f.fw[i] = mob.fw(sw[i]);
+      f.lam[i] = mob.total(sw[i]);
     }
-    // Pressure with the total mobility upwinded per edge (by the last potential difference),
-    // then the total fluxes i -> j. With a fixed pressure the fluxes of the first solve are kept.
+    // With a fixed pressure the fluxes of the first solve are kept.
     if (first || !pb.fixed_pressure) {
-      const auto t0 = Clock::now();
-      for (int pass = 0; pass < (first ? 2 : 1); ++pass) {
-        // The first step has no flow direction yet: solve with mean mobilities, then upwind.
-        for (size_t e = 0; e < ne; ++e) {
-          const Index i = d.edges[e][0], j = d.edges[e][1];
-          c[e] = (first && pass == 0 ? 0.5 * (lam[i] + lam[j]) : lam[p[i] >= p[j] ? i : j]) * trans[e];
-        }
-        size_t it = 0;
-        double res = 0;
-        if (choose) {
-          // Measure every solver on this first solve and keep the fastest that succeeded.
-          std::vector<LinearSolver> candidates{LinearSolver::Cg, LinearSolver::Ldlt};
-          if (amg_built()) candidates.push_back(LinearSolver::Amg);
-          double best = INFINITY;
-          std::vector<double> p_best;
-          LinearSolver chosen = LinearSolver::Cg;
-          std::string failures;
-          for (const LinearSolver candidate : candidates) {
-            std::vector<double> p_try = p;
-            ps.set_method(candidate);
-            const auto tc = Clock::now();
-            try {
-              const PressureSolve s_try = ps.solve(c, pb.inflow, p_try);
-              const double t_try = since(tc);
-              if (t_try < best) {
-                best = t_try;
-                p_best = std::move(p_try);
-                chosen = candidate;
-                res = s_try.residual;
-                it = s_try.iterations;
-              }
-            } catch (const NotConverged& e) {
-              failures += fmt::format("; {}: {}", ps.description(), e.what());
-            }
-          }
-          if (p_best.empty())
-            throw NotConverged("no linear solver solved the first pressure system" + failures);
-          p = std::move(p_best);
-          ps.set_method(chosen);
-          choose = false;
-        } else {
-          const PressureSolve s = ps.solve(c, pb.inflow, p);
-          res = s.residual;
-          it = s.iterations;
-        }
-        r.max_pressure_residual = std::max(r.max_pressure_residual, res);
-        r.max_solver_iterations = std::max(r.max_solver_iterations, it);
-        ++r.pressure_solves;
-      }
-      r.pressure_s += since(t0);
-      std::fill(out.begin(), out.end(), 0.0);
-      // The fluxes of the system just solved (its upwinding), so that every free control volume
-      // is exactly balanced; the saturation is then upwinded by the sign of these fluxes.
-      for (size_t e = 0; e < ne; ++e) {
-        const Index i = d.edges[e][0], j = d.edges[e][1];
-        flux[e] = c[e] * (p[i] - p[j]);
-        out[i] += flux[e];
-        out[j] -= flux[e];
-      }
-      for (size_t i = 0; i < np; ++i) ext[i] = std::isnan(pb.dirichlet[i]) ? 0.0 : out[i] - pb.inflow[i];
+      pressure_step(d, pb, first, choose, ps, f, p, r);
       first = false;
     }
     const auto t1 = Clock::now();
-    // Stable step: dt <= cfl * pore / (outflow * L), with outflow every flux leaving the control
-    // volume (to neighbours and, produced, to the outside) and L the largest slope of f_w between
-    // the saturations the update mixes (its own, its upstream neighbours', 1 where water enters).
-    std::fill(leave.begin(), leave.end(), 0.0);
-    for (size_t i = 0; i < np; ++i) {
-      lo[i] = hi[i] = sw[i];
-      if (pb.inflow[i] > 0 || ext[i] > 0) hi[i] = 1.0;
-    }
-    for (size_t e = 0; e < ne; ++e) {
-      const Index i = d.edges[e][0], j = d.edges[e][1];
-      const Index up = flux[e] >= 0 ? i : j, down = flux[e] >= 0 ? j : i;
-      leave[up] += std::abs(flux[e]);
-      lo[down] = std::min(lo[down], sw[up]);
-      hi[down] = std::max(hi[down], sw[up]);
-    }
-    double dt = pb.end_time - t;
-    for (size_t i = 0; i < np; ++i) {
-      const double o = std::max(leave[i] + std::max(0.0, -ext[i]), pb.inflow[i] + std::max(0.0, ext[i]));
-      const double L = lipschitz(lo[i], hi[i]);
-      if (o > 0 && L > 0) dt = std::min(dt, pb.cfl * pore[i] / (o * L));
-    }
+    double dt = stable_dt(d, pb, slopes, sw, f, pb.end_time - t);
     const double t_out = pb.end_time * next_output / pb.outputs;
     if (t + dt > t_out) dt = t_out - t;
-    // Explicit single-point upstream update of the water saturation.
-    std::fill(dS.begin(), dS.end(), 0.0);
-    double inj = 0, prod = 0;
-    for (size_t e = 0; e < ne; ++e) {
-      const Index i = d.edges[e][0], j = d.edges[e][1];
-      const double w = flux[e] * fw[flux[e] >= 0 ? i : j];
-      dS[i] -= w;
-      dS[j] += w;
-    }
-    for (size_t i = 0; i < np; ++i) {
-      double q = pb.inflow[i];      // water through the inflow boundary
-      if (ext[i] > 0) q += ext[i];  // injected at a fixed-pressure node (water)
-      inj += q;
-      if (ext[i] < 0) {
-        const double pw = -ext[i] * fw[i];  // produced by fractional flow
-        q -= pw;
-        prod += pw;
-      }
-      dS[i] += q;
-    }
-    double in_place = 0;
-    for (size_t i = 0; i < np; ++i) {
-      if (pore[i] > 0) sw[i] += dt * dS[i] / pore[i];
-      r.sw_min = std::min(r.sw_min, sw[i]);
-      r.sw_max = std::max(r.sw_max, sw[i]);
-      in_place += pore[i] * sw[i];
-    }
+    transport_step(d, pb, dt, in_place0, f, sw, r);
     t += dt;
-    r.injected += dt * inj;
-    r.produced += dt * prod;
-    r.in_place_change = in_place - in_place0;
-    if (r.injected > 0)
-      r.mass_balance_rel =
-          std::max(r.mass_balance_rel, std::abs(r.injected - r.produced - r.in_place_change) / r.injected);
     ++r.steps;
     r.transport_s += since(t1);
     if (t >= t_out * (1 - 1e-14)) {
@@ -240,7 +248,7 @@ FlowResult run_impes(const TetMesh& m, const DualMesh& d, const FlowProblem& pb,
 
 std::vector<Vec3> tet_velocities(const TetMesh& m, const FlowProblem& pb, const std::vector<double>& p,
                                  const std::vector<double>& sw) {
-  const Mobility mob{pb};
+  const Mobility mob{pb.relperm, pb.mu_w, pb.mu_o};
   std::vector<Vec3> u(m.tets.size());
   for (size_t t = 0; t < m.tets.size(); ++t) {
     const auto& v = m.tets[t];
