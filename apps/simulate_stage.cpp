@@ -132,6 +132,8 @@ nlohmann::ordered_json simulate_stage(const Model& m, const TetMesh& tm,
   j["sw_min"] = fr.sw_min;
   j["sw_max"] = fr.sw_max;
   j["pressure_solver"] = fr.solver;
+  j["linear_solver"] = to_string(fr.linear_solver);
+  j["linear_solver_reason"] = fr.linear_solver_reason;
   j["pressure_residual_max"] = fr.max_pressure_residual;
   j["pressure_iterations_max"] = fr.max_solver_iterations;
   j["dirichlet_nodes"] = {{"wells",

@@ -1,11 +1,8 @@
 #include "solver/impes.hpp"
 
-#include <fmt/format.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <string>
 
 #include "core/error.hpp"
 #include "solver/fractional_flow.hpp"
@@ -13,12 +10,6 @@
 
 namespace sbrm {
 namespace {
-
-// "auto": up to this many unknowns the first pressure solve is done by every solver and the fastest
-// is kept (measured: LDLT 81 ms vs CG+IC 420 ms on the 30k-node Buckley-Leverett slab, but
-// 0.53 s vs 0.14 s on the 18k-node paper mesh; at 206k unknowns LDLT takes 767 s, CG+IC 6 s, so
-// large systems go to BoomerAMG-CG where hypre is built in, else to CG+IC).
-constexpr Index kTryDirectMaxUnknowns = 60000;
 
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
@@ -47,58 +38,18 @@ struct Fields {
   }
 };
 
-// "auto" on small systems: the first pressure solve is done by every solver and the fastest
-// that succeeded is kept (and set on ps).
-PressureSolve solve_fastest(PressureSolver& ps, const std::vector<double>& c, const std::vector<double>& q,
-                            std::vector<double>& p) {
-  std::vector<LinearSolver> candidates{LinearSolver::Cg, LinearSolver::Ldlt};
-  if (amg_built()) candidates.push_back(LinearSolver::Amg);
-  double best = INFINITY;
-  std::vector<double> p_best;
-  LinearSolver chosen = LinearSolver::Cg;
-  PressureSolve s_best;
-  std::string failures;
-  for (const LinearSolver candidate : candidates) {
-    std::vector<double> p_try = p;
-    ps.set_method(candidate);
-    const auto tc = Clock::now();
-    try {
-      const PressureSolve s_try = ps.solve(c, q, p_try);
-      const double t_try = since(tc);
-      if (t_try < best) {
-        best = t_try;
-        p_best = std::move(p_try);
-        chosen = candidate;
-        s_best = s_try;
-      }
-    } catch (const NotConverged& e) {
-      failures += fmt::format("; {}: {}", ps.description(), e.what());
-    }
-  }
-  if (p_best.empty()) throw NotConverged("no linear solver solved the first pressure system" + failures);
-  p = std::move(p_best);
-  ps.set_method(chosen);
-  return s_best;
-}
-
 // The pressure with the total mobility upwinded per edge (by the last potential difference), then
 // the total fluxes i -> j. The first step has no flow direction yet: it solves with the mean
 // mobilities first, then upwinds.
-void pressure_step(const DualMesh& d, const FlowProblem& pb, bool first, bool& choose, PressureSolver& ps,
-                   Fields& f, std::vector<double>& p, FlowResult& r) {
+void pressure_step(const DualMesh& d, const FlowProblem& pb, bool first, PressureSolver& ps, Fields& f,
+                   std::vector<double>& p, FlowResult& r) {
   const auto t0 = Clock::now();
   for (int pass = 0; pass < (first ? 2 : 1); ++pass) {
     for (size_t e = 0; e < d.edges.size(); ++e) {
       const Index i = d.edges[e][0], j = d.edges[e][1];
       f.c[e] = (first && pass == 0 ? 0.5 * (f.lam[i] + f.lam[j]) : f.lam[p[i] >= p[j] ? i : j]) * f.trans[e];
     }
-    PressureSolve s;
-    if (choose) {
-      s = solve_fastest(ps, f.c, pb.inflow, p);
-      choose = false;
-    } else {
-      s = ps.solve(f.c, pb.inflow, p);
-    }
+    const PressureSolve s = ps.solve(f.c, pb.inflow, p);
     r.max_pressure_residual = std::max(r.max_pressure_residual, s.residual);
     r.max_solver_iterations = std::max(r.max_solver_iterations, s.iterations);
     ++r.pressure_solves;
@@ -201,11 +152,15 @@ FlowResult run_impes(const TetMesh& m, const DualMesh& d, const FlowProblem& pb,
     if (!std::isnan(pb.dirichlet[i])) p[i] = pb.dirichlet[i];
   PressureSolver ps(d, pb.dirichlet);
   ps.set_tolerance(pb.solver_tolerance);
-  const bool large = ps.unknowns() > kTryDirectMaxUnknowns;
-  ps.set_method(pb.linear_solver != LinearSolver::Auto ? pb.linear_solver
-                : large && amg_built()                 ? LinearSolver::Amg
-                                                       : LinearSolver::Cg);
-  bool choose = pb.linear_solver == LinearSolver::Auto && !large;
+  const auto t_choice = Clock::now();
+  const LinearSolverChoice choice =
+      pb.linear_solver == LinearSolver::Auto
+          ? choose_linear_solver(ps.analyse_structure(), amg_built())
+          : LinearSolverChoice{pb.linear_solver, "chosen in the model (simulation.linear_solver)"};
+  ps.set_method(choice.solver);
+  r.linear_solver = choice.solver;
+  r.linear_solver_reason = choice.reason;
+  r.pressure_s += since(t_choice);  // the structure analysis of auto
   double in_place0 = 0;
   for (size_t i = 0; i < np; ++i) in_place0 += f.pore[i] * sw[i];
   const FractionalFlowTable slopes(mob);
@@ -220,7 +175,7 @@ FlowResult run_impes(const TetMesh& m, const DualMesh& d, const FlowProblem& pb,
     }
     // With a fixed pressure the fluxes of the first solve are kept.
     if (first || !pb.fixed_pressure) {
-      pressure_step(d, pb, first, choose, ps, f, p, r);
+      pressure_step(d, pb, first, ps, f, p, r);
       first = false;
     }
     const auto t1 = Clock::now();
@@ -240,8 +195,7 @@ FlowResult run_impes(const TetMesh& m, const DualMesh& d, const FlowProblem& pb,
   }
   r.time = t;
   r.solver = ps.description();
-  if (pb.linear_solver == LinearSolver::Auto)
-    r.solver += large ? " (large system)" : " (fastest on the first solve)";
+  if (pb.linear_solver == LinearSolver::Auto) r.solver += " (auto)";
   if (ps.fallback_used()) r.solver += " (with SimplicialLDLT where CG failed)";
   return r;
 }

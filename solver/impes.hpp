@@ -31,7 +31,12 @@ struct FlowProblem {
   double cfl = 0.9;
   int outputs = 10;                 ///< snapshots at end_time * k / outputs, k = 1..outputs
   double solver_tolerance = 1e-10;  ///< relative residual of the pressure solves (CG)
-  /// Ldlt (direct), Cg (CG + incomplete Cholesky), Amg (hypre BoomerAMG + CG) or Auto.
+  /// Ldlt (direct), Cg (CG + incomplete Cholesky), Amg (hypre BoomerAMG + CG) or Auto: chosen
+  /// from the pressure system before the first solve, by size and structure, never by timing
+  /// (the same model gets the same solver on every machine; choose_linear_solver in
+  /// pressure_solver.hpp): up to 60k unknowns LDLT where its factorisation costs at most 1000
+  /// flops per matrix nonzero (slab-like meshes), else CG+IC; above 60k BoomerAMG-CG where hypre
+  /// is built in, else CG+IC.
   LinearSolver linear_solver = LinearSolver::Auto;
 };
 
@@ -52,7 +57,9 @@ struct FlowResult {
   size_t max_solver_iterations = 0;
   double pressure_s = 0, transport_s = 0;
   WrongSignEdges wrong_sign;
-  std::string solver;  ///< the linear solver used
+  std::string solver;                               ///< the linear solver used, in words
+  LinearSolver linear_solver = LinearSolver::Auto;  ///< the method used (Ldlt, Cg or Amg)
+  std::string linear_solver_reason;                 ///< why: auto's figures, or the model's choice
 };
 
 /// Runs the flow to end_time; calls `snapshot` at each output time (and at t = 0).

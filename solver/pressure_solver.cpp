@@ -3,10 +3,12 @@
 #include <fmt/format.h>
 
 #include <Eigen/IterativeLinearSolvers>
+#include <Eigen/OrderingMethods>
 #include <Eigen/Sparse>
 #include <Eigen/SparseCholesky>
 #include <array>
 #include <cmath>
+#include <cstdint>
 
 #include "core/error.hpp"
 #ifdef SBRM_WITH_HYPRE
@@ -42,6 +44,28 @@ bool amg_built() {
 #else
   return false;
 #endif
+}
+
+LinearSolverChoice choose_linear_solver(const PressureStructure& s, bool amg) {
+  if (s.unknowns > kDirectMaxUnknowns || !s.analysed) {
+    if (amg)
+      return {LinearSolver::Amg,
+              fmt::format("{} unknowns, more than {}: BoomerAMG-CG", s.unknowns, kDirectMaxUnknowns)};
+    return {LinearSolver::Cg,
+            fmt::format("{} unknowns, more than {}, and no hypre in this build: CG + incomplete Cholesky",
+                        s.unknowns, kDirectMaxUnknowns)};
+  }
+  const double per_nonzero = s.nonzeros > 0 ? s.factor_flops / static_cast<double>(s.nonzeros) : 0.0;
+  const std::string figures = fmt::format(
+      "{} unknowns (at most {}), an LDL^T factor of {:.3g} nonzeros and {:.3g} flops, {:.0f} per "
+      "matrix nonzero",
+      s.unknowns, kDirectMaxUnknowns, s.factor_nonzeros, s.factor_flops, per_nonzero);
+  if (per_nonzero <= kDirectMaxFlopsPerNonzero)
+    return {LinearSolver::Ldlt,
+            fmt::format("{} (at most {:.0f}): the fill is cheap, LDLT", figures, kDirectMaxFlopsPerNonzero)};
+  return {LinearSolver::Cg,
+          fmt::format("{} (more than {:.0f}): the fill of a 3D mesh, CG + incomplete Cholesky", figures,
+                      kDirectMaxFlopsPerNonzero)};
 }
 
 namespace {
@@ -252,6 +276,45 @@ PressureSolve PressureSolver::solve(const std::vector<double>& c, const std::vec
 }
 
 Index PressureSolver::unknowns() const { return impl_->n_; }
+
+PressureStructure PressureSolver::analyse_structure() const {
+  const SparseMatrix& A = impl_->A_;
+  const Index n = impl_->n_;
+  PressureStructure s;
+  s.unknowns = n;
+  s.nonzeros = static_cast<size_t>(A.nonZeros());
+  if (n > kDirectMaxUnknowns) return s;
+  // The order of SimplicialLDLT::analyzePattern: AMD on the symmetric pattern, then the upper
+  // triangle of the permuted matrix.
+  Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> pinv;
+  {
+    const SparseMatrix full = A.selfadjointView<Eigen::Lower>();
+    Eigen::AMDOrdering<int> amd;
+    amd(full, pinv);
+  }
+  SparseMatrix ap(n, n);
+  ap.selfadjointView<Eigen::Upper>() = A.selfadjointView<Eigen::Lower>().twistedBy(pinv.inverse());
+  // Column counts of L from the elimination tree (Davis's LDL symbolic step, as Eigen's): row k
+  // of L holds every node reached in the tree from the nonzeros above the diagonal in column k.
+  std::vector<Index> parent(n), tag(n);
+  std::vector<std::int64_t> count(n, 0);
+  for (Index k = 0; k < n; ++k) {
+    parent[k] = kNone;
+    tag[k] = k;
+    for (SparseMatrix::InnerIterator it(ap, k); it; ++it)
+      for (Index i = static_cast<Index>(it.index()); i < k && tag[i] != k; i = parent[i]) {
+        if (parent[i] == kNone) parent[i] = k;
+        ++count[i];
+        tag[i] = k;
+      }
+  }
+  for (const std::int64_t c : count) {
+    s.factor_nonzeros += static_cast<double>(c);
+    s.factor_flops += static_cast<double>(c) * static_cast<double>(c);
+  }
+  s.analysed = true;
+  return s;
+}
 
 bool PressureSolver::fallback_used() const { return impl_->fallback_used_; }
 

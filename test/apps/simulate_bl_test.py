@@ -28,6 +28,7 @@ rep = json.load(open(os.path.join(out, "report.json")))
 s = rep["simulation"]
 for k in ("steps", "mass_balance_rel", "l1_error_m"):
     assert k in s, k
+assert s["linear_solver"] in ("ldlt", "cg", "amg") and s["linear_solver_reason"], s
 assert "wrong_sign_edges" in rep["dual"]
 assert s["mass_balance_rel"] < 1e-10, s["mass_balance_rel"]
 swi = sim.get("swi", 0.0)

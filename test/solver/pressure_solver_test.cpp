@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Sparse>
+#include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -234,6 +236,102 @@ TEST(PressureSolver, RejectsASystemWithoutAFixedNodeAndAnAbsentMethod) {
   if (!amg_built()) {
     EXPECT_THROW(ps.set_method(LinearSolver::Amg), Error);
   }
+}
+
+// Fixed pressure at x = 0.
+std::vector<double> fixed_at_x0(const TetMesh& m) {
+  std::vector<double> dirichlet(m.points.size(), kNaN);
+  for (size_t i = 0; i < m.points.size(); ++i)
+    if (m.points[i].x == 0) dirichlet[i] = 0.0;
+  return dirichlet;
+}
+
+// The LDL^T factor of the system as Eigen computes it: nonzeros below the diagonal, and the sum
+// of their squares per column.
+std::pair<double, double> eigen_factor(const DualMesh& d, const std::vector<double>& dirichlet) {
+  std::vector<Index> u(dirichlet.size(), kNone);
+  Index n = 0;
+  for (size_t i = 0; i < dirichlet.size(); ++i)
+    if (std::isnan(dirichlet[i])) u[i] = n++;
+  std::vector<Eigen::Triplet<double>> t;
+  for (const auto& e : d.edges) {
+    const Index a = u[e[0]], b = u[e[1]];
+    if (a != kNone) t.emplace_back(a, a, 1.0);
+    if (b != kNone) t.emplace_back(b, b, 1.0);
+    if (a != kNone && b != kNone) {
+      t.emplace_back(a, b, -0.5);
+      t.emplace_back(b, a, -0.5);
+    }
+  }
+  Eigen::SparseMatrix<double> A(n, n);
+  A.setFromTriplets(t.begin(), t.end());
+  const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(A);
+  EXPECT_EQ(ldlt.info(), Eigen::Success);
+  const Eigen::SparseMatrix<double>& L = ldlt.matrixL().nestedExpression();
+  double nnz = 0, flops = 0;
+  for (Eigen::Index j = 0; j < L.outerSize(); ++j) {
+    const double c = L.outerIndexPtr()[j + 1] - L.outerIndexPtr()[j];
+    nnz += c;
+    flops += c * c;
+  }
+  return {nnz, flops};
+}
+
+TEST(PressureSolver, TheFactorEstimateIsEigensFactor) {
+  for (const TetMesh& m : {box_mesh(30, 20, 1), box_mesh(12, 10, 8)}) {
+    const DualMesh d = build_dual_mesh(m);
+    const std::vector<double> dirichlet = fixed_at_x0(m);
+    const PressureStructure s = PressureSolver(d, dirichlet).analyse_structure();
+    ASSERT_TRUE(s.analysed);
+    const auto [nnz, flops] = eigen_factor(d, dirichlet);
+    EXPECT_EQ(s.factor_nonzeros, nnz);
+    EXPECT_EQ(s.factor_flops, flops);
+    // The matrix: the diagonal and two entries per edge between free nodes.
+    size_t free_edges = 0;
+    for (const auto& e : d.edges) free_edges += std::isnan(dirichlet[e[0]]) && std::isnan(dirichlet[e[1]]);
+    EXPECT_EQ(s.nonzeros, static_cast<size_t>(s.unknowns) + 2 * free_edges);
+  }
+}
+
+TEST(PressureSolver, AutoTakesLdltForASlabAndCgForABlockOfTheSameSize) {
+  // About 18k unknowns each: a slab one cell thick (the fill of a 2D mesh) and a cube (3D fill).
+  const TetMesh slab = box_mesh(150, 60, 1), block = box_mesh(26, 26, 26);
+  const DualMesh ds = build_dual_mesh(slab), db = build_dual_mesh(block);
+  const std::vector<double> fs = fixed_at_x0(slab), fb = fixed_at_x0(block);
+  const PressureStructure s = PressureSolver(ds, fs).analyse_structure();
+  const PressureStructure b = PressureSolver(db, fb).analyse_structure();
+  ASSERT_TRUE(s.analysed && b.analysed);
+  EXPECT_LT(s.factor_flops, kDirectMaxFlopsPerNonzero * s.nonzeros);
+  EXPECT_GT(b.factor_flops, kDirectMaxFlopsPerNonzero * b.nonzeros);
+  for (const bool amg : {false, true}) {
+    EXPECT_EQ(choose_linear_solver(s, amg).solver, LinearSolver::Ldlt);
+    EXPECT_EQ(choose_linear_solver(b, amg).solver, LinearSolver::Cg);
+  }
+  // The same inputs, the same choice: a second solver on the same mesh has the same structure.
+  const PressureStructure s2 = PressureSolver(ds, fs).analyse_structure();
+  EXPECT_EQ(s2.factor_flops, s.factor_flops);
+  EXPECT_EQ(s2.factor_nonzeros, s.factor_nonzeros);
+  EXPECT_EQ(choose_linear_solver(s2, true).reason, choose_linear_solver(s, true).reason);
+}
+
+TEST(PressureSolver, AutoGoesIterativeAboveTheDirectLimit) {
+  // A slab with cheap fill, but more than kDirectMaxUnknowns unknowns: not analysed, iterative.
+  const TetMesh slab = box_mesh(250, 130, 1);
+  const DualMesh d = build_dual_mesh(slab);
+  const std::vector<double> fixed = fixed_at_x0(slab);
+  const PressureStructure s = PressureSolver(d, fixed).analyse_structure();
+  ASSERT_GT(s.unknowns, kDirectMaxUnknowns);
+  EXPECT_FALSE(s.analysed);
+  EXPECT_EQ(choose_linear_solver(s, true).solver, LinearSolver::Amg);
+  EXPECT_EQ(choose_linear_solver(s, false).solver, LinearSolver::Cg);
+  // At the limit the structure decides.
+  PressureStructure at = s;
+  at.unknowns = kDirectMaxUnknowns;
+  at.analysed = true;
+  at.factor_flops = kDirectMaxFlopsPerNonzero * at.nonzeros;
+  EXPECT_EQ(choose_linear_solver(at, true).solver, LinearSolver::Ldlt);
+  at.factor_flops *= 1.01;
+  EXPECT_EQ(choose_linear_solver(at, true).solver, LinearSolver::Cg);
 }
 
 TEST(LinearSolverNames, RoundTripAndRejectOthers) {
