@@ -55,11 +55,13 @@ Csr build_csr(Index rows, const std::vector<std::pair<Index, Index>>& pairs) {
 
 }  // namespace
 
-DualMesh build_dual_mesh(const TetMesh& m) {
-  DualMesh d;
+namespace {
+
+// Elements surrounding nodes; nodes surrounding nodes and the unique edges (edges-from-points,
+// appendix B): for each node, the neighbours from its tets, sorted and made unique.
+void build_adjacency(const TetMesh& m, DualMesh& d) {
   const Index np = static_cast<Index>(m.points.size());
   const size_t nt = m.tets.size();
-  // Elements surrounding nodes.
   {
     std::vector<std::pair<Index, Index>> pairs;
     pairs.reserve(4 * nt);
@@ -67,8 +69,6 @@ DualMesh build_dual_mesh(const TetMesh& m) {
       for (Index v : m.tets[t]) pairs.emplace_back(v, static_cast<Index>(t));
     d.node_tets = build_csr(np, pairs);
   }
-  // Nodes surrounding nodes and the unique edges (edges-from-points, appendix B): for each node,
-  // the neighbours from its tets, sorted and made unique.
   d.node_nodes.offsets.assign(np + 1, 0);
   std::vector<Index> nb;
   for (Index v = 0; v < np; ++v) {
@@ -83,6 +83,12 @@ DualMesh build_dual_mesh(const TetMesh& m) {
     for (Index w : nb)
       if (v < w) d.edges.push_back({v, w});
   }
+}
+
+// Per edge the dual-face vector area, per tet its edges, per node the control-volume volume.
+void build_dual_faces(const TetMesh& m, DualMesh& d) {
+  const Index np = static_cast<Index>(m.points.size());
+  const size_t nt = m.tets.size();
   // Edge index of (v, w), v < w: position of w in v's row among neighbours > v.
   std::vector<Index> first_edge(np + 1, 0);
   for (const auto& e : d.edges) ++first_edge[e[0] + 1];
@@ -110,38 +116,44 @@ DualMesh build_dual_mesh(const TetMesh& m) {
       d.edge_area[id] += (i < j) ? s[e] : -s[e];
     }
   }
-  // Boundary faces: tet faces that belong to one tet only; their surface from the mesh's faces.
-  struct Key {
-    Index a, b, c;
-    bool operator==(const Key& o) const { return a == o.a && b == o.b && c == o.c; }
-  };
-  struct H {
-    size_t operator()(const Key& k) const {
-      return std::hash<long long>()((static_cast<long long>(k.a) * 73856093LL) ^
-                                    (static_cast<long long>(k.b) * 19349663LL) ^
-                                    (static_cast<long long>(k.c) * 83492791LL));
-    }
-  };
-  auto key = [](Index x, Index y, Index z) {
-    Index k[3] = {x, y, z};
-    std::sort(k, k + 3);
-    return Key{k[0], k[1], k[2]};
-  };
-  std::unordered_map<Key, int, H> face_surface;
+}
+
+// A triangle by its sorted node indices.
+struct FaceKey {
+  Index a, b, c;
+  bool operator==(const FaceKey& o) const { return a == o.a && b == o.b && c == o.c; }
+};
+struct FaceKeyHash {
+  size_t operator()(const FaceKey& k) const {
+    return std::hash<long long>()((static_cast<long long>(k.a) * 73856093LL) ^
+                                  (static_cast<long long>(k.b) * 19349663LL) ^
+                                  (static_cast<long long>(k.c) * 83492791LL));
+  }
+};
+FaceKey face_key(Index x, Index y, Index z) {
+  Index k[3] = {x, y, z};
+  std::sort(k, k + 3);
+  return FaceKey{k[0], k[1], k[2]};
+}
+
+// Boundary faces: tet faces that belong to one tet only; their surface from the mesh's faces.
+// A third of each face's outward area goes to each of its nodes, per (node, surface).
+std::vector<BoundaryArea> boundary_areas(const TetMesh& m) {
+  std::unordered_map<FaceKey, int, FaceKeyHash> face_surface;
   face_surface.reserve(m.faces.size());
   for (size_t f = 0; f < m.faces.size(); ++f)
-    face_surface[key(m.faces[f][0], m.faces[f][1], m.faces[f][2])] = m.face_surface[f];
-  std::unordered_map<Key, std::array<Index, 4>, H> open;  // face -> (tet-local: a, b, c outward, count)
-  open.reserve(2 * nt);
+    face_surface[face_key(m.faces[f][0], m.faces[f][1], m.faces[f][2])] = m.face_surface[f];
+  // face -> (tet-local: a, b, c outward, count)
+  std::unordered_map<FaceKey, std::array<Index, 4>, FaceKeyHash> open;
+  open.reserve(2 * m.tets.size());
   static constexpr int F[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};
-  for (size_t t = 0; t < nt; ++t) {
-    const auto& v = m.tets[t];
+  for (const auto& v : m.tets)
     for (const auto& f : F) {
-      const Key k = key(v[f[0]], v[f[1]], v[f[2]]);
+      const FaceKey k = face_key(v[f[0]], v[f[1]], v[f[2]]);
       auto [it, fresh] = open.try_emplace(k, std::array<Index, 4>{v[f[0]], v[f[1]], v[f[2]], 1});
       if (!fresh) ++it->second[3];
     }
-  }
+  std::vector<BoundaryArea> boundary;
   std::unordered_map<long long, size_t> slot;  // (node, surface) -> index in boundary
   for (const auto& [k, f] : open) {
     if (f[3] != 1) continue;
@@ -151,14 +163,24 @@ DualMesh build_dual_mesh(const TetMesh& m) {
     const int s = it == face_surface.end() ? -1 : it->second;
     for (int i = 0; i < 3; ++i) {
       const long long id = static_cast<long long>(f[i]) * 65536 + (s + 1);
-      auto [jt, fresh] = slot.try_emplace(id, d.boundary.size());
-      if (fresh) d.boundary.push_back({f[i], s, Vec3{}});
-      d.boundary[jt->second].area += area / 3.0;
+      auto [jt, fresh] = slot.try_emplace(id, boundary.size());
+      if (fresh) boundary.push_back({f[i], s, Vec3{}});
+      boundary[jt->second].area += area / 3.0;
     }
   }
-  std::sort(d.boundary.begin(), d.boundary.end(), [](const BoundaryArea& x, const BoundaryArea& y) {
+  std::sort(boundary.begin(), boundary.end(), [](const BoundaryArea& x, const BoundaryArea& y) {
     return x.node != y.node ? x.node < y.node : x.surface < y.surface;
   });
+  return boundary;
+}
+
+}  // namespace
+
+DualMesh build_dual_mesh(const TetMesh& m) {
+  DualMesh d;
+  build_adjacency(m, d);
+  build_dual_faces(m, d);
+  d.boundary = boundary_areas(m);
   return d;
 }
 
