@@ -76,7 +76,7 @@ nlohmann::ordered_json simulate_stage(const Model& m, const TetMesh& tm,
   pb.initial_sw = so.initial_sw;
   pb.end_time = so.end_time_s;
   pb.fixed_pressure = so.fixed_pressure;
-  pb.linear_solver = so.linear_solver;
+  pb.linear_solver = parse_linear_solver(so.linear_solver);  // the model keeps the name (core has no solver)
   pb.cfl = so.cfl;
   pb.outputs = so.outputs;
 
@@ -132,6 +132,8 @@ nlohmann::ordered_json simulate_stage(const Model& m, const TetMesh& tm,
   j["sw_min"] = fr.sw_min;
   j["sw_max"] = fr.sw_max;
   j["pressure_solver"] = fr.solver;
+  j["linear_solver"] = to_string(fr.linear_solver);
+  j["linear_solver_reason"] = fr.linear_solver_reason;
   j["pressure_residual_max"] = fr.max_pressure_residual;
   j["pressure_iterations_max"] = fr.max_solver_iterations;
   j["dirichlet_nodes"] = {{"wells",
