@@ -7,6 +7,7 @@
 #include <fmt/os.h>
 
 #include <cmath>
+#include <functional>
 #include <limits>
 
 #include "core/error.hpp"
@@ -23,18 +24,18 @@ constexpr double kBar = 1e5;                  // Pa
 constexpr double kCentiPoise = 1e-3;          // Pa s
 }  // namespace
 
-nlohmann::ordered_json simulate_stage(const Model& m, const TetMesh& tm,
-                                      const std::vector<std::vector<Index>>& well_nodes, OutputDir& out,
-                                      nlohmann::ordered_json& timings) {
-  const SimulationOptions& so = m.simulation;
-  if (!(so.end_time_s > 0))
-    throw InvalidInput(
-        {{so.where.file.empty() ? SourceLocation{m.file, 0, 0} : so.where, "simulation options",
-          "no simulated time: expected simulation.end_time in seconds"}});
-  auto t0 = Clock::now();
-  const DualMesh dual = build_dual_mesh(tm);
-  timings["dual_mesh_s"] = seconds_since(t0);
+namespace {
 
+struct BoundaryCounts {
+  size_t outlet_nodes = 0, inflow_nodes = 0;
+  double inflow_area = 0;
+};
+
+// The flow problem on the mesh: K and porosity per tet from the regions, the wells' and the outlet's
+// fixed pressures, the inflow through a surface, the fluids and the numerics.
+FlowProblem flow_problem(const Model& m, const TetMesh& tm, const std::vector<std::vector<Index>>& well_nodes,
+                         const DualMesh& dual, BoundaryCounts& counts) {
+  const SimulationOptions& so = m.simulation;
   FlowProblem pb;
   const size_t np = tm.points.size();
   for (int r : tm.tet_region) {
@@ -51,14 +52,12 @@ nlohmann::ordered_json simulate_stage(const Model& m, const TetMesh& tm,
       if (tm.surface_names[s] == name) return static_cast<int>(s);
     return -2;
   };
-  size_t outlet_nodes = 0, inflow_nodes = 0;
-  double inflow_area = 0;
   if (!so.outlet_surface.empty()) {
     const int s = surface_id(so.outlet_surface);
     for (const auto& b : dual.boundary)
       if (b.surface == s && std::isnan(pb.dirichlet[b.node])) {
         pb.dirichlet[b.node] = so.outlet_pressure_bar * kBar;
-        ++outlet_nodes;
+        ++counts.outlet_nodes;
       }
   }
   if (!so.inflow_surface.empty()) {
@@ -66,8 +65,8 @@ nlohmann::ordered_json simulate_stage(const Model& m, const TetMesh& tm,
     for (const auto& b : dual.boundary)
       if (b.surface == s) {
         pb.inflow[b.node] += so.inflow_velocity * norm(b.area);
-        inflow_area += norm(b.area);
-        ++inflow_nodes;
+        counts.inflow_area += norm(b.area);
+        ++counts.inflow_nodes;
       }
   }
   pb.mu_w = so.viscosity_water_cp * kCentiPoise;
@@ -80,47 +79,49 @@ nlohmann::ordered_json simulate_stage(const Model& m, const TetMesh& tm,
   pb.cfl = so.cfl;
   pb.outputs = so.outputs;
 
-  // Snapshots: solution_NNNN.vtu and solution.pvd.
-  std::vector<std::pair<double, std::string>> written;
-  auto write_snapshot = [&](const FlowSnapshot& s) {
-    const std::string name = fmt::format("solution_{:04d}.vtu", written.size());
+  return pb;
+}
+
+// Snapshots: solution_NNNN.vtu, and solution.pvd listing them.
+class SnapshotWriter {
+ public:
+  SnapshotWriter(OutputDir& out, const TetMesh& tm, const FlowProblem& pb) : out_(out), tm_(tm), pb_(pb) {}
+  void operator()(const FlowSnapshot& s) {
+    const std::string name = fmt::format("solution_{:04d}.vtu", written_.size());
     VtuMesh v;
-    v.points = tm.points;
-    for (const auto& t : tm.tets) v.add_cell(kVtkTetra, {t[0], t[1], t[2], t[3]});
+    v.points = tm_.points;
+    for (const auto& t : tm_.tets) v.add_cell(kVtkTetra, {t[0], t[1], t[2], t[3]});
     std::vector<double> pbar(s.pressure->begin(), s.pressure->end());
     for (double& x : pbar) x /= kBar;
     v.point_fields.push_back(real_field("pressure_bar", std::move(pbar)));
     v.point_fields.push_back(real_field("sw", *s.sw));
     std::vector<double> u;
-    for (const Vec3& x : tet_velocities(tm, pb, *s.pressure, *s.sw)) u.insert(u.end(), {x.x, x.y, x.z});
+    for (const Vec3& x : tet_velocities(tm_, pb_, *s.pressure, *s.sw)) u.insert(u.end(), {x.x, x.y, x.z});
     v.cell_fields.push_back(real_field("velocity_m_per_s", std::move(u), 3));
     v.cell_fields.push_back(
-        int_field("region", std::vector<std::int32_t>(tm.tet_region.begin(), tm.tet_region.end())));
-    write_vtu(out.file(name), v);
-    written.emplace_back(s.time, name);
-  };
-  t0 = Clock::now();
-  const FlowResult fr = run_impes(tm, dual, pb, write_snapshot);
-  timings["simulation_s"] = seconds_since(t0);
-  timings["pressure_solves_s"] = fr.pressure_s;
-  timings["transport_s"] = fr.transport_s;
-  {
-    auto pvd = fmt::output_file(out.file("solution.pvd").string());
+        int_field("region", std::vector<std::int32_t>(tm_.tet_region.begin(), tm_.tet_region.end())));
+    write_vtu(out_.file(name), v);
+    written_.emplace_back(s.time, name);
+  }
+  void write_pvd() {
+    auto pvd = fmt::output_file(out_.file("solution.pvd").string());
     pvd.print("<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n  <Collection>\n");
-    for (const auto& [time, name] : written)
+    for (const auto& [time, name] : written_)
       pvd.print("    <DataSet timestep=\"{}\" file=\"{}\"/>\n", time, name);
     pvd.print("  </Collection>\n</VTKFile>\n");
     pvd.close();
   }
-  // profile.csv: one row per node at the final time.
-  {
-    fmt::memory_buffer b;
-    fmt::format_to(std::back_inserter(b), "x_m,y_m,z_m,cv_volume_m3,sw\n");
-    for (size_t i = 0; i < np; ++i)
-      fmt::format_to(std::back_inserter(b), "{},{},{},{},{}\n", tm.points[i].x, tm.points[i].y,
-                     tm.points[i].z, dual.cv_volume[i], fr.sw[i]);
-    write_text_file(out.file("profile.csv"), fmt::to_string(b));
-  }
+
+ private:
+  OutputDir& out_;
+  const TetMesh& tm_;
+  const FlowProblem& pb_;
+  std::vector<std::pair<double, std::string>> written_;
+};
+
+nlohmann::ordered_json flow_json(const FlowResult& fr, const TetMesh& tm,
+                                 const std::vector<std::vector<Index>>& well_nodes,
+                                 const BoundaryCounts& counts) {
   nlohmann::ordered_json j;
   j["steps"] = fr.steps;
   j["pressure_solves"] = fr.pressure_solves;
@@ -142,8 +143,8 @@ nlohmann::ordered_json simulate_stage(const Model& m, const TetMesh& tm,
                              for (const auto& w : well_nodes) n += w.size();
                              return n;
                            }()},
-                          {"outlet", outlet_nodes}};
-  j["inflow"] = {{"nodes", inflow_nodes}, {"area_m2", inflow_area}};
+                          {"outlet", counts.outlet_nodes}};
+  j["inflow"] = {{"nodes", counts.inflow_nodes}, {"area_m2", counts.inflow_area}};
   nlohmann::ordered_json dj;
   dj["edges"] = fr.wrong_sign.edges;
   dj["wrong_sign_edges"] = fr.wrong_sign.total;
@@ -153,72 +154,118 @@ nlohmann::ordered_json simulate_stage(const Model& m, const TetMesh& tm,
   dj["wrong_sign_edges_per_region"] = per;
   j["dual"] = dj;
 
-  // Buckley-Leverett: where the model is a 1D displacement from an inflow face to an outlet face
-  // (no wells), compare with the analytical solution along x.
-  if (m.wells.empty() && !so.inflow_surface.empty() && !so.outlet_surface.empty()) {
-    BrooksCorey bc{so.swi, so.brooks_corey_lambda};
-    BuckleyLeverettCase c;
-    c.krw = [bc](double s) { return bc.krw(s); };
-    c.kro = [bc](double s) { return bc.kro(s); };
-    c.mu_w = pb.mu_w;
-    c.mu_o = pb.mu_o;
-    c.s_initial = so.initial_sw;
-    c.velocity = so.inflow_velocity;
-    c.porosity = m.regions[0].porosity;
-    const BuckleyLeverett bl(c);
-    const double area = (m.box.max.y - m.box.min.y) * (m.box.max.z - m.box.min.z);
-    double l1 = 0;
-    for (size_t i = 0; i < np; ++i)
-      l1 += dual.cv_volume[i] * std::abs(fr.sw[i] - bl.saturation(tm.points[i].x - m.box.min.x, fr.time));
-    l1 /= area;
-    j["l1_error_m"] = l1;
-    j["buckley_leverett"] = {{"front_saturation", bl.front_saturation()},
-                             {"front_position_m", bl.front_position(fr.time)},
-                             {"cross_section_m2", area}};
-    // profile.svg: numerical saturation at every node against the analytical profile.
-    const double W = 640, H = 400, L = 60, R = 20, T = 40, B = 50, xlen = m.box.max.x - m.box.min.x;
-    auto X = [&](double x) { return L + (x - m.box.min.x) / xlen * (W - L - R); };
-    auto Y = [&](double s) { return H - B - s * (H - T - B); };
-    auto svg = fmt::output_file(out.file("profile.svg").string());
-    svg.print(
-        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{}\" height=\"{}\" font-family=\"sans-serif\" "
-        "font-size=\"12\">\n",
-        W, H);
-    svg.print("<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n");
-    svg.print(
-        "<text x=\"{}\" y=\"22\" text-anchor=\"middle\" font-size=\"14\">Sw at t = {:g} s against "
-        "Buckley-Leverett "
-        "(L1 error {:.3g} m)</text>\n",
-        W / 2, fr.time, l1);
-    svg.print(
-        "<line x1=\"{}\" y1=\"{}\" x2=\"{}\" y2=\"{}\" stroke=\"black\"/><line x1=\"{}\" y1=\"{}\" x2=\"{}\" "
-        "y2=\"{}\" stroke=\"black\"/>\n",
-        L, H - B, W - R, H - B, L, T, L, H - B);
-    for (int k = 0; k <= 5; ++k) {
-      svg.print("<text x=\"{:.1f}\" y=\"{}\" text-anchor=\"middle\">{:g}</text>\n",
-                X(m.box.min.x + xlen * k / 5), H - B + 16, xlen * k / 5);
-      svg.print("<text x=\"{}\" y=\"{:.1f}\" text-anchor=\"end\">{:g}</text>\n", L - 6, Y(k / 5.0) + 4,
-                k / 5.0);
-    }
-    svg.print("<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">x [m]</text>\n", (L + W - R) / 2, H - 12);
-    const size_t stride = std::max<size_t>(1, np / 4000);
-    for (size_t i = 0; i < np; i += stride)
-      svg.print("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"1.2\" fill=\"#1f77b4\"/>\n", X(tm.points[i].x),
-                Y(fr.sw[i]));
-    std::string path;
-    for (int k = 0; k <= 1000; ++k) {
-      const double x = xlen * k / 1000;
-      path +=
-          fmt::format("{}{:.1f},{:.1f}", k ? " L" : "M", X(m.box.min.x + x), Y(bl.saturation(x, fr.time)));
-    }
-    svg.print("<path d=\"{}\" fill=\"none\" stroke=\"#d62728\" stroke-width=\"2\"/>\n", path);
-    svg.print(
-        "<text x=\"{}\" y=\"{}\" fill=\"#d62728\">analytical (Welge)</text><text x=\"{}\" y=\"{}\" "
-        "fill=\"#1f77b4\">CVFEM nodes</text>\n",
-        W - 200, T + 14, W - 200, T + 30);
-    svg.print("</svg>\n");
-    svg.close();
+  return j;
+}
+
+// profile.svg: the numerical saturation at every node against the analytical profile.
+void write_profile_svg(OutputDir& out, const Model& m, const TetMesh& tm, const FlowResult& fr,
+                       const BuckleyLeverett& bl, double l1) {
+  const size_t np = tm.points.size();
+  const double W = 640, H = 400, L = 60, R = 20, T = 40, B = 50, xlen = m.box.max.x - m.box.min.x;
+  auto X = [&](double x) { return L + (x - m.box.min.x) / xlen * (W - L - R); };
+  auto Y = [&](double s) { return H - B - s * (H - T - B); };
+  auto svg = fmt::output_file(out.file("profile.svg").string());
+  svg.print(
+      "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{}\" height=\"{}\" font-family=\"sans-serif\" "
+      "font-size=\"12\">\n",
+      W, H);
+  svg.print("<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n");
+  svg.print(
+      "<text x=\"{}\" y=\"22\" text-anchor=\"middle\" font-size=\"14\">Sw at t = {:g} s against "
+      "Buckley-Leverett "
+      "(L1 error {:.3g} m)</text>\n",
+      W / 2, fr.time, l1);
+  svg.print(
+      "<line x1=\"{}\" y1=\"{}\" x2=\"{}\" y2=\"{}\" stroke=\"black\"/><line x1=\"{}\" y1=\"{}\" x2=\"{}\" "
+      "y2=\"{}\" stroke=\"black\"/>\n",
+      L, H - B, W - R, H - B, L, T, L, H - B);
+  for (int k = 0; k <= 5; ++k) {
+    svg.print("<text x=\"{:.1f}\" y=\"{}\" text-anchor=\"middle\">{:g}</text>\n",
+              X(m.box.min.x + xlen * k / 5), H - B + 16, xlen * k / 5);
+    svg.print("<text x=\"{}\" y=\"{:.1f}\" text-anchor=\"end\">{:g}</text>\n", L - 6, Y(k / 5.0) + 4,
+              k / 5.0);
   }
+  svg.print("<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">x [m]</text>\n", (L + W - R) / 2, H - 12);
+  const size_t stride = std::max<size_t>(1, np / 4000);
+  for (size_t i = 0; i < np; i += stride)
+    svg.print("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"1.2\" fill=\"#1f77b4\"/>\n", X(tm.points[i].x),
+              Y(fr.sw[i]));
+  std::string path;
+  for (int k = 0; k <= 1000; ++k) {
+    const double x = xlen * k / 1000;
+    path += fmt::format("{}{:.1f},{:.1f}", k ? " L" : "M", X(m.box.min.x + x), Y(bl.saturation(x, fr.time)));
+  }
+  svg.print("<path d=\"{}\" fill=\"none\" stroke=\"#d62728\" stroke-width=\"2\"/>\n", path);
+  svg.print(
+      "<text x=\"{}\" y=\"{}\" fill=\"#d62728\">analytical (Welge)</text><text x=\"{}\" y=\"{}\" "
+      "fill=\"#1f77b4\">CVFEM nodes</text>\n",
+      W - 200, T + 14, W - 200, T + 30);
+  svg.print("</svg>\n");
+  svg.close();
+}
+
+// Buckley-Leverett: where the model is a 1D displacement from an inflow face to an outlet face (no
+// wells), the L1 error against the analytical solution along x, and profile.svg.
+void buckley_leverett(OutputDir& out, const Model& m, const TetMesh& tm, const DualMesh& dual,
+                      const FlowProblem& pb, const FlowResult& fr, nlohmann::ordered_json& j) {
+  const SimulationOptions& so = m.simulation;
+  const size_t np = tm.points.size();
+  BrooksCorey bc{so.swi, so.brooks_corey_lambda};
+  BuckleyLeverettCase c;
+  c.krw = [bc](double s) { return bc.krw(s); };
+  c.kro = [bc](double s) { return bc.kro(s); };
+  c.mu_w = pb.mu_w;
+  c.mu_o = pb.mu_o;
+  c.s_initial = so.initial_sw;
+  c.velocity = so.inflow_velocity;
+  c.porosity = m.regions[0].porosity;
+  const BuckleyLeverett bl(c);
+  const double area = (m.box.max.y - m.box.min.y) * (m.box.max.z - m.box.min.z);
+  double l1 = 0;
+  for (size_t i = 0; i < np; ++i)
+    l1 += dual.cv_volume[i] * std::abs(fr.sw[i] - bl.saturation(tm.points[i].x - m.box.min.x, fr.time));
+  l1 /= area;
+  j["l1_error_m"] = l1;
+  j["buckley_leverett"] = {{"front_saturation", bl.front_saturation()},
+                           {"front_position_m", bl.front_position(fr.time)},
+                           {"cross_section_m2", area}};
+  write_profile_svg(out, m, tm, fr, bl, l1);
+}
+
+}  // namespace
+
+nlohmann::ordered_json simulate_stage(const Model& m, const TetMesh& tm,
+                                      const std::vector<std::vector<Index>>& well_nodes, OutputDir& out,
+                                      nlohmann::ordered_json& timings) {
+  const SimulationOptions& so = m.simulation;
+  if (!(so.end_time_s > 0))
+    throw InvalidInput(
+        {{so.where.file.empty() ? SourceLocation{m.file, 0, 0} : so.where, "simulation options",
+          "no simulated time: expected simulation.end_time in seconds"}});
+  auto t0 = Clock::now();
+  const DualMesh dual = build_dual_mesh(tm);
+  timings["dual_mesh_s"] = seconds_since(t0);
+  BoundaryCounts counts;
+  const FlowProblem pb = flow_problem(m, tm, well_nodes, dual, counts);
+  SnapshotWriter snapshots(out, tm, pb);
+  t0 = Clock::now();
+  const FlowResult fr = run_impes(tm, dual, pb, std::ref(snapshots));
+  timings["simulation_s"] = seconds_since(t0);
+  timings["pressure_solves_s"] = fr.pressure_s;
+  timings["transport_s"] = fr.transport_s;
+  snapshots.write_pvd();
+  // profile.csv: one row per node at the final time.
+  {
+    fmt::memory_buffer b;
+    fmt::format_to(std::back_inserter(b), "x_m,y_m,z_m,cv_volume_m3,sw\n");
+    for (size_t i = 0; i < tm.points.size(); ++i)
+      fmt::format_to(std::back_inserter(b), "{},{},{},{},{}\n", tm.points[i].x, tm.points[i].y,
+                     tm.points[i].z, dual.cv_volume[i], fr.sw[i]);
+    write_text_file(out.file("profile.csv"), fmt::to_string(b));
+  }
+  nlohmann::ordered_json j = flow_json(fr, tm, well_nodes, counts);
+  if (m.wells.empty() && !so.inflow_surface.empty() && !so.outlet_surface.empty())
+    buckley_leverett(out, m, tm, dual, pb, fr, j);
   return j;
 }
 
