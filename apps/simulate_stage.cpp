@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 #include <fmt/os.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -47,13 +48,14 @@ FlowProblem flow_problem(const Model& m, const TetMesh& tm, const std::vector<st
   pb.inflow.assign(np, 0.0);
   for (size_t w = 0; w < well_nodes.size(); ++w)
     for (Index n : well_nodes[w]) pb.dirichlet[n] = m.wells[w].pressure_bar * kBar;
+  // The model reader checked the names against the patches and sides: each one is a mesh surface.
   auto surface_id = [&](const std::string& name) {
-    for (size_t s = 0; s < tm.surface_names.size(); ++s)
-      if (tm.surface_names[s] == name) return static_cast<int>(s);
-    return -2;
+    const auto it = std::find(tm.surface_names.begin(), tm.surface_names.end(), name);
+    SBRM_CHECK(it != tm.surface_names.end(), "surface '" << name << "' is not a surface of the mesh");
+    return static_cast<SurfaceId>(it - tm.surface_names.begin());
   };
   if (!so.outlet_surface.empty()) {
-    const int s = surface_id(so.outlet_surface);
+    const SurfaceId s = surface_id(so.outlet_surface);
     for (const auto& b : dual.boundary)
       if (b.surface == s && std::isnan(pb.dirichlet[b.node])) {
         pb.dirichlet[b.node] = so.outlet_pressure_bar * kBar;
@@ -61,7 +63,7 @@ FlowProblem flow_problem(const Model& m, const TetMesh& tm, const std::vector<st
       }
   }
   if (!so.inflow_surface.empty()) {
-    const int s = surface_id(so.inflow_surface);
+    const SurfaceId s = surface_id(so.inflow_surface);
     for (const auto& b : dual.boundary)
       if (b.surface == s) {
         pb.inflow[b.node] += so.inflow_velocity * norm(b.area);

@@ -10,12 +10,19 @@
 
 namespace sbrm {
 
+/// Region and surface indices: into TetMesh::region_names and surface_names (the PLC's and the
+/// model's order). Negative values are the named sentinels below (and meshing/plc.hpp's kOutside,
+/// kNoRegion for the space around and between the PLC's cells).
+using RegionId = int;
+using SurfaceId = int;
+inline constexpr SurfaceId kNoSurface = -1;  ///< a face, node or boundary piece on no model surface
+
 struct TetMesh {
   std::vector<Vec3> points;                 ///< size num_points [m]
   std::vector<std::array<Index, 4>> tets;   ///< positive orientation (volume > 0)
-  std::vector<int> tet_region;              ///< size num_tets: region index into region_names
+  std::vector<RegionId> tet_region;         ///< size num_tets: region index into region_names
   std::vector<std::array<Index, 3>> faces;  ///< faces on model surfaces (boundary and internal)
-  std::vector<int> face_surface;            ///< size num_faces: surface index into surface_names
+  std::vector<SurfaceId> face_surface;      ///< size num_faces: surface index into surface_names
   std::vector<int> point_well;              ///< size num_points: well index, kNone where none
   std::vector<std::string> region_names, surface_names, well_names;
 };

@@ -155,13 +155,13 @@ std::vector<BoundaryArea> boundary_areas(const TetMesh& m) {
       if (!fresh) ++it->second[3];
     }
   std::vector<BoundaryArea> boundary;
-  std::map<std::pair<Index, int>, size_t> slot;  // (node, surface) -> index in boundary
+  std::map<std::pair<Index, SurfaceId>, size_t> slot;  // (node, surface) -> index in boundary
   for (const auto& [k, f] : open) {
     if (f[3] != 1) continue;
     const Vec3 area =
         0.5 * cross(m.points[f[1]] - m.points[f[0]], m.points[f[2]] - m.points[f[0]]);  // outward
     auto it = face_surface.find(k);
-    const int s = it == face_surface.end() ? -1 : it->second;
+    const SurfaceId s = it == face_surface.end() ? kNoSurface : it->second;
     for (int i = 0; i < 3; ++i) {
       auto [jt, fresh] = slot.try_emplace({f[i], s}, boundary.size());
       if (fresh) boundary.push_back({f[i], s, Vec3{}});

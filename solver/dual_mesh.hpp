@@ -27,8 +27,9 @@ struct Csr {
 /// Outward boundary area of one node's control volume on one surface.
 struct BoundaryArea {
   Index node = kNone;
-  int surface = -1;  ///< the mesh's surface index of the boundary faces, -1 if they carry none
-  Vec3 area;         ///< [m^2], outward
+  SurfaceId surface =
+      kNoSurface;  ///< the mesh's surface of the boundary faces, kNoSurface if they carry none
+  Vec3 area;       ///< [m^2], outward
 };
 
 struct DualMesh {
