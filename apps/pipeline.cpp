@@ -55,7 +55,8 @@ int report_plc_problems(const Model& m, const SurfaceStages& st, const char* com
         where = m.patches[st.plc.surfaces[s].source].where;
         break;
       }
-    std::cerr << "error: " << Diagnostic{where, "PLC check (" + p.kind + ")", p.message}.str() << "\n";
+    std::cerr << "error: " << Diagnostic{where, "PLC check (" + to_string(p.kind) + ")", p.message}.str()
+              << "\n";
   }
   std::cerr << fmt::format("sbrm {}: the PLC of {} fails its check: {} problem{}{}\n", command, m.file,
                            st.check.num_problems_found + st.plc.problems.size(),
@@ -100,7 +101,7 @@ nlohmann::ordered_json plc_json(const SurfaceStages& st) {
   j["cells"] = plc.num_cells;
   auto probs = nlohmann::ordered_json::array();
   for (const auto& p : st.check.problems)
-    probs.push_back({{"kind", p.kind},
+    probs.push_back({{"kind", to_string(p.kind)},
                      {"message", p.message},
                      {"where", {p.where.x, p.where.y, p.where.z}},
                      {"surfaces", p.surfaces}});

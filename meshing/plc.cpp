@@ -44,6 +44,34 @@ RayHit vertical_ray(const std::vector<Vec3>& P, const std::vector<std::array<Ind
 
 }  // namespace
 
+std::string to_string(PlcProblemKind kind) {
+  switch (kind) {
+    case PlcProblemKind::OpenEdge:
+      return "open_edge";
+    case PlcProblemKind::SeedOutside:
+      return "seed_outside";
+    case PlcProblemKind::SeedOnSurface:
+      return "seed_on_surface";
+    case PlcProblemKind::TwoSeeds:
+      return "two_seeds";
+    case PlcProblemKind::NoSeed:
+      return "no_seed";
+    case PlcProblemKind::DuplicatePoints:
+      return "duplicate_points";
+    case PlcProblemKind::DegenerateFacet:
+      return "degenerate_facet";
+    case PlcProblemKind::DuplicateFacet:
+      return "duplicate_facet";
+    case PlcProblemKind::Overlap:
+      return "overlap";
+    case PlcProblemKind::TJunction:
+      return "t_junction";
+    case PlcProblemKind::Intersection:
+      return "intersection";
+  }
+  return "unknown";  // not reached: every kind is listed above (-Wswitch)
+}
+
 double quad_nonplanarity(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
   const Vec3 d1 = c - a, d2 = d - b;
   Vec3 n = cross(d1, d2);
@@ -130,7 +158,7 @@ Plc build_plc(const Model& m, const SurfaceMesh& sm) {
       ++plc.num_open_edges;
       const int s = plc.triangle_surface[uses[i].tri];
       if (reported_open < 20) {
-        plc.problems.push_back({"open_edge",
+        plc.problems.push_back({PlcProblemKind::OpenEdge,
                                 fmt::format("open edge from {} to {} on surface '{}': a hole in the boundary "
                                             "(expected every edge shared by at least two facets)",
                                             fmt_point(pa), fmt_point(pb), sm.surfaces[s].name),
@@ -172,7 +200,7 @@ Plc build_plc(const Model& m, const SurfaceMesh& sm) {
   }
   if (reported_open > 20)
     plc.problems.push_back(
-        {"open_edge", fmt::format("... and {} more open edges", reported_open - 20), {}, {}});
+        {PlcProblemKind::OpenEdge, fmt::format("... and {} more open edges", reported_open - 20), {}, {}});
 
   // The outside: the outward sides of the box sides' triangles.
   std::set<Index> outside;
@@ -190,7 +218,7 @@ Plc build_plc(const Model& m, const SurfaceMesh& sm) {
     const double best = hit.distance, best_z = hit.z;
     const std::string obj = fmt::format("region '{}'", plc.region_names[r]);
     if (best_t == kNone) {
-      plc.problems.push_back({"seed_outside",
+      plc.problems.push_back({PlcProblemKind::SeedOutside,
                               fmt::format("{}: seed {} is not below or above any surface; expected "
                                           "it inside the model",
                                           obj, fmt_point(s)),
@@ -201,7 +229,7 @@ Plc build_plc(const Model& m, const SurfaceMesh& sm) {
     if (best <= tol) {
       const int surf = plc.triangle_surface[best_t];
       plc.problems.push_back(
-          {"seed_on_surface",
+          {PlcProblemKind::SeedOnSurface,
            fmt::format("{}: seed {} lies on surface '{}' (at a distance of {:.3g} m, within the tolerance); "
                        "expected a point strictly inside the region",
                        obj, fmt_point(s), sm.surfaces[surf].name, best),
@@ -214,7 +242,7 @@ Plc build_plc(const Model& m, const SurfaceMesh& sm) {
     seed_cell[r] = uf.find(2 * best_t + (seed_on_plus ? 0 : 1));
     if (outside.count(seed_cell[r])) {
       plc.problems.push_back(
-          {"seed_outside",
+          {PlcProblemKind::SeedOutside,
            fmt::format("{}: seed {} lies outside the model's outer boundary", obj, fmt_point(s)),
            s,
            {}});
@@ -229,7 +257,7 @@ Plc build_plc(const Model& m, const SurfaceMesh& sm) {
     auto [it, fresh] = cell_region.emplace(seed_cell[r], static_cast<int>(r));
     if (!fresh)
       plc.problems.push_back(
-          {"two_seeds",
+          {PlcProblemKind::TwoSeeds,
            fmt::format("regions '{}' and '{}' are one closed cell: seeds {} and {} are not separated "
                        "by any surface (a hole in a surface between them, or a missing surface)",
                        plc.region_names[it->second], plc.region_names[r], fmt_point(plc.seeds[it->second]),
@@ -278,7 +306,7 @@ Plc build_plc(const Model& m, const SurfaceMesh& sm) {
     std::string names;
     for (int s : cell_surfaces[c]) names += (names.empty() ? "" : ", ") + sm.surfaces[s].name;
     plc.problems.push_back(
-        {"no_seed",
+        {PlcProblemKind::NoSeed,
          fmt::format("a closed cell of {:.6g} m^3 bounded by {} has no region seed (near {}); "
                      "expected one region seed in every cell",
                      vol, names, fmt_point(cell_point[c])),

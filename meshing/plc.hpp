@@ -17,10 +17,30 @@ namespace sbrm {
 inline constexpr int kOutside = -1;   ///< outside the model's outer boundary
 inline constexpr int kNoRegion = -2;  ///< a closed cell of space that no seed marks
 
+/// The class of a PLC problem. to_string gives its spelling in report.json
+/// (plc.check.problems[].kind), in the CLI's "PLC check (kind)" errors and in the batch codes.
+enum class PlcProblemKind {
+  // Found while building the PLC (build_plc):
+  OpenEdge,       ///< open_edge: an edge of one facet only (a hole in the boundary)
+  SeedOutside,    ///< seed_outside: a region seed outside the outer boundary, or above or below nothing
+  SeedOnSurface,  ///< seed_on_surface: a region seed within the tolerance of a surface
+  TwoSeeds,       ///< two_seeds: two region seeds in one closed cell
+  NoSeed,         ///< no_seed: a closed cell without a region seed
+  // Found by the check (check_plc, meshing/plc_check.hpp):
+  DuplicatePoints,  ///< duplicate_points: distinct points within the tolerance
+  DegenerateFacet,  ///< degenerate_facet: a facet with collinear (or repeated) corners
+  DuplicateFacet,   ///< duplicate_facet: two facets with the same three corners
+  Overlap,          ///< overlap: coplanar facets sharing a vertex or an edge that overlap
+  TJunction,        ///< t_junction: a vertex of one facet on another facet, not its vertex
+  Intersection,     ///< intersection: facets crossing each other
+};
+
+/// The kind's spelling in reports: open_edge, seed_outside, ..., intersection.
+std::string to_string(PlcProblemKind kind);
+
 /// One problem found in a PLC: its class, a message in the model's words, where, which surfaces.
 struct PlcProblem {
-  std::string kind;  ///< open_edge, duplicate_points, degenerate_facet, t_junction, intersection,
-                     ///< seed_on_surface, seed_outside, two_seeds, no_seed
+  PlcProblemKind kind;
   std::string message;
   Vec3 where;
   std::vector<int> surfaces;

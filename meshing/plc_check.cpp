@@ -63,7 +63,7 @@ PlcCheckResult check_plc(const Plc& plc, double tol, size_t max_reported) {
   size_t listed = 0;
   auto report = [&](PlcProblem p) {
     ++res.num_problems_found;
-    std::string key = p.kind;
+    std::string key = to_string(p.kind);
     for (int s : p.surfaces) key += "|" + std::to_string(s);
     first_of_key.emplace(key, p);
     const bool repeat = std::any_of(res.problems.begin(), res.problems.end(),
@@ -113,7 +113,7 @@ PlcCheckResult check_plc(const Plc& plc, double tol, size_t max_reported) {
             for (auto it = range.first; it != range.second; ++it)
               if (distance(P[it->second], p) <= tol)
                 report(
-                    {"duplicate_points",
+                    {PlcProblemKind::DuplicatePoints,
                      fmt::format(
                          "points {} and {} are {:.3g} m apart, closer than the tolerance {:g} m but not the "
                          "same point (curves that should meet do not share their end points?)",
@@ -132,7 +132,7 @@ PlcCheckResult check_plc(const Plc& plc, double tol, size_t max_reported) {
     if (v[0] == v[1] || v[1] == v[2] || v[0] == v[2] ||
         CGAL::collinear(cg(P[v[0]]), cg(P[v[1]]), cg(P[v[2]]))) {
       degenerate[t] = true;
-      report({"degenerate_facet",
+      report({PlcProblemKind::DegenerateFacet,
               fmt::format("a facet of surface '{}' at {} has collinear corners (zero area)",
                           sname(plc.triangle_surface[t]), fmt_point(P[v[0]])),
               P[v[0]],
@@ -173,11 +173,11 @@ PlcCheckResult check_plc(const Plc& plc, double tol, size_t max_reported) {
     const P3 B[3] = {cg(P[b[0]]), cg(P[b[1]]), cg(P[b[2]])};
     bool bad = false;
     Vec3 where;
-    const char* kind = "intersection";
+    PlcProblemKind kind = PlcProblemKind::Intersection;
     if (shared == 3) {
       bad = true;
       where = P[a[0]];
-      kind = "duplicate_facet";
+      kind = PlcProblemKind::DuplicateFacet;
     } else if (shared == 2) {
       // Shared edge: they overlap only if coplanar with both third vertices on one side of it.
       int ka = 0, kb = 0;
@@ -194,7 +194,7 @@ PlcCheckResult check_plc(const Plc& plc, double tol, size_t max_reported) {
           CGAL::coplanar_orientation(e0, e1, A[ka], B[kb]) == CGAL::POSITIVE) {
         bad = true;
         where = P[b[kb]];
-        kind = "overlap";
+        kind = PlcProblemKind::Overlap;
       }
     } else if (shared == 1) {
       int va = 0, vb = 0;
@@ -217,23 +217,23 @@ PlcCheckResult check_plc(const Plc& plc, double tol, size_t max_reported) {
                  ray_in_sector(v, b1, a1, a2) || ray_in_sector(v, b2, a1, a2)) {
         bad = true;
         where = P[a[va]];
-        kind = "overlap";
+        kind = PlcProblemKind::Overlap;
       }
     } else {
       if (CGAL::do_intersect(K::Triangle_3(A[0], A[1], A[2]), K::Triangle_3(B[0], B[1], B[2]))) {
         bad = true;
         // A vertex of one lying on the other is a T-junction; otherwise a crossing.
         where = P[a[0]];
-        for (int i = 0; i < 3 && kind[0] == 'i'; ++i) {
+        for (int i = 0; i < 3 && kind == PlcProblemKind::Intersection; ++i) {
           if (K::Triangle_3(B[0], B[1], B[2]).has_on(A[i])) {
-            kind = "t_junction";
+            kind = PlcProblemKind::TJunction;
             where = P[a[i]];
           } else if (K::Triangle_3(A[0], A[1], A[2]).has_on(B[i])) {
-            kind = "t_junction";
+            kind = PlcProblemKind::TJunction;
             where = P[b[i]];
           }
         }
-        if (kind[0] == 'i') {
+        if (kind == PlcProblemKind::Intersection) {
           // Constructed exactly: Epick's inexact intersection of two nearly degenerate triangles can
           // produce NaN, which CGAL then hands to an exact predicate, and GMP aborts (SIGFPE; found
           // by the PLC-check fuzzer, test/fuzz/regressions/plc_check/issue_7_nan_intersection).
@@ -254,12 +254,11 @@ PlcCheckResult check_plc(const Plc& plc, double tol, size_t max_reported) {
     }
     if (!bad) return std::nullopt;
     const int sa = plc.triangle_surface[ta], sb = plc.triangle_surface[tb];
-    const std::string what =
-        std::string(kind) == "t_junction"
-            ? "meet in a T-junction (a vertex of one lies on the other but is not its vertex)"
-        : std::string(kind) == "overlap"         ? "overlap"
-        : std::string(kind) == "duplicate_facet" ? "repeat a facet"
-                                                 : "intersect";
+    const char* what = kind == PlcProblemKind::TJunction
+                           ? "meet in a T-junction (a vertex of one lies on the other but is not its vertex)"
+                       : kind == PlcProblemKind::Overlap        ? "overlap"
+                       : kind == PlcProblemKind::DuplicateFacet ? "repeat a facet"
+                                                                : "intersect";
     const std::string surf = sa == sb ? fmt::format("two facets of surface '{}'", sname(sa))
                                       : fmt::format("surfaces '{}' and '{}'", sname(sa), sname(sb));
     return PlcProblem{
@@ -292,10 +291,10 @@ PlcCheckResult check_plc(const Plc& plc, double tol, size_t max_reported) {
     const PlcProblem& f = first_of_key[key];
     std::string where;
     for (int s : f.surfaces) where += (where.empty() ? "'" : " and '") + sname(s) + "'";
-    res.problems.push_back(
-        {f.kind,
-         fmt::format("... {} {} problems in all{}{}", n, f.kind, where.empty() ? "" : " between ", where),
-         f.where, f.surfaces});
+    res.problems.push_back({f.kind,
+                            fmt::format("... {} {} problems in all{}{}", n, to_string(f.kind),
+                                        where.empty() ? "" : " between ", where),
+                            f.where, f.surfaces});
   }
   return res;
 }

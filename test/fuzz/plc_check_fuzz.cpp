@@ -65,8 +65,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
   }
   for (const auto& p : r.problems)
-    if (p.kind.empty() || p.message.empty()) {
-      std::fprintf(stderr, "a problem without a kind or a message\n");
+    if (p.message.empty()) {
+      std::fprintf(stderr, "a %s problem without a message\n", sbrm::to_string(p.kind).c_str());
       std::abort();
     }
   return 0;

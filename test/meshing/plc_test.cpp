@@ -32,7 +32,7 @@ class ExampleModels : public ::testing::TestWithParam<const char*> {};
 TEST_P(ExampleModels, PassesTheCheck) {
   const Built b = build(GetParam());
   const PlcCheckResult r = check_plc(b.plc, b.model.mesh.tolerance);
-  for (const auto& p : r.problems) ADD_FAILURE() << p.kind << ": " << p.message;
+  for (const auto& p : r.problems) ADD_FAILURE() << to_string(p.kind) << ": " << p.message;
   EXPECT_TRUE(r.ok());
   EXPECT_GT(r.pairs_tested, b.plc.triangles.size());
 }
