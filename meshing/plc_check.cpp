@@ -31,20 +31,6 @@ using Box = CGAL::Box_intersection_d::Box_with_info_d<double, 3, Index>;
 P3 cg(const Vec3& p) { return {p.x, p.y, p.z}; }
 std::string fmt_point(const Vec3& p) { return fmt::format("({:.6g}, {:.6g}, {:.6g})", p.x, p.y, p.z); }
 
-// Does the ray from v towards a (a coplanar with triangle (v, c, d)) start into the closed
-// sector of that triangle at v? Exact.
-bool ray_in_sector(const P3& v, const P3& a, const P3& c, const P3& d) {
-  if (CGAL::orientation(v, c, d, a) != CGAL::COPLANAR) return false;
-  // a on the same side of line vc as d (or on it), and on the same side of line vd as c.
-  const auto s1 = CGAL::coplanar_orientation(v, c, d, a);
-  const auto s2 = CGAL::coplanar_orientation(v, d, c, a);
-  if (s1 == CGAL::NEGATIVE || s2 == CGAL::NEGATIVE) return false;
-  if (s1 == CGAL::COLLINEAR && s2 == CGAL::COLLINEAR) return false;       // degenerate
-  if (s1 == CGAL::COLLINEAR) return CGAL::angle(c, v, a) == CGAL::ACUTE;  // along ray v->c, not away
-  if (s2 == CGAL::COLLINEAR) return CGAL::angle(d, v, a) == CGAL::ACUTE;
-  return true;
-}
-
 }  // namespace
 
 // box_intersection_d's cutoff (below it, pairs are tested by scanning): 1000 is 2.1x faster than
@@ -57,8 +43,9 @@ PlcCheckResult check_plc(const Plc& plc, double tol, size_t max_reported) {
   const auto& P = plc.points;
   const auto& T = plc.triangles;
   // At most 3 problems per class and pair of surfaces (and max_reported in all) are listed;
-  // the rest are counted and summarised per class and pair at the end.
-  std::map<std::string, size_t> per_key;
+  // the rest are counted and summarised per class and pair at the end, so that every class and
+  // pair found shows in the list.
+  std::map<std::string, size_t> per_key, listed_of_key;
   std::map<std::string, PlcProblem> first_of_key;
   size_t listed = 0;
   auto report = [&](PlcProblem p) {
@@ -71,6 +58,7 @@ PlcCheckResult check_plc(const Plc& plc, double tol, size_t max_reported) {
     if (repeat) return;  // the same message from another pair of facets at the same point
     if (per_key[key]++ < 3 && listed < max_reported) {
       ++listed;
+      ++listed_of_key[key];
       res.problems.push_back(std::move(p));
     }
   };
@@ -203,21 +191,33 @@ PlcCheckResult check_plc(const Plc& plc, double tol, size_t max_reported) {
           va = i;
           vb = ia[i];
         }
+      // Sharing the vertex v, they meet elsewhere exactly when the edge of one opposite v meets the
+      // other: walking from v into both, one of them ends first, on its far edge, inside the other
+      // (or along one of their edges, which ends at a far corner). Then a far corner on the other
+      // is a T-junction, coplanar facets overlap, and otherwise they cross.
       const P3& v = A[va];
       const P3 &a1 = A[(va + 1) % 3], &a2 = A[(va + 2) % 3];
       const P3 &b1 = B[(vb + 1) % 3], &b2 = B[(vb + 2) % 3];
       const K::Triangle_3 ta3(A[0], A[1], A[2]), tb3(B[0], B[1], B[2]);
-      if (CGAL::do_intersect(K::Segment_3(a1, a2), tb3)) {
+      const bool a_far = CGAL::do_intersect(K::Segment_3(a1, a2), tb3);
+      if (a_far || CGAL::do_intersect(K::Segment_3(b1, b2), ta3)) {
         bad = true;
-        where = 0.5 * (P[a[(va + 1) % 3]] + P[a[(va + 2) % 3]]);
-      } else if (CGAL::do_intersect(K::Segment_3(b1, b2), ta3)) {
-        bad = true;
-        where = 0.5 * (P[b[(vb + 1) % 3]] + P[b[(vb + 2) % 3]]);
-      } else if (ray_in_sector(v, a1, b1, b2) || ray_in_sector(v, a2, b1, b2) ||
-                 ray_in_sector(v, b1, a1, a2) || ray_in_sector(v, b2, a1, a2)) {
-        bad = true;
-        where = P[a[va]];
-        kind = PlcProblemKind::Overlap;
+        where = a_far ? 0.5 * (P[a[(va + 1) % 3]] + P[a[(va + 2) % 3]])
+                      : 0.5 * (P[b[(vb + 1) % 3]] + P[b[(vb + 2) % 3]]);
+        for (int k = 1; k < 3 && kind == PlcProblemKind::Intersection; ++k) {
+          if (tb3.has_on(A[(va + k) % 3])) {
+            kind = PlcProblemKind::TJunction;
+            where = P[a[(va + k) % 3]];
+          } else if (ta3.has_on(B[(vb + k) % 3])) {
+            kind = PlcProblemKind::TJunction;
+            where = P[b[(vb + k) % 3]];
+          }
+        }
+        if (kind == PlcProblemKind::Intersection && CGAL::orientation(v, a1, a2, b1) == CGAL::COPLANAR &&
+            CGAL::orientation(v, a1, a2, b2) == CGAL::COPLANAR) {
+          kind = PlcProblemKind::Overlap;
+          where = P[a[va]];
+        }
       }
     } else {
       if (CGAL::do_intersect(K::Triangle_3(A[0], A[1], A[2]), K::Triangle_3(B[0], B[1], B[2]))) {
@@ -248,12 +248,18 @@ PlcCheckResult check_plc(const Plc& plc, double tol, size_t max_reported) {
               where = to_vec(*p);
             else if (const QK::Segment_3* s = boost::get<QK::Segment_3>(&*r))
               where = to_vec(s->source());
+            else if (const QK::Triangle_3* t = boost::get<QK::Triangle_3>(&*r))  // coplanar
+              where = to_vec(t->vertex(0));
+            else if (const auto* poly = boost::get<std::vector<QK::Point_3>>(&*r); poly && !poly->empty())
+              where = to_vec(poly->front());
           }
         }
       }
     }
     if (!bad) return std::nullopt;
-    const int sa = plc.triangle_surface[ta], sb = plc.triangle_surface[tb];
+    // The surfaces in the order of their ids: the broad phase gives a pair in either order.
+    const int sa = std::min(plc.triangle_surface[ta], plc.triangle_surface[tb]);
+    const int sb = std::max(plc.triangle_surface[ta], plc.triangle_surface[tb]);
     const char* what = kind == PlcProblemKind::TJunction
                            ? "meet in a T-junction (a vertex of one lies on the other but is not its vertex)"
                        : kind == PlcProblemKind::Overlap        ? "overlap"
@@ -268,26 +274,30 @@ PlcCheckResult check_plc(const Plc& plc, double tol, size_t max_reported) {
                     surf, what, fmt_point(where)),
         where, sa == sb ? std::vector<int>{sa} : std::vector<int>{sa, sb}};
   };
-  const size_t nthreads = std::clamp<size_t>(std::thread::hardware_concurrency(), 1, 8);
+  // One thread per 4096 candidate pairs at most, this one included: a small PLC is checked faster
+  // than threads start (the fuzzer's PLCs, the pairs of its oracle).
+  const size_t nthreads = std::clamp<size_t>(
+      std::min<size_t>(std::thread::hardware_concurrency(), candidates.size() / 4096 + 1), 1, 8);
   std::vector<std::vector<std::pair<size_t, PlcProblem>>> found(nthreads);
   {
     // jthreads: if starting one fails (EAGAIN under a memory limit), the started ones are joined
     // while the exception leaves, instead of std::terminate() on a joinable std::thread.
+    auto work = [&](size_t w) {
+      const size_t lo = candidates.size() * w / nthreads, hi = candidates.size() * (w + 1) / nthreads;
+      for (size_t c = lo; c < hi; ++c)
+        if (auto p = test_pair(candidates[c].first, candidates[c].second))
+          found[w].emplace_back(c, std::move(*p));
+    };
     std::vector<std::jthread> pool;
-    for (size_t w = 0; w < nthreads; ++w)
-      pool.emplace_back([&, w] {
-        const size_t lo = candidates.size() * w / nthreads, hi = candidates.size() * (w + 1) / nthreads;
-        for (size_t c = lo; c < hi; ++c)
-          if (auto p = test_pair(candidates[c].first, candidates[c].second))
-            found[w].emplace_back(c, std::move(*p));
-      });
+    for (size_t w = 1; w < nthreads; ++w) pool.emplace_back(work, w);
+    work(0);  // on this thread
     for (auto& t : pool) t.join();
   }
   for (auto& f : found)
     for (auto& [c, p] : f) report(std::move(p));
   lap(res.narrow_s);
   for (const auto& [key, n] : per_key) {
-    if (n <= 3) continue;
+    if (listed_of_key[key] == n) continue;  // all listed
     const PlcProblem& f = first_of_key[key];
     std::string where;
     for (int s : f.surfaces) where += (where.empty() ? "'" : " and '") + sname(s) + "'";

@@ -19,8 +19,10 @@ struct PlcCheckResult {
 };
 
 /// Duplicate points (distinct points within `tolerance`), degenerate (collinear) facets, and
-/// triangles meeting other than in shared vertices and edges: T-junctions (a vertex on another
-/// triangle's edge or face) and intersections. Reports at most max_reported problems per class.
+/// triangles meeting other than in shared vertices and edges: duplicate facets, overlaps (coplanar
+/// facets sharing an edge or a vertex), T-junctions (a vertex on another triangle's edge or face)
+/// and intersections. Lists at most 3 problems per class and pair of surfaces, and max_reported in
+/// all; a class and pair with more found than listed gets a line "... N <kind> problems in all".
 PlcCheckResult check_plc(const Plc& plc, double tolerance, size_t max_reported = 20);
 
 }  // namespace sbrm

@@ -8,6 +8,7 @@ add_executable(sbrm_unit_tests
   core/model_test.cpp
   meshing/curve_sampling_test.cpp
   meshing/plc_test.cpp
+  meshing/plc_check_test.cpp
   meshing/cdt2_test.cpp
   meshing/tetgen_test.cpp
   core/quality_test.cpp
@@ -38,6 +39,10 @@ foreach(target model_parser plc_check)
   target_link_libraries(sbrm_fuzz_replay_${target} PRIVATE sbrm::core sbrm::meshing sbrm_warnings)
   target_include_directories(sbrm_fuzz_replay_${target} PRIVATE ${PROJECT_SOURCE_DIR})
 endforeach()
+# The PLC-check target's exact oracle uses CGAL (Epeck), whose headers trip -Wshadow/-Wpedantic.
+find_package(CGAL REQUIRED)
+target_link_libraries(sbrm_fuzz_replay_plc_check PRIVATE CGAL::CGAL)
+set_source_files_properties(fuzz/plc_check_fuzz.cpp PROPERTIES COMPILE_OPTIONS "-Wno-shadow;-Wno-pedantic")
 add_test(NAME fuzz_regression.model_parser
          COMMAND sbrm_fuzz_replay_model_parser ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions/model_parser
                  ${PROJECT_SOURCE_DIR}/data)

@@ -8,3 +8,6 @@ foreach(target model_parser plc_check)
   target_compile_options(sbrm_fuzz_${target} PRIVATE -fsanitize=fuzzer)
   target_link_options(sbrm_fuzz_${target} PRIVATE -fsanitize=fuzzer)
 endforeach()
+# The PLC-check target's exact oracle uses CGAL (Epeck).
+find_package(CGAL REQUIRED)
+target_link_libraries(sbrm_fuzz_plc_check PRIVATE CGAL::CGAL)
