@@ -8,6 +8,7 @@ add_library(sbrm_meshing
   cdt2.cpp            # CGAL: constrained Delaunay + Mesh_2
   surface_assembly.cpp
   plc.cpp
+  exact_predicates.cpp  # CGAL: exact predicates (Epick) and rationals for plc.cpp and wells.cpp
   plc_check.cpp       # CGAL: box_intersection_d + exact predicates
   plc_writers.cpp
   curved_surface.cpp
@@ -36,4 +37,4 @@ if(SBRM_WITH_CGAL_MESH3)
   endif()
 endif()
 # CGAL's own headers trip -Wshadow/-Wpedantic; keep our warnings on our code only.
-set_source_files_properties(cdt2.cpp plc_check.cpp tetgen_backend.cpp surface_fidelity.cpp PROPERTIES COMPILE_OPTIONS "-Wno-shadow;-Wno-pedantic")
+set_source_files_properties(cdt2.cpp exact_predicates.cpp plc_check.cpp tetgen_backend.cpp surface_fidelity.cpp PROPERTIES COMPILE_OPTIONS "-Wno-shadow;-Wno-pedantic")

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "core/union_find.hpp"
+#include "meshing/exact_predicates.hpp"
 
 namespace sbrm {
 
@@ -18,28 +19,80 @@ namespace {
 
 std::string fmt_point(const Vec3& p) { return fmt::format("({:.6g}, {:.6g}, {:.6g})", p.x, p.y, p.z); }
 
-// The triangle a vertical ray from s meets nearest to s (kNone if none), its distance |z - s.z|
-// and the height z where it meets it. Vertical triangles are never met.
+// The triangle that a vertical line through s meets nearest to s (kNone if none) and that
+// distance |z - s.z|, decided exactly. With (dx, dy) = (0, 0) the line through s meets the closed
+// triangles over or under s: through an edge or a vertex it meets every facet there; a vertical
+// triangle only when s lies on it (distance 0; the line runs in it). With dx, dy in {-1, 1} it is
+// the line through s + (dx e, dy e^2) for an infinitesimal e > 0 (a symbolic perturbation): it
+// meets no edge, no vertex and no vertical triangle, so it enters exactly one of the wedges between
+// the facets around an edge or a vertex over or under s, and the facet it meets first bounds the
+// cell that s lies in (when s lies on no facet). Ties of the distance are broken by the
+// perturbation, then by the lower triangle index.
 struct RayHit {
   Index tri = kNone;
   double distance = INFINITY;
-  double z = 0;
 };
-RayHit vertical_ray(const std::vector<Vec3>& P, const std::vector<std::array<Index, 3>>& tris,
-                    const Vec3& s) {
+RayHit vertical_ray(const std::vector<Vec3>& P, const std::vector<std::array<Index, 3>>& tris, const Vec3& s,
+                    int dx, int dy) {
   RayHit h;
+  exact::Triangle best;
+  Index on_vertical = kNone;  // the first vertical triangle that s lies on
   for (size_t t = 0; t < tris.size(); ++t) {
-    const auto& v = tris[t];
-    const Vec3 &a = P[v[0]], &b = P[v[1]], &c = P[v[2]];
-    const double det = (b.x - a.x) * (c.y - a.y) - (c.x - a.x) * (b.y - a.y);
-    if (det == 0) continue;
-    const double l1 = ((s.x - a.x) * (c.y - a.y) - (c.x - a.x) * (s.y - a.y)) / det;
-    const double l2 = ((b.x - a.x) * (s.y - a.y) - (s.x - a.x) * (b.y - a.y)) / det;
-    if (l1 < 0 || l2 < 0 || l1 + l2 > 1) continue;
-    const double z = a.z + l1 * (b.z - a.z) + l2 * (c.z - a.z);
-    if (std::abs(z - s.z) < h.distance) h = {static_cast<Index>(t), std::abs(z - s.z), z};
+    const exact::Triangle T{P[tris[t][0]], P[tris[t][1]], P[tris[t][2]]};
+    // Bounding box first (exact comparisons; the perturbed line meets a subset of the closed hits).
+    if (s.x < std::min({T[0].x, T[1].x, T[2].x}) || s.x > std::max({T[0].x, T[1].x, T[2].x}) ||
+        s.y < std::min({T[0].y, T[1].y, T[2].y}) || s.y > std::max({T[0].y, T[1].y, T[2].y}))
+      continue;
+    const int o = exact::orientation_xy(T[0], T[1], T[2]);
+    if (o == 0) {  // vertical
+      if (dx == 0 && on_vertical == kNone && !exact::collinear(T[0], T[1], T[2]) &&
+          exact::triangle_has_on(T[0], T[1], T[2], s))
+        on_vertical = static_cast<Index>(t);
+      continue;
+    }
+    bool inside = true;
+    for (int k = 0; k < 3 && inside; ++k) {
+      const Vec3 &p = T[k], &q = T[(k + 1) % 3];
+      int side = exact::orientation_xy(p, q, s);
+      // On the edge's line: the perturbation decides, by the derivatives of det[q - p, s - p]
+      // in x (p.y - q.y) and then in y (q.x - p.x). Not both 0: p and q differ in x-y.
+      if (side == 0 && dx != 0)
+        side = p.y != q.y ? (dx * (p.y - q.y) > 0 ? 1 : -1) : (dy * (q.x - p.x) > 0 ? 1 : -1);
+      inside = side == o || side == 0;
+    }
+    if (!inside) continue;
+    if (h.tri == kNone || exact::compare_vertical_distance(s, T, best, dx, dy) < 0) {
+      h.tri = static_cast<Index>(t);
+      best = T;
+    }
   }
+  if (h.tri != kNone) h.distance = exact::vertical_distance(s, best);
+  if (on_vertical != kNone && (h.tri == kNone || h.distance > 0 || on_vertical < h.tri)) h = {on_vertical, 0};
   return h;
+}
+
+// Where a point lies: the nearest facet over or under it (closed), that distance, and the side of
+// a facet facing it, from the perturbed vertical line: the first of the four perturbations that
+// meets a facet (the others only matter at the rim of the facets' projection, where a model's
+// point lies on a vertical side, distance 0, so for a PLC without sides).
+struct Located {
+  Index tri = kNone;  // nearest facet over or under s, kNone if none
+  double distance = INFINITY;
+  Index side = kNone;  // 2t (the side the normal of triangle t points to) or 2t + 1, facing s
+};
+Located locate(const std::vector<Vec3>& P, const std::vector<std::array<Index, 3>>& tris, const Vec3& s) {
+  Located l;
+  const RayHit closed = vertical_ray(P, tris, s, 0, 0);
+  l.tri = closed.tri;
+  l.distance = closed.distance;
+  if (closed.tri == kNone || closed.distance == 0) return l;
+  RayHit hit;
+  for (const auto& [dx, dy] : {std::pair{1, 1}, std::pair{-1, 1}, std::pair{1, -1}, std::pair{-1, -1}})
+    if ((hit = vertical_ray(P, tris, s, dx, dy)).tri != kNone) break;
+  if (hit.tri == kNone) hit = closed;
+  const auto& v = tris[hit.tri];
+  l.side = 2 * hit.tri + (exact::orientation(P[v[0]], P[v[1]], P[v[2]], s) > 0 ? 0 : 1);
+  return l;
 }
 
 }  // namespace
@@ -118,17 +171,13 @@ Plc build_plc(const Model& m, const SurfaceMesh& sm) {
   }
 
   const size_t nt = plc.triangles.size();
-  std::vector<Vec3> normal(nt);
-  for (size_t t = 0; t < nt; ++t) {
-    const auto& v = plc.triangles[t];
-    normal[t] = cross(P[v[1]] - P[v[0]], P[v[2]] - P[v[0]]);
-  }
 
   // Edges and their incident triangles (sorted by edge key).
   struct EdgeUse {
     Index a, b;  // a < b
     Index tri;
     Index opposite;
+    bool forward;  // the triangle runs a -> b: its normal is (b - a) x (opposite - a), turned forward
   };
   std::vector<EdgeUse> uses;
   uses.reserve(3 * nt);
@@ -136,8 +185,9 @@ Plc build_plc(const Model& m, const SurfaceMesh& sm) {
     const auto& v = plc.triangles[t];
     for (int k = 0; k < 3; ++k) {
       Index a = v[k], b = v[(k + 1) % 3];
-      if (a > b) std::swap(a, b);
-      uses.push_back({a, b, static_cast<Index>(t), v[(k + 2) % 3]});
+      const bool forward = a < b;
+      if (!forward) std::swap(a, b);
+      uses.push_back({a, b, static_cast<Index>(t), v[(k + 2) % 3], forward});
     }
   }
   std::sort(uses.begin(), uses.end(), [](const EdgeUse& x, const EdgeUse& y) {
@@ -146,6 +196,8 @@ Plc build_plc(const Model& m, const SurfaceMesh& sm) {
 
   // Sides of triangles: 2t = the side the normal points to, 2t+1 the other. Around every edge the
   // triangles are ordered by angle; the space between two consecutive ones joins their facing sides.
+  // Both decided exactly: the order by orientation predicates, the sides by the triangles' corner
+  // order.
   UnionFind uf(2 * nt);
   std::set<int> open_edge_surfaces;
   size_t reported_open = 0;
@@ -168,32 +220,45 @@ Plc build_plc(const Model& m, const SurfaceMesh& sm) {
       ++reported_open;
     } else {
       if (k > 2) ++plc.num_nonmanifold_edges;
-      const Vec3 d = (pb - pa) / norm(pb - pa);
-      // Frame perpendicular to the edge.
-      Vec3 e1 = std::abs(d.x) < 0.9 ? cross(d, Vec3{1, 0, 0}) : cross(d, Vec3{0, 1, 0});
-      e1 = e1 / norm(e1);
-      const Vec3 e2 = cross(d, e1);
-      struct Around {
-        double angle;
-        Index tri;
-        Vec3 w;
-      };
-      std::vector<Around> around;
-      for (size_t u = i; u < j; ++u) {
-        const Vec3 r = P[uses[u].opposite] - pa;
-        const Vec3 w = r - dot(r, d) * d;
-        around.push_back({std::atan2(dot(w, e2), dot(w, e1)), uses[u].tri, w});
+      // Angles about the axis d = pb - pa, counter-clockwise (right-handed about d), from the
+      // half-plane of a reference facet (the first that is not degenerate): a facet's half-plane
+      // is in the first half-turn [0, pi) when its opposite corner c lies on the positive side of
+      // the reference's plane (pa, pb, c_ref), or on the reference's half-plane itself; within a
+      // half-turn, c_u comes before c_w when orientation(pa, pb, c_u, c_w) > 0 (the sine of the
+      // angle from u to w). Degenerate facets (c on the edge's line) have no angle: first, by
+      // index; so are facets at one angle (overlapping ones). Two facets need no order.
+      std::vector<const EdgeUse*> around;
+      for (size_t u = i; u < j; ++u) around.push_back(&uses[u]);
+      if (k > 2) {
+        const EdgeUse* ref = nullptr;
+        auto corner = [&](const EdgeUse* e) -> const Vec3& { return P[e->opposite]; };
+        for (const EdgeUse* e : around)
+          if (!ref && !exact::collinear(pa, pb, corner(e))) ref = e;
+        auto half_of = [&](const EdgeUse* e) {
+          if (!ref || exact::collinear(pa, pb, corner(e))) return -1;
+          const int o = exact::orientation(pa, pb, corner(ref), corner(e));
+          if (o != 0) return o > 0 ? 0 : 1;
+          return exact::coplanar_orientation(pa, pb, corner(ref), corner(e)) > 0 ? 0 : 1;
+        };
+        std::vector<std::pair<int, const EdgeUse*>> keyed;
+        for (const EdgeUse* e : around) keyed.emplace_back(half_of(e), e);
+        std::sort(keyed.begin(), keyed.end(), [&](const auto& x, const auto& y) {
+          if (x.first != y.first) return x.first < y.first;
+          if (x.first >= 0) {
+            const int o = exact::orientation(pa, pb, corner(x.second), corner(y.second));
+            if (o != 0) return o > 0;
+          }
+          return x.second->tri < y.second->tri;
+        });
+        for (size_t u = 0; u < k; ++u) around[u] = keyed[u].second;
       }
-      std::sort(around.begin(), around.end(),
-                [](const Around& x, const Around& y) { return x.angle < y.angle; });
       for (size_t u = 0; u < around.size(); ++u) {
-        const Around& lo = around[u];
-        const Around& hi = around[(u + 1) % around.size()];
+        const EdgeUse& lo = *around[u];
+        const EdgeUse& hi = *around[(u + 1) % around.size()];
         // The wedge from lo (counter-clockwise about d) to hi: lo's side facing +rotation, hi's
-        // side facing -rotation.
-        const bool lo_plus = dot(normal[lo.tri], cross(d, lo.w)) > 0;
-        const bool hi_plus = dot(normal[hi.tri], cross(d, hi.w)) < 0;
-        uf.unite(2 * lo.tri + (lo_plus ? 0 : 1), 2 * hi.tri + (hi_plus ? 0 : 1));
+        // side facing -rotation. A facet running a -> b has its normal (b - a) x (c - a) turned
+        // forward (+rotation); one running b -> a backward.
+        uf.unite(2 * lo.tri + (lo.forward ? 0 : 1), 2 * hi.tri + (hi.forward ? 1 : 0));
       }
     }
     i = j;
@@ -208,14 +273,14 @@ Plc build_plc(const Model& m, const SurfaceMesh& sm) {
     if (sm.surfaces[plc.triangle_surface[t]].kind == SurfaceKind::Side)
       outside.insert(uf.find(2 * static_cast<Index>(t)));
 
-  // Seeds: a vertical ray from the seed; the first triangle it meets tells the seed's cell.
+  // Seeds: a vertical ray from the seed; the first triangle it meets tells the seed's cell (locate).
   std::vector<Index> seed_cell(plc.seeds.size(), kNone);
   const double tol = m.mesh.tolerance;
   for (size_t r = 0; r < plc.seeds.size(); ++r) {
     const Vec3 s = plc.seeds[r];
-    const RayHit hit = vertical_ray(P, plc.triangles, s);
-    const Index best_t = hit.tri;
-    const double best = hit.distance, best_z = hit.z;
+    const Located at = locate(P, plc.triangles, s);
+    const Index best_t = at.tri;
+    const double best = at.distance;
     const std::string obj = fmt::format("region '{}'", plc.region_names[r]);
     if (best_t == kNone) {
       plc.problems.push_back({PlcProblemKind::SeedOutside,
@@ -237,9 +302,7 @@ Plc build_plc(const Model& m, const SurfaceMesh& sm) {
            {surf}});
       continue;
     }
-    // Which side of the triangle faces the seed?
-    const bool seed_on_plus = (s.z - best_z) * normal[best_t].z > 0;
-    seed_cell[r] = uf.find(2 * best_t + (seed_on_plus ? 0 : 1));
+    seed_cell[r] = uf.find(at.side);
     if (outside.count(seed_cell[r])) {
       plc.problems.push_back(
           {PlcProblemKind::SeedOutside,
@@ -316,12 +379,10 @@ Plc build_plc(const Model& m, const SurfaceMesh& sm) {
 }
 
 int region_at(const Plc& plc, const Vec3& s, double tol) {
-  const RayHit hit = vertical_ray(plc.points, plc.triangles, s);
-  if (hit.tri == kNone) return kOutside;
-  if (hit.distance <= tol) return kNoRegion;
-  const auto& v = plc.triangles[hit.tri];
-  const Vec3 n = cross(plc.points[v[1]] - plc.points[v[0]], plc.points[v[2]] - plc.points[v[0]]);
-  return plc.triangle_regions[hit.tri][(s.z - hit.z) * n.z > 0 ? 0 : 1];
+  const Located at = locate(plc.points, plc.triangles, s);
+  if (at.tri == kNone) return kOutside;
+  if (at.distance <= tol) return kNoRegion;
+  return plc.triangle_regions[at.side / 2][at.side % 2];
 }
 
 }  // namespace sbrm

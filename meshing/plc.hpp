@@ -78,7 +78,9 @@ double quad_nonplanarity(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3
 Plc build_plc(const Model& model, const SurfaceMesh& surface);
 
 /// The region containing point p (kOutside, kNoRegion, or a region index), from the first
-/// triangle a vertical ray from p meets; kNoRegion too when p lies within `tol` of a surface.
+/// triangle a vertical line through p meets, decided exactly (a line through an edge or a vertex
+/// is perturbed symbolically, see plc.cpp); kNoRegion too when p lies within `tol` of a surface
+/// along that line, or on a vertical facet.
 int region_at(const Plc& plc, const Vec3& p, double tol);
 
 }  // namespace sbrm
