@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "core/error.hpp"
+#include "meshing/exact_predicates.hpp"
 
 namespace sbrm {
 namespace {
@@ -33,22 +34,33 @@ struct Crossing {
   Index tri;
 };
 
-// Segment [a, b] against triangle (p0, p1, p2): the parameter t in [0, 1] and the point.
+// Segment [a, b] against triangle (p0, p1, p2): whether they meet, decided exactly (closed
+// segment, closed triangle; a segment in the triangle's plane, a well along a surface, has no
+// single crossing and does not count), and the parameter t in [0, 1] of the point where they meet,
+// computed in floating point.
 bool segment_hits(const Vec3& a, const Vec3& b, const Vec3& p0, const Vec3& p1, const Vec3& p2, double& t) {
+  const int oa = exact::orientation(p0, p1, p2, a), ob = exact::orientation(p0, p1, p2, b);
+  if (oa == ob) return false;  // both on one side, or both in the plane (or a degenerate triangle)
+  if (!exact::segment_meets_triangle(a, b, p0, p1, p2)) return false;
+  if (oa == 0 || ob == 0) {
+    t = oa == 0 ? 0 : 1;
+    return true;
+  }
+  // Moller-Trumbore's t; a crossing segment is not parallel, but det may round to 0 when it
+  // nearly is: then the ratio of the signed volumes.
   const Vec3 d = b - a, e1 = p1 - p0, e2 = p2 - p0;
-  const Vec3 h = cross(d, e2);
-  const double det = dot(e1, h);
-  const double scale = norm(e1) * norm(e2) * norm(d);
-  if (std::abs(det) <= 1e-14 * scale) return false;  // parallel: a well along a surface
-  const double inv = 1.0 / det;
-  const Vec3 sv = a - p0;
-  const double u = dot(sv, h) * inv;
-  if (u < -1e-12 || u > 1 + 1e-12) return false;
-  const Vec3 q = cross(sv, e1);
-  const double v = dot(d, q) * inv;
-  if (v < -1e-12 || u + v > 1 + 1e-12) return false;
-  t = dot(e2, q) * inv;
-  return t >= 0 && t <= 1;
+  const double det = dot(e1, cross(d, e2));
+  if (det != 0) {
+    const double inv = 1.0 / det;
+    t = dot(e2, cross(a - p0, e1)) * inv;
+  } else {
+    const Vec3 n = cross(e1, e2);
+    const double va = dot(a - p0, n), vb = dot(b - p0, n);
+    t = va / (va - vb);
+  }
+  if (!std::isfinite(t)) t = 0.5;  // both volumes round to 0 too: the segment is that close to the plane
+  t = std::clamp(t, 0.0, 1.0);     // rounding: the exact t is in [0, 1]
+  return true;
 }
 
 // Inserts p into the PLC where it lies in triangle `tri`: at a vertex (snapped), on an edge (every
@@ -58,7 +70,7 @@ Index insert_point(Plc& plc, Index tri, const Vec3& p) {
   const Vec3 a = plc.points[v[0]], b = plc.points[v[1]], c = plc.points[v[2]];
   const double lmin = std::min({distance(a, b), distance(b, c), distance(c, a)});
   for (int k = 0; k < 3; ++k)
-    if (distance(plc.points[v[k]], p) <= 0.1 * lmin) return v[k];
+    if (distance(plc.points[v[k]], p) <= 0.1 * lmin) return v[k];  // geometric choice (wells.hpp)
   // Barycentric coordinates of p's projection.
   const Vec3 n = cross(b - a, c - a);
   const double n2 = dot(n, n);
@@ -73,7 +85,7 @@ Index insert_point(Plc& plc, Index tri, const Vec3& p) {
     plc.triangle_regions.push_back(plc.triangle_regions[parent]);
   };
   for (int k = 0; k < 3; ++k) {
-    if (l[k] > 0.02) continue;
+    if (l[k] > 0.02) continue;  // geometric choice (wells.hpp)
     // Near the edge opposite vertex k: put the point on the edge, split every triangle on it.
     const Index ea = v[(k + 1) % 3], eb = v[(k + 2) % 3];
     const Vec3 A = plc.points[ea], B = plc.points[eb];
@@ -127,7 +139,7 @@ PlacedWells place_wells(const Model& m, Plc& plc) {
       const Vec3 a = pts[i], b = pts[i + 1];
       Vec3 lo = a, hi = a;
       for (int k = 0; k < 3; ++k) {
-        lo[k] = std::min(a[k], b[k]) - tol;
+        lo[k] = std::min(a[k], b[k]) - tol;  // a margin of the candidates; the test is exact
         hi[k] = std::max(a[k], b[k]) + tol;
       }
       for (size_t t = 0; t < plc.triangles.size(); ++t) {
@@ -141,6 +153,7 @@ PlacedWells place_wells(const Model& m, Plc& plc) {
         if (!segment_hits(a, b, p0, p1, p2, tt)) continue;
         const Vec3 x = (1 - tt) * a + tt * b;
         const double s = path.s[i] + tt * (path.s[i + 1] - path.s[i]);
+        // One crossing within the model's tolerance: a geometric choice (wells.hpp).
         const bool dup =
             std::any_of(cr.begin(), cr.end(), [&](const Crossing& c) { return distance(c.point, x) <= tol; });
         if (!dup) cr.push_back({s, x, static_cast<Index>(t)});
@@ -159,7 +172,7 @@ PlacedWells place_wells(const Model& m, Plc& plc) {
         const Vec3 &a = plc.points[v[0]], &b = plc.points[v[1]], &cc = plc.points[v[2]];
         const Vec3 n = cross(b - a, cc - a);
         const double n2 = dot(n, n);
-        if (n2 == 0) continue;
+        if (n2 == 0) continue;  // degenerate: a rounding guard (wells.hpp)
         const double l0 = dot(cross(cc - b, c.point - b), n) / n2,
                      l1 = dot(cross(a - cc, c.point - cc), n) / n2;
         const double l2 = 1 - l0 - l1;
@@ -184,9 +197,10 @@ PlacedWells place_wells(const Model& m, Plc& plc) {
     };
     for (size_t k = 0; k + 1 < bs.size(); ++k) {
       const double s0 = bs[k], s1 = bs[k + 1];
-      if (s1 - s0 <= tol) continue;
+      if (s1 - s0 <= tol) continue;  // geometric choice: the model's tolerance (wells.hpp)
       const int region = region_at(plc, path.at(0.5 * (s0 + s1)), tol);
       if (region < 0) continue;
+      // 1 - 1e-12: a rounding guard (wells.hpp).
       const int segs = std::max(1, static_cast<int>(std::ceil((s1 - s0) / spacing * (1 - 1e-12))));
       for (int i = 0; i <= segs; ++i) {
         const bool first = i == 0, last = i == segs;

@@ -262,6 +262,24 @@ TEST(Plc, AWellThroughAJunctionEdgeCrossesItOnce) {
   EXPECT_EQ(on_surface, 1);
 }
 
+TEST(Plc, AWellThroughAVertexOrADiagonalCrossesOnce) {
+  // Crossings decided exactly: a trajectory point on the horizon (both segments meet it there),
+  // and a trajectory through the diagonal of a horizon quad (both triangles meet it there).
+  for (const std::vector<Vec3>& path : {std::vector<Vec3>{{0.25, 0.3, 1.5}, {0.25, 0.3, 1}, {0.25, 0.3, 0.5}},
+                                        std::vector<Vec3>{{0.25, 0.25, 1.5}, {0.25, 0.25, 0.5}}}) {
+    Junction j = y_junction({{0.1, 0.5, 0.5}, {1.5, 0.5, 0.5}, {1, 0.5, 1.5}});
+    WellDef w;
+    w.name = "W";
+    w.polyline = path;
+    j.model.wells.push_back(w);
+    j.model.mesh.well_spacing = 0.2;
+    Plc plc = build_plc(j.model, j.surface);
+    const PlacedWells placed = place_wells(j.model, plc);
+    EXPECT_EQ(placed.crossings, 1u) << path[0].y;
+    EXPECT_TRUE(check_plc(plc, j.model.mesh.tolerance).ok());
+  }
+}
+
 TEST(Plc, SeedOnAVerticalFacetIsOnTheSurface) {
   // The vertical line through the seed runs in the side x = 2: no distance along it, yet on it.
   const Junction j = y_junction({{0.25, 0.5, 0.5}, {2, 0.5, 0.5}, {1, 0.5, 1.5}});
