@@ -19,9 +19,6 @@ std::string written_note(const std::string& out_dir) {
   return fmt::format("no results were written; {}/report.json holds the error", out_dir);
 }
 
-// The report's spelling of a PLC problem's kind.
-std::string plc_problem_kind_name(const PlcProblem& p) { return p.kind; }
-
 }  // namespace
 
 nlohmann::ordered_json failure_json(const Failure& f) {
@@ -117,8 +114,8 @@ Failure plc_check_failure(const SurfaceStages& st) {
   f.exit_code = 1;
   std::vector<std::string> kinds;
   for (const auto& p : st.check.problems)
-    if (std::find(kinds.begin(), kinds.end(), plc_problem_kind_name(p)) == kinds.end())
-      kinds.push_back(plc_problem_kind_name(p));
+    if (std::find(kinds.begin(), kinds.end(), std::string(to_string(p.kind))) == kinds.end())
+      kinds.push_back(std::string(to_string(p.kind)));
   std::sort(kinds.begin(), kinds.end());
   for (const auto& k : kinds) f.code += (f.code.empty() ? "" : "+") + k;
   f.message = st.check.problems.empty() ? "the PLC fails its check" : st.check.problems.front().message;

@@ -8,6 +8,7 @@ add_library(sbrm_meshing
   cdt2.cpp            # CGAL: constrained Delaunay + Mesh_2
   surface_assembly.cpp
   plc.cpp
+  exact_predicates.cpp  # CGAL: exact predicates (Epick) and rationals for plc.cpp and wells.cpp
   plc_check.cpp       # CGAL: box_intersection_d + exact predicates
   plc_writers.cpp
   curved_surface.cpp

@@ -18,10 +18,30 @@ struct Model;
 inline constexpr int kOutside = -1;   ///< outside the model's outer boundary
 inline constexpr int kNoRegion = -2;  ///< a closed cell of space that no seed marks
 
+/// The class of a PLC problem. to_string gives its spelling in report.json
+/// (plc.check.problems[].kind), in the CLI's "PLC check (kind)" errors and in the batch codes.
+enum class PlcProblemKind {
+  // Found while building the PLC (build_plc):
+  OpenEdge,       ///< open_edge: an edge of one facet only (a hole in the boundary)
+  SeedOutside,    ///< seed_outside: a region seed outside the outer boundary, or above or below nothing
+  SeedOnSurface,  ///< seed_on_surface: a region seed within the tolerance of a surface
+  TwoSeeds,       ///< two_seeds: two region seeds in one closed cell
+  NoSeed,         ///< no_seed: a closed cell without a region seed
+  // Found by the check (check_plc, meshing/plc_check.hpp):
+  DuplicatePoints,  ///< duplicate_points: distinct points within the tolerance
+  DegenerateFacet,  ///< degenerate_facet: a facet with collinear (or repeated) corners
+  DuplicateFacet,   ///< duplicate_facet: two facets with the same three corners
+  Overlap,          ///< overlap: coplanar facets sharing a vertex or an edge that overlap
+  TJunction,        ///< t_junction: a vertex of one facet on another facet, not its vertex
+  Intersection,     ///< intersection: facets crossing each other
+};
+
+/// The kind's spelling in reports: open_edge, seed_outside, ..., intersection.
+std::string to_string(PlcProblemKind kind);
+
 /// One problem found in a PLC: its class, a message in the model's words, where, which surfaces.
 struct PlcProblem {
-  std::string kind;  ///< open_edge, duplicate_points, degenerate_facet, t_junction, intersection,
-                     ///< seed_on_surface, seed_outside, two_seeds, no_seed
+  PlcProblemKind kind;
   std::string message;
   Vec3 where;
   std::vector<int> surfaces;
@@ -59,7 +79,9 @@ double quad_nonplanarity(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3
 Plc build_plc(const Model& model, const SurfaceMesh& surface);
 
 /// The region containing point p (kOutside, kNoRegion, or a region index), from the first
-/// triangle a vertical ray from p meets; kNoRegion too when p lies within `tol` of a surface.
+/// triangle a vertical line through p meets, decided exactly (a line through an edge or a vertex
+/// is perturbed symbolically, see plc.cpp); kNoRegion too when p lies within `tol` of a surface
+/// along that line, or on a vertical facet.
 int region_at(const Plc& plc, const Vec3& p, double tol);
 
 }  // namespace sbrm
