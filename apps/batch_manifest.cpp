@@ -16,8 +16,8 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/io/yaml_reader.hpp"
 #include "core/model.hpp"
-#include "core/yaml_text.hpp"
 
 namespace sbrm::app::batch {
 

@@ -12,6 +12,7 @@ add_library(sbrm_core
   io/vtu_writer.cpp
   io/tet_mesh_writers.cpp
   io/tet_mesh_readers.cpp
+  io/yaml_reader.cpp
 )
 add_library(sbrm::core ALIAS sbrm_core)
 target_include_directories(sbrm_core PUBLIC ${PROJECT_SOURCE_DIR})

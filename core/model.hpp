@@ -103,8 +103,4 @@ Model read_model(const std::string& path);
 /// Same, from text in memory; `file` is the name used in messages.
 Model parse_model(const std::string& text, const std::string& file);
 
-/// The candidate nearest to `word` when it is close enough to be a plausible typo, else "" (the
-/// suggestion of the model reader's messages, for other readers of YAML files).
-std::string nearest_name(std::string_view word, const std::vector<std::string>& candidates);
-
 }  // namespace sbrm

@@ -12,46 +12,14 @@
 #include <set>
 #include <sstream>
 
+#include "core/io/yaml_reader.hpp"
 #include "core/model.hpp"
 #include "core/nurbs_fit.hpp"
-#include "core/yaml_text.hpp"
 
 namespace sbrm {
 namespace {
 
 using Keys = std::vector<std::string_view>;
-
-// Optimal string alignment distance: insertions, deletions, substitutions and adjacent
-// transpositions ("contorl" -> "control" is one edit).
-size_t edit_distance(std::string_view a, std::string_view b) {
-  const size_t n = a.size(), m = b.size();
-  std::vector<size_t> d((n + 1) * (m + 1));
-  auto at = [&](size_t i, size_t j) -> size_t& { return d[i * (m + 1) + j]; };
-  for (size_t i = 0; i <= n; ++i) at(i, 0) = i;
-  for (size_t j = 0; j <= m; ++j) at(0, j) = j;
-  for (size_t i = 1; i <= n; ++i)
-    for (size_t j = 1; j <= m; ++j) {
-      at(i, j) = std::min({at(i - 1, j) + 1, at(i, j - 1) + 1, at(i - 1, j - 1) + (a[i - 1] != b[j - 1])});
-      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
-        at(i, j) = std::min(at(i, j), at(i - 2, j - 2) + 1);
-    }
-  return at(n, m);
-}
-
-// Nearest candidate, if it is close enough to be a plausible typo.
-std::string nearest(std::string_view word, const std::vector<std::string>& candidates) {
-  std::string best;
-  size_t best_d = std::string::npos;
-  for (const auto& c : candidates) {
-    const size_t d = edit_distance(word, c);
-    if (d < best_d) {
-      best_d = d;
-      best = c;
-    }
-  }
-  const size_t limit = std::max<size_t>(2, std::max(word.size(), best.size()) / 3);
-  return best_d <= limit ? best : std::string();
-}
 
 std::string kind_of(const YAML::Node& n) { return yaml_kind(n); }
 
@@ -96,7 +64,7 @@ class Parser {
         continue;
       }
       if (std::find(keys.begin(), keys.end(), k) != keys.end()) continue;
-      const std::string near = nearest(k, valid);
+      const std::string near = nearest_name(k, valid);
       if (!near.empty())
         error(it->first, obj,
               fmt::format("unknown key '{}'; did you mean '{}'? (valid keys: {})", k, near, join(valid)));
@@ -181,7 +149,7 @@ class Parser {
     auto s = text(n, obj, what);
     if (!s) return std::nullopt;
     if (std::find(options.begin(), options.end(), *s) != options.end()) return s;
-    const std::string near = nearest(*s, options);
+    const std::string near = nearest_name(*s, options);
     error(n, obj,
           fmt::format("{} '{}' is not one of {}{}", what, *s, join(options, " | "),
                       near.empty() ? "" : fmt::format("; did you mean '{}'?", near)));
@@ -602,7 +570,7 @@ class Parser {
               }
             auto it = curve_index.find(*s);
             if (it == curve_index.end()) {
-              const std::string near = nearest(*s, all_curve_names);
+              const std::string near = nearest_name(*s, all_curve_names);
               error(cn[k], obj,
                     fmt::format("curve '{}' does not exist{}; expected the name of a curve in 'curves'", *s,
                                 near.empty() ? "" : fmt::format(" (did you mean '{}'?)", near)));
@@ -711,7 +679,7 @@ class Parser {
       const std::string& name =
           std::string(key) == "inflow" ? m.simulation.inflow_surface : m.simulation.outlet_surface;
       if (name.empty() || std::find(surfaces.begin(), surfaces.end(), name) != surfaces.end()) continue;
-      const std::string near = nearest(name, surfaces);
+      const std::string near = nearest_name(name, surfaces);
       error(b["surface"], "simulation options",
             fmt::format(
                 "{} surface '{}' does not exist{}; expected a patch name or one of side_xmin, side_xmax, "
@@ -909,31 +877,6 @@ Model parse_model(const std::string& text, const std::string& file) {
   }
   if (!p.diags.empty()) throw InvalidInput(std::move(p.diags));
   return m;
-}
-
-std::string yaml_kind(const YAML::Node& n) {
-  switch (n.Type()) {
-    case YAML::NodeType::Null:
-      return "nothing (null)";
-    case YAML::NodeType::Scalar:
-      return fmt::format("the value '{}'", n.Scalar());
-    case YAML::NodeType::Sequence:
-      return fmt::format("a list of {} items", n.size());
-    case YAML::NodeType::Map:
-      return "a mapping";
-    default:
-      return "nothing";
-  }
-}
-
-std::string join(const std::vector<std::string>& v, const char* sep) {
-  std::string s;
-  for (size_t i = 0; i < v.size(); ++i) s += (i ? sep : "") + v[i];
-  return s;
-}
-
-std::string nearest_name(std::string_view word, const std::vector<std::string>& candidates) {
-  return nearest(word, candidates);
 }
 
 Model read_model(const std::string& path) {
