@@ -5,6 +5,10 @@ add_library(sbrm_core
   coons_patch.cpp
   model.cpp
   model_parser.cpp
+  model_parser_curves.cpp
+  model_parser_patches.cpp
+  model_parser_regions_wells.cpp
+  model_parser_options.cpp
   histogram.cpp
   tet_mesh.cpp
   quality.cpp

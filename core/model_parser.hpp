@@ -1,0 +1,119 @@
+#pragma once
+/// \file model_parser.hpp
+/// Inside the model reader (read_model, parse_model: core/model.hpp), for its files only: one
+/// member function per part of the model file, each section in its own file —
+/// model_parser.cpp (the top level, the box, the boundary surfaces), model_parser_curves.cpp
+/// (NURBS curves and fits), model_parser_patches.cpp, model_parser_regions_wells.cpp and
+/// model_parser_options.cpp (mesh, TetGen, CGAL and simulation options).
+
+#include <fmt/format.h>
+
+#include <array>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/io/yaml_reader.hpp"
+#include "core/model.hpp"
+#include "core/nurbs_fit.hpp"
+
+namespace sbrm::detail {
+
+std::string fmt_point(const Vec3& p);  ///< "(x, y, z)"
+std::string fmt_box(const BBox3& b);   ///< "x [a, b], y [c, d], z [e, f]"
+
+class ModelReader : public YamlReader {
+ public:
+  explicit ModelReader(std::string file) : YamlReader(std::move(file)) {}
+
+  /// The model of a loaded document; its problems are collected (diagnostics()).
+  Model parse(const YAML::Node& root);
+
+ private:
+  // The top level (model_parser.cpp).
+  void read_box(const YAML::Node& n, Model& m);
+  bool box_ok() const { return box_axes_ok_[0] && box_axes_ok_[1] && box_axes_ok_[2]; }
+  void check_boundary_surfaces(const YAML::Node& root, const Model& m);
+
+  // A list of named objects; calls f(node, name, obj) for each with a fresh, unique name.
+  template <class F>
+  void read_named_list(const YAML::Node& n, const char* section, const char* kind, F f);
+
+  // Curves (model_parser_curves.cpp).
+  void read_curves(const YAML::Node& n, Model& m);
+  // The body of a NURBS curve definition (a model curve or a well trajectory).
+  std::optional<NurbsCurve> read_curve_body(const YAML::Node& n, const std::string& obj, std::string& source);
+  // Weights, one per control point, each positive: nullopt when they are not numbers, ok false
+  // when they are numbers but wrong.
+  std::optional<std::vector<double>> read_weights(const YAML::Node& wn, const std::string& obj, int np,
+                                                  bool& ok);
+  // A clamped, non-decreasing knot vector of np + p + 1 values.
+  std::optional<std::vector<double>> read_knots(const YAML::Node& kn, const std::string& obj, int np, int p);
+  std::optional<NurbsCurve> read_fit(const YAML::Node& n, const std::string& obj, std::string& source);
+  // The curves of a fit's two methods through (near) its points.
+  std::optional<NurbsCurve> interpolate(const YAML::Node& n, const std::string& obj,
+                                        const std::vector<Vec3>& pts, int degree, Parametrisation kind);
+  std::optional<NurbsCurve> least_squares(const YAML::Node& n, const std::string& obj,
+                                          const std::vector<Vec3>& pts, int degree, Parametrisation kind);
+  // Reports the first point of the curve outside the box (sampled densely).
+  void check_curve_in_box(const NurbsCurve& c, const BBox3& box, double tol, const YAML::Node& n,
+                          const std::string& obj, const char* what);
+
+  // Patches (model_parser_patches.cpp).
+  void read_patches(const YAML::Node& n, Model& m);
+  void read_patch(const YAML::Node& e, const std::string& name, const std::string& obj, Model& m);
+  bool read_patch_grid(const YAML::Node& g, const std::string& obj, PatchDef& pd);
+  bool read_patch_curves(const YAML::Node& cn, const std::string& obj, PatchDef& pd,
+                         std::array<std::string, 4>& names);
+
+  // Regions and wells (model_parser_regions_wells.cpp).
+  void read_regions(const YAML::Node& n, Model& m);
+  void read_wells(const YAML::Node& n, Model& m);
+  bool read_trajectory(const YAML::Node& traj, const std::string& obj, const Model& m, WellDef& w);
+
+  // Options (model_parser_options.cpp).
+  void read_mesh(const YAML::Node& n, MeshOptions& o);
+  bool read_tetgen(const YAML::Node& t, TetgenMeshOptions& o);
+  void read_cgal(const YAML::Node& c, CgalMeshOptions& o);
+  void read_simulation(const YAML::Node& n, SimulationOptions& s);
+  void read_boundaries(const YAML::Node& n, const std::string& obj, SimulationOptions& s);
+
+  bool box_axes_ok_[3] = {false, false, false};
+  std::map<std::string, Index> curve_index_;  // kNone: defined, but broken
+  std::vector<std::string> curve_names_;      // every curve defined, broken or not
+};
+
+template <class F>
+void ModelReader::read_named_list(const YAML::Node& n, const char* section, const char* kind, F f) {
+  if (!n.IsDefined() || n.IsNull()) return;
+  if (!n.IsSequence()) {
+    error(n, section,
+          fmt::format("expected a list of {}s ('- name: ...' entries), found {}", kind, yaml_kind(n)));
+    return;
+  }
+  std::map<std::string, int> seen_line;
+  for (size_t i = 0; i < n.size(); ++i) {
+    const YAML::Node e = n[i];
+    const std::string anon = fmt::format("{} {} of '{}'", kind, i + 1, section);
+    if (!e.IsMap()) {
+      error(e, anon, fmt::format("expected a mapping with a 'name', found {}", yaml_kind(e)));
+      continue;
+    }
+    const YAML::Node nn = need(e, "name", anon, fmt::format("a unique name for the {}", kind));
+    if (!nn.IsDefined() || nn.IsNull()) continue;
+    auto name = text(nn, anon, "name");
+    if (!name) continue;
+    const std::string obj = fmt::format("{} '{}'", kind, *name);
+    auto [it, fresh] = seen_line.emplace(*name, loc(nn).line);
+    if (!fresh) {
+      error(nn, obj,
+            fmt::format("duplicate name: a {} named '{}' is already defined at line {}; names must be unique",
+                        kind, *name, it->second));
+      continue;
+    }
+    f(e, *name, obj);
+  }
+}
+
+}  // namespace sbrm::detail

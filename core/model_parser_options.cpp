@@ -1,0 +1,141 @@
+// The model reader's option blocks: mesh (with its tetgen and cgal blocks) and simulation.
+
+#include <fmt/format.h>
+
+#include "core/model_parser.hpp"
+
+namespace sbrm::detail {
+
+void ModelReader::read_mesh(const YAML::Node& n, MeshOptions& o) {
+  const std::string obj = "mesh options";
+  if (!check_map(n, obj, "mesh options",
+                 {"target_edge_length", "tolerance", "curve_sampling", "tetgen", "cgal", "well_spacing",
+                  "well_size", "well_growth"}))
+    return;
+  positive_number(n, "target_edge_length", obj, o.target_edge_length, "m");
+  positive_number(n, "tolerance", obj, o.tolerance, "m");
+  positive_number(n, "well_spacing", obj, o.well_spacing, "m");
+  positive_number(n, "well_size", obj, o.well_size, "m");
+  if (auto v = optional_number(n, "well_growth", obj, o.well_growth); v && !(*v >= 0))
+    error(n["well_growth"], obj, fmt::format("well_growth {:g} must be at least 0", *v));
+  if (n["curve_sampling"].IsDefined())
+    if (auto s = choice(n["curve_sampling"], obj, "curve_sampling", {"arc_length", "parameter"}))
+      o.sampling = *s == "arc_length" ? CurveSamplingRule::ArcLength : CurveSamplingRule::Parameter;
+  if (const YAML::Node t = n["tetgen"]; t.IsDefined() && !read_tetgen(t, o.tetgen)) return;
+  if (const YAML::Node c = n["cgal"]; c.IsDefined()) read_cgal(c, o.cgal);
+}
+
+// False when the block is not a mapping (then the cgal block is not read either).
+bool ModelReader::read_tetgen(const YAML::Node& t, TetgenMeshOptions& o) {
+  const std::string obj = "mesh.tetgen options";
+  if (!check_map(t, obj, "TetGen options",
+                 {"quality", "radius_edge", "min_dihedral", "max_volume", "keep_surface", "time_limit"}))
+    return false;
+  flag(t, "quality", obj, o.quality);
+  flag(t, "keep_surface", obj, o.keep_surface);
+  if (auto v = optional_number(t, "radius_edge", obj, o.radius_edge); v && !(*v > 1.0))
+    error(t["radius_edge"], obj, fmt::format("radius_edge {:g} must exceed 1.0 (TetGen's -q bound)", *v));
+  if (auto v = optional_number(t, "min_dihedral", obj, o.min_dihedral); v && !(*v >= 0 && *v < 70))
+    error(t["min_dihedral"], obj, fmt::format("min_dihedral {:g} degrees must be in [0, 70)", *v));
+  if (auto v = optional_number(t, "max_volume", obj, o.max_volume); v && !(*v >= 0))
+    error(t["max_volume"], obj, fmt::format("max_volume {:g} m^3 must be at least 0 (0: none)", *v));
+  if (auto v = optional_number(t, "time_limit", obj, o.time_limit_s); v && !(*v > 0))
+    error(t["time_limit"], obj, fmt::format("time_limit {:g} s must be positive", *v));
+  return true;
+}
+
+void ModelReader::read_cgal(const YAML::Node& c, CgalMeshOptions& o) {
+  const std::string obj = "mesh.cgal options";
+  if (!check_map(c, obj, "CGAL Mesh_3 options",
+                 {"facet_size", "facet_distance", "facet_angle", "cell_size", "cell_radius_edge", "edge_size",
+                  "odt", "lloyd", "perturb", "exude", "time_limit", "seed", "parallel"}))
+    return;
+  for (auto [key, target] : {std::pair{"odt", &o.odt},
+                             {"lloyd", &o.lloyd},
+                             {"perturb", &o.perturb},
+                             {"exude", &o.exude},
+                             {"parallel", &o.parallel}})
+    flag(c, key, obj, *target);
+  positive_number(c, "facet_size", obj, o.facet_size, "m");
+  positive_number(c, "facet_distance", obj, o.facet_distance, "m");
+  positive_number(c, "cell_size", obj, o.cell_size, "m");
+  positive_number(c, "edge_size", obj, o.edge_size, "m");
+  positive_number(c, "time_limit", obj, o.time_limit_s, "s");
+  if (auto v = optional_number(c, "facet_angle", obj, o.facet_angle); v && !(*v > 0 && *v <= 30))
+    error(c["facet_angle"], obj,
+          fmt::format("facet_angle {:g} degrees must be in (0, 30] (Mesh_3 terminates only "
+                      "up to 30 degrees)",
+                      *v));
+  if (auto v = optional_number(c, "cell_radius_edge", obj, o.cell_radius_edge); v && !(*v >= 2))
+    error(c["cell_radius_edge"], obj,
+          fmt::format("cell_radius_edge {:g} must be at least 2 (Mesh_3 terminates only "
+                      "for bounds of 2 and more)",
+                      *v));
+  if (c["seed"].IsDefined())
+    if (auto v = integer(c["seed"], obj, "seed")) {
+      if (*v < 0)
+        error(c["seed"], obj, fmt::format("seed {} must be at least 0", *v));
+      else
+        o.seed = static_cast<unsigned>(*v);
+    }
+}
+
+void ModelReader::read_simulation(const YAML::Node& n, SimulationOptions& s) {
+  const std::string obj = "simulation options";
+  if (!check_map(n, obj, "simulation options",
+                 {"end_time", "viscosity_water", "viscosity_oil", "swi", "brooks_corey_lambda", "initial_sw",
+                  "pressure", "inflow", "outlet", "cfl", "outputs", "linear_solver"}))
+    return;
+  s.where = loc(n);
+  read_boundaries(n, obj, s);
+  if (auto v = optional_number(n, "cfl", obj, s.cfl); v && !(*v > 0 && *v <= 1))
+    error(n["cfl"], obj, fmt::format("cfl {:g} must be in (0, 1]", *v));
+  if (n["outputs"].IsDefined())
+    if (auto v = integer(n["outputs"], obj, "outputs")) {
+      s.outputs = *v;
+      if (*v < 1) error(n["outputs"], obj, fmt::format("outputs {} must be at least 1", *v));
+    }
+  positive_number(n, "end_time", obj, s.end_time_s, "s");
+  positive_number(n, "viscosity_water", obj, s.viscosity_water_cp, "cP");
+  positive_number(n, "viscosity_oil", obj, s.viscosity_oil_cp, "cP");
+  positive_number(n, "brooks_corey_lambda", obj, s.brooks_corey_lambda, "");
+  if (auto v = optional_number(n, "swi", obj, s.swi); v && !(*v >= 0 && *v < 1))
+    error(n["swi"], obj, fmt::format("swi {:g} must be in [0, 1)", *v));
+  s.initial_sw = s.swi;
+  if (auto v = optional_number(n, "initial_sw", obj, s.initial_sw); v && !(*v >= s.swi && *v <= 1))
+    error(n["initial_sw"], obj, fmt::format("initial_sw {:g} must lie in [swi, 1] = [{:g}, 1]", *v, s.swi));
+  if (n["pressure"].IsDefined())
+    if (auto p = choice(n["pressure"], obj, "pressure", {"every_step", "fixed"}))
+      s.fixed_pressure = *p == "fixed";
+  if (n["linear_solver"].IsDefined())
+    if (auto p = choice(n["linear_solver"], obj, "linear_solver", {"auto", "amg", "cg", "ldlt"}))
+      s.linear_solver = *p;
+}
+
+// The inflow {surface, velocity} and outlet {surface, pressure} boundaries.
+void ModelReader::read_boundaries(const YAML::Node& n, const std::string& obj, SimulationOptions& s) {
+  if (const YAML::Node in = n["inflow"]; in.IsDefined()) {
+    if (check_map(in, obj, "the inflow boundary {surface, velocity}", {"surface", "velocity"})) {
+      if (auto t = text(need(in, "surface", obj, "the name of the surface water enters through"), obj,
+                        "inflow surface"))
+        s.inflow_surface = *t;
+      if (auto v =
+              number(need(in, "velocity", obj, "the inflow Darcy velocity in m/s"), obj, "inflow velocity")) {
+        s.inflow_velocity = *v;
+        if (!(*v > 0))
+          error(in["velocity"], obj, fmt::format("inflow velocity {:g} m/s must be positive", *v));
+      }
+    }
+  }
+  if (const YAML::Node out = n["outlet"]; out.IsDefined()) {
+    if (check_map(out, obj, "the outlet boundary {surface, pressure}", {"surface", "pressure"})) {
+      if (auto t = text(need(out, "surface", obj, "the name of the surface held at the outlet pressure"), obj,
+                        "outlet surface"))
+        s.outlet_surface = *t;
+      if (auto v = number(need(out, "pressure", obj, "the outlet pressure in bar"), obj, "outlet pressure"))
+        s.outlet_pressure_bar = *v;
+    }
+  }
+}
+
+}  // namespace sbrm::detail

@@ -1,0 +1,95 @@
+// The model reader's regions (a seed point and rock properties) and wells (a type, a pressure and
+// a trajectory: a polyline or a NURBS curve).
+
+#include <fmt/format.h>
+
+#include "core/model_parser.hpp"
+
+namespace sbrm::detail {
+
+void ModelReader::read_regions(const YAML::Node& n, Model& m) {
+  read_named_list(
+      n, "regions", "region", [&](const YAML::Node& e, const std::string& name, const std::string& obj) {
+        if (!check_map(e, obj, "a region",
+                       {"name", "description", "seed", "porosity", "kh", "kv_kh", "max_volume"}))
+          return;
+        RegionDef r;
+        r.name = name;
+        r.where = loc(e);
+        const YAML::Node sn = need(e, "seed", obj, "a point [x, y, z] inside the region");
+        if (!sn.IsDefined() || sn.IsNull()) return;
+        auto s = point(sn, obj, "seed");
+        if (!s) return;
+        r.seed = *s;
+        if (box_ok() && !m.box.contains(r.seed, 0))
+          error(sn, obj,
+                fmt::format("seed {} is outside the box {}; expected a point inside the region",
+                            fmt_point(r.seed), fmt_box(m.box)));
+        if (auto v = optional_number(e, "porosity", obj, r.porosity); v && !(*v > 0 && *v <= 1))
+          error(e["porosity"], obj, fmt::format("porosity {:g} is outside (0, 1]", *v));
+        if (auto v = optional_number(e, "kh", obj, r.kh_md); v && !(*v > 0))
+          error(e["kh"], obj, fmt::format("kh {:g} mD must be positive", *v));
+        if (auto v = optional_number(e, "kv_kh", obj, r.kv_kh); v && !(*v > 0))
+          error(e["kv_kh"], obj, fmt::format("kv_kh {:g} must be positive", *v));
+        if (auto v = optional_number(e, "max_volume", obj, r.max_volume); v && !(*v >= 0))
+          error(e["max_volume"], obj, fmt::format("max_volume {:g} m^3 must be at least 0 (0: none)", *v));
+        m.regions.push_back(r);
+      });
+}
+
+void ModelReader::read_wells(const YAML::Node& n, Model& m) {
+  read_named_list(
+      n, "wells", "well", [&](const YAML::Node& e, const std::string& name, const std::string& obj) {
+        if (!check_map(e, obj, "a well", {"name", "description", "type", "trajectory", "pressure"})) return;
+        WellDef w;
+        w.name = name;
+        w.where = loc(e);
+        const YAML::Node tn = need(e, "type", obj, "injector or producer");
+        if (tn.IsDefined() && !tn.IsNull())
+          if (auto t = choice(tn, obj, "type", {"injector", "producer"}))
+            w.kind = *t == "injector" ? WellKind::Injector : WellKind::Producer;
+        const YAML::Node pn = need(e, "pressure", obj, "the bottom-hole pressure in bar");
+        if (pn.IsDefined() && !pn.IsNull())
+          if (auto p = number(pn, obj, "pressure")) w.pressure_bar = *p;
+        const YAML::Node traj =
+            need(e, "trajectory", obj, "{polyline: [[x, y, z], ...]} or {nurbs: {degree, control_points}}");
+        if (!traj.IsDefined() || traj.IsNull()) return;
+        if (read_trajectory(traj, obj, m, w)) m.wells.push_back(std::move(w));
+      });
+}
+
+bool ModelReader::read_trajectory(const YAML::Node& traj, const std::string& obj, const Model& m,
+                                  WellDef& w) {
+  if (!check_map(traj, obj, "a trajectory", {"polyline", "nurbs"})) return false;
+  if (traj["polyline"].IsDefined() == traj["nurbs"].IsDefined()) {
+    error(traj, obj, "the trajectory needs exactly one of 'polyline' or 'nurbs'");
+    return false;
+  }
+  const double tol = m.mesh.tolerance;
+  if (traj["polyline"].IsDefined()) {
+    auto pts = points(traj["polyline"], obj, "trajectory points", 2);
+    if (!pts) return false;
+    w.polyline = *pts;
+    if (box_ok())
+      for (size_t i = 0; i < pts->size(); ++i)
+        if (!m.box.contains((*pts)[i], tol)) {
+          error(traj["polyline"][i], obj,
+                fmt::format("trajectory point {} {} is outside the box {}; "
+                            "expected every point inside",
+                            i + 1, fmt_point((*pts)[i]), fmt_box(m.box)));
+          break;
+        }
+    return true;
+  }
+  const YAML::Node cn = traj["nurbs"];
+  if (!check_map(cn, obj, "a NURBS trajectory", {"degree", "control_points", "weights", "knots", "fit"}))
+    return false;
+  std::string source;
+  auto c = read_curve_body(cn, obj, source);
+  if (!c) return false;
+  if (box_ok()) check_curve_in_box(*c, m.box, tol, cn, obj, "the trajectory");
+  w.curve = *c;
+  return true;
+}
+
+}  // namespace sbrm::detail
