@@ -1,5 +1,6 @@
-// The batch manifest: reading with located messages, the sweep expansion (seeded perturbations
-// of control points, mesh sizes, key overrides) and the content hash of every run.
+// The batch manifest: reading with located messages (on core/io/yaml_reader), the sweep expansion
+// (seeded perturbations of control points, mesh sizes, key overrides) and the content hash of
+// every run.
 
 #include "apps/batch_manifest.hpp"
 
@@ -9,15 +10,12 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
-#include <map>
 #include <random>
 #include <set>
 #include <sstream>
 
 #include "core/error.hpp"
 #include "core/io/yaml_reader.hpp"
-#include "core/model.hpp"
 
 namespace sbrm::app::batch {
 
@@ -66,9 +64,33 @@ const std::vector<std::string> kLaterMeshers = {"cgal"};  // asked for here: "no
 #endif
 const std::vector<std::string> kLaterStages = {};
 
-using Keys = std::vector<std::string>;
+// ---------------------------------------------------------------------------------------------
+// The entries and their expansion into runs: seeded perturbations of control points (or fit
+// points), mesh sizes and key overrides, each variant's model re-emitted and hashed.
 
-std::string kind_of(const YAML::Node& n) { return yaml_kind(n); }
+/// One item of the sweep's `perturb`: curves and the components of their points that move.
+struct Perturb {
+  std::vector<std::string> curves;
+  std::vector<YAML::Node> curve_nodes;  ///< the manifest's entries, for messages
+  std::vector<int> components;          ///< 0 x, 1 y, 2 z
+};
+
+/// What one manifest entry (models[i] or the sweep) says.
+struct Entry {
+  YAML::Node node;
+  std::string model;                 ///< as written
+  std::filesystem::path model_path;  ///< resolved against the manifest's folder
+  std::string name;
+  std::vector<std::string> stages, meshers;
+  Limits limits;
+  bool keep_reports_only = false;
+  std::vector<std::pair<std::string, YAML::Node>> set;  ///< dotted key -> value
+  // sweep only
+  std::vector<Perturb> perturb;
+  std::vector<double> amplitudes, mesh_sizes;
+  int variants = 1;
+  std::uint64_t seed = 1;
+};
 
 // splitmix64: the seed of a variant's generator from the manifest seed and the variant.
 std::uint64_t splitmix64(std::uint64_t x) {
@@ -81,20 +103,6 @@ std::uint64_t splitmix64(std::uint64_t x) {
 // A uniform number in [-1, 1) from 53 random bits (the same on every platform, unlike
 // std::uniform_real_distribution).
 double symmetric_unit(std::mt19937_64& g) { return 2.0 * static_cast<double>(g() >> 11) * 0x1.0p-53 - 1.0; }
-
-std::optional<double> scalar_number(const std::string& s) {
-  auto parse = [](const std::string& t, double& out) {
-    if (t.empty()) return false;
-    char* end = nullptr;
-    out = std::strtod(t.c_str(), &end);
-    return end == t.c_str() + t.size() && std::isfinite(out);
-  };
-  double v = 0, a = 0, b = 0;
-  const size_t slash = s.find('/');
-  if (slash == std::string::npos) return parse(s, v) ? std::optional<double>(v) : std::nullopt;
-  if (!parse(s.substr(0, slash), a) || !parse(s.substr(slash + 1), b) || b == 0) return std::nullopt;
-  return a / b;
-}
 
 // Lists of numbers (and lists of such lists) in flow style: control_points: [[0, 0, 1], ...].
 void flow_numeric_lists(YAML::Node n) {
@@ -116,247 +124,6 @@ void flow_numeric_lists(YAML::Node n) {
   }
 }
 
-struct Perturb {
-  std::vector<std::string> curves;
-  std::vector<YAML::Node> curve_nodes;  // the manifest's entries, for messages
-  std::vector<int> components;          // 0 x, 1 y, 2 z
-};
-
-// What one manifest entry (models[i] or the sweep) says.
-struct Entry {
-  YAML::Node node;
-  std::string model;    // as written
-  fs::path model_path;  // resolved against the manifest's folder
-  std::string name;
-  std::vector<std::string> stages, meshers;
-  Limits limits;
-  bool keep_reports_only = false;
-  std::vector<std::pair<std::string, YAML::Node>> set;  // dotted key -> value
-  // sweep only
-  std::vector<Perturb> perturb;
-  std::vector<double> amplitudes, mesh_sizes;
-  int variants = 1;
-  std::uint64_t seed = 1;
-};
-
-class ManifestParser {
- public:
-  explicit ManifestParser(std::string file) : file_(std::move(file)) {}
-  std::vector<Diagnostic> diags;
-
-  SourceLocation loc(const YAML::Node& n) const {
-    if (!n.IsDefined() || n.Mark().is_null()) return {file_, 0, 0};
-    return {file_, n.Mark().line + 1, n.Mark().column + 1};
-  }
-  void error(const YAML::Node& n, const std::string& key, const std::string& msg) {
-    diags.push_back({loc(n), key.empty() ? "" : "key '" + key + "'", msg});
-  }
-
-  bool check_map(const YAML::Node& n, const std::string& key, const std::string& what, const Keys& keys) {
-    if (!n.IsMap()) {
-      error(n, key,
-            fmt::format("expected {} (a mapping with keys {}), found {}", what, join(keys), kind_of(n)));
-      return false;
-    }
-    std::set<std::string> seen;
-    for (auto it = n.begin(); it != n.end(); ++it) {
-      const std::string k = it->first.IsScalar() ? it->first.Scalar() : std::string("?");
-      const std::string full = key.empty() ? k : key + "." + k;
-      if (!seen.insert(k).second) {
-        error(it->first, full, "appears twice; each key may appear once");
-        continue;
-      }
-      if (std::find(keys.begin(), keys.end(), k) != keys.end()) continue;
-      const std::string near = nearest_name(k, keys);
-      error(it->first, full,
-            near.empty()
-                ? fmt::format("unknown key '{}' (valid keys: {})", k, join(keys))
-                : fmt::format("unknown key '{}'; did you mean '{}'? (valid keys: {})", k, near, join(keys)));
-    }
-    return true;
-  }
-
-  std::optional<double> number(const YAML::Node& n, const std::string& key) {
-    if (!n.IsScalar()) {
-      error(n, key, fmt::format("expected a number, found {}", kind_of(n)));
-      return std::nullopt;
-    }
-    auto v = scalar_number(n.Scalar());
-    if (!v) error(n, key, fmt::format("'{}' is not a finite number", n.Scalar()));
-    return v;
-  }
-  std::optional<double> number_at_least(const YAML::Node& n, const std::string& key, double lo, bool strict) {
-    auto v = number(n, key);
-    if (v && (strict ? !(*v > lo) : !(*v >= lo))) {
-      error(n, key,
-            fmt::format("{:g} is out of range; expected a number {} {:g}", *v, strict ? ">" : ">=", lo));
-      return std::nullopt;
-    }
-    return v;
-  }
-  std::optional<std::string> text(const YAML::Node& n, const std::string& key) {
-    if (!n.IsScalar() || n.Scalar().empty()) {
-      error(n, key, fmt::format("expected a non-empty text, found {}", kind_of(n)));
-      return std::nullopt;
-    }
-    return n.Scalar();
-  }
-  std::vector<std::string> text_list(const YAML::Node& n, const std::string& key) {
-    std::vector<std::string> out;
-    if (n.IsScalar())
-      out.push_back(n.Scalar());
-    else if (!n.IsSequence() || n.size() == 0)
-      error(n, key, fmt::format("expected a non-empty list of names, found {}", kind_of(n)));
-    else
-      for (const auto& c : n)
-        if (auto s = text(c, key)) out.push_back(*s);
-    return out;
-  }
-  std::vector<double> number_list(const YAML::Node& n, const std::string& key, double lo, bool strict) {
-    std::vector<double> out;
-    if (!n.IsSequence() || n.size() == 0) {
-      error(n, key, fmt::format("expected a non-empty list of numbers, found {}", kind_of(n)));
-      return out;
-    }
-    for (const auto& c : n)
-      if (auto v = number_at_least(c, key, lo, strict)) out.push_back(*v);
-    return out;
-  }
-
-  std::vector<std::string> stages(const YAML::Node& n, const std::string& key) {
-    std::vector<std::string> names;
-    for (const auto& c : n.IsSequence() ? n : YAML::Node()) {
-      auto s = text(c, key);
-      if (!s) continue;
-      std::vector<std::string> valid;
-      bool found = false;
-      for (const auto& st : kStages) {
-        valid.push_back(st.name);
-        found = found || *s == st.name;
-      }
-      if (found) {
-        if (std::find(names.begin(), names.end(), *s) != names.end())
-          error(c, key, fmt::format("stage '{}' is listed twice", *s));
-        else
-          names.push_back(*s);
-      } else if (std::find(kLaterStages.begin(), kLaterStages.end(), *s) != kLaterStages.end()) {
-        error(c, key,
-              fmt::format("stage '{}' is not built in this version of sbrm (built: {})", *s, join(valid)));
-      } else {
-        const std::string near = nearest_name(*s, valid);
-        error(c, key,
-              fmt::format("unknown stage '{}'{}; expected some of {}", *s,
-                          near.empty() ? "" : fmt::format(" (did you mean '{}'?)", near), join(valid)));
-      }
-    }
-    if (!n.IsSequence() || n.size() == 0) {
-      error(n, key, fmt::format("expected a non-empty list of stages, found {}", kind_of(n)));
-      return names;
-    }
-    // In table order; a stage's prerequisite must be there too.
-    std::vector<std::string> ordered;
-    for (const auto& st : kStages)
-      if (std::find(names.begin(), names.end(), st.name) != names.end()) {
-        if (st.needs && std::find(names.begin(), names.end(), st.needs) == names.end())
-          error(n, key, fmt::format("stage '{}' needs stage '{}' as well", st.name, st.needs));
-        ordered.push_back(st.name);
-      }
-    return ordered;
-  }
-
-  std::vector<std::string> meshers(const YAML::Node& n, const std::string& key) {
-    auto s = text(n, key);
-    if (!s) return {};
-    std::vector<std::string> built(std::begin(kMeshers), std::end(kMeshers));
-    std::vector<std::string> all = built;
-    all.insert(all.end(), kLaterMeshers.begin(), kLaterMeshers.end());
-    if (*s == "both") {
-      for (const auto& m : all)
-        if (std::find(built.begin(), built.end(), m) == built.end()) {
-          error(
-              n, key,
-              fmt::format("mesher 'both' needs '{}', which is not built in this version of sbrm (built: {})",
-                          m, join(built)));
-          return {};
-        }
-      return all;
-    }
-    if (std::find(built.begin(), built.end(), *s) != built.end()) return {*s};
-    if (std::find(all.begin(), all.end(), *s) != all.end()) {
-      error(n, key,
-            fmt::format("mesher '{}' is not built in this version of sbrm (built: {})", *s, join(built)));
-      return {};
-    }
-    const std::string near = nearest_name(*s, all);
-    error(n, key,
-          fmt::format("unknown mesher '{}'{}; expected {} or both", *s,
-                      near.empty() ? "" : fmt::format(" (did you mean '{}'?)", near), join(all, ", ")));
-    return {};
-  }
-
-  void limits(const YAML::Node& n, const std::string& key, Limits& l) {
-    if (!check_map(n, key, "the limits of each run", {"time", "memory"})) return;
-    if (n["time"]) {
-      if (auto v = number_at_least(n["time"], key + ".time", 0, true)) l.time_s = *v;
-    }
-    if (n["memory"]) {
-      if (auto v = number_at_least(n["memory"], key + ".memory", 0, false)) l.memory_mb = *v;
-    }
-  }
-
-  // Keys shared by a models[] entry, the sweep and the top level (defaults for the others).
-  void common(const YAML::Node& n, const std::string& prefix, Entry& e) {
-    if (n["stages"]) e.stages = stages(n["stages"], prefix + "stages");
-    if (n["mesher"]) e.meshers = meshers(n["mesher"], prefix + "mesher");
-    if (n["limits"]) limits(n["limits"], prefix + "limits", e.limits);
-    if (n["keep"]) {
-      const auto k = text(n["keep"], prefix + "keep");
-      if (k && *k != "all" && *k != "reports")
-        error(n["keep"], prefix + "keep", fmt::format("'{}' is not all | reports", *k));
-      else if (k)
-        e.keep_reports_only = *k == "reports";
-    }
-  }
-
-  void model_keys(const YAML::Node& n, const std::string& prefix, const fs::path& base, Entry& e) {
-    e.node = n;
-    const YAML::Node m = n["model"];
-    if (!m.IsDefined() || m.IsNull()) {
-      error(n, prefix + "model",
-            "missing required key 'model' (the model file, relative to the manifest's folder)");
-    } else if (auto s = text(m, prefix + "model")) {
-      e.model = *s;
-      e.model_path = fs::path(*s).is_absolute() ? fs::path(*s) : base / *s;
-      if (!fs::is_regular_file(e.model_path))
-        error(m, prefix + "model",
-              fmt::format("cannot open the model file '{}' (resolved to '{}')", *s, e.model_path.string()));
-    }
-    if (n["name"])
-      if (auto s = text(n["name"], prefix + "name")) e.name = *s;
-    if (const YAML::Node s = n["set"]; s) {
-      if (!s.IsMap() || s.size() == 0)
-        error(s, prefix + "set",
-              fmt::format("expected a mapping of model keys (dotted, e.g. mesh.tetgen.time_limit) to "
-                          "values, found {}",
-                          kind_of(s)));
-      else
-        for (auto it = s.begin(); it != s.end(); ++it) {
-          const std::string k = it->first.Scalar();
-          if (k.empty() || k.front() == '.' || k.back() == '.' || has_empty_segment(k))
-            error(it->first, prefix + "set",
-                  fmt::format("'{}' is not a dotted model key such as mesh.target_edge_length", k));
-          else
-            e.set.emplace_back(k, it->second);
-        }
-    }
-  }
-
-  Manifest parse(const YAML::Node& root, const fs::path& base);
-
- private:
-  std::string file_;
-};
-
 // Applies a dotted-key override; returns the problem, or "".
 std::string apply_set(YAML::Node root, const std::string& key, const YAML::Node& value) {
   std::vector<std::string> parts;
@@ -371,7 +138,7 @@ std::string apply_set(YAML::Node root, const std::string& key, const YAML::Node&
       cur[parts[i]] = YAML::Node(YAML::NodeType::Map);
       next.reset(cur[parts[i]]);
     } else if (!next.IsMap()) {
-      return fmt::format("'{}' is not a mapping in the model (it is {})", path, kind_of(next));
+      return fmt::format("'{}' is not a mapping in the model (it is {})", path, yaml_kind(next));
     }
     cur.reset(next);
   }
@@ -379,21 +146,463 @@ std::string apply_set(YAML::Node root, const std::string& key, const YAML::Node&
   return {};
 }
 
+// The entry's model as YAML, into `model`; false (reported) when it is not a YAML mapping.
+bool load_model(const Entry& e, bool is_sweep, const std::string& original, YamlReader& r,
+                YAML::Node& model) {
+  try {
+    model = YAML::Load(original);
+  } catch (const YAML::Exception& ex) {
+    r.error(e.node["model"], is_sweep ? "sweep.model" : "model",
+            fmt::format("the model file '{}' is not valid YAML ({}), so it cannot be perturbed or overridden",
+                        e.model, ex.msg));
+    return false;
+  }
+  if (!model.IsMap()) {
+    r.error(e.node["model"], is_sweep ? "sweep.model" : "model",
+            fmt::format("the model file '{}' is not a YAML mapping, so it cannot be perturbed or overridden",
+                        e.model));
+    return false;
+  }
+  return true;
+}
+
+// The curves to move must be in the model, with interior points (control points, or the points of
+// a fit) of three numbers each; false when one is not (reported).
+bool check_perturbed_curves(const Entry& e, YAML::Node model, YamlReader& r) {
+  bool bad = false;
+  for (const Perturb& p : e.perturb) {
+    std::vector<std::string> names;
+    const YAML::Node curves = model["curves"];
+    if (curves.IsSequence())
+      for (const auto& c : curves)
+        if (c.IsMap() && c["name"].IsScalar()) names.push_back(c["name"].Scalar());
+    for (size_t k = 0; k < p.curves.size(); ++k) {
+      YAML::Node found;
+      if (curves.IsSequence())
+        for (auto c : curves)
+          if (c.IsMap() && c["name"].IsScalar() && c["name"].Scalar() == p.curves[k]) found.reset(c);
+      if (!found.IsDefined() || found.IsNull()) {
+        const std::string near = nearest_name(p.curves[k], names);
+        r.error(p.curve_nodes[k], "sweep.perturb.curves",
+                fmt::format("curve '{}' is not in the model '{}'{}", p.curves[k], e.model,
+                            near.empty() ? "" : fmt::format("; did you mean '{}'?", near)));
+        bad = true;
+        continue;
+      }
+      YAML::Node pts = found["control_points"];
+      if (!pts.IsDefined() && found["fit"].IsMap()) pts.reset(found["fit"]["points"]);
+      if (!pts.IsSequence() || pts.size() < 3) {
+        r.error(p.curve_nodes[k], "sweep.perturb.curves",
+                fmt::format(
+                    "curve '{}' has no interior control points (or fit points) to move: only its two ends, "
+                    "where it meets other curves, which stay fixed",
+                    p.curves[k]));
+        bad = true;
+        continue;
+      }
+      for (size_t i = 1; i + 1 < pts.size(); ++i)
+        for (int c : p.components)
+          if (!pts[i].IsSequence() || pts[i].size() != 3 || !pts[i][c].IsScalar() ||
+              !parse_fraction(pts[i][c].Scalar())) {
+            r.error(p.curve_nodes[k], "sweep.perturb.curves",
+                    fmt::format("curve '{}': point {} is not a list of three numbers, so it cannot be moved",
+                                p.curves[k], i));
+            bad = true;
+            break;
+          }
+    }
+  }
+  return !bad;
+}
+
+// The entry's `set` overrides applied to the model; false when one cannot be (reported).
+bool apply_sets(const Entry& e, YAML::Node model, YamlReader& r) {
+  bool bad = false;
+  for (const auto& [key, value] : e.set)
+    if (const std::string why = apply_set(model, key, value); !why.empty()) {
+      r.error(value, "set", fmt::format("cannot set '{}' in the model '{}': {}", key, e.model, why));
+      bad = true;
+    }
+  return !bad;
+}
+
+// Moves the interior points of the perturbed curves of m by amplitude * the variant's offsets.
+// The same random offsets for a variant at every amplitude, scaled: a variant's rows show the
+// amplitude at which it starts to fail.
+void move_points(YAML::Node m, const Entry& e, double amplitude, int variant) {
+  std::mt19937_64 g(splitmix64(e.seed * 0x100000001B3ull + static_cast<std::uint64_t>(variant)));
+  // Apply the moves to the clone through the same paths as in the original.
+  YAML::Node curves = m["curves"];
+  for (size_t pi = 0; pi < e.perturb.size(); ++pi)
+    for (const std::string& cname : e.perturb[pi].curves) {
+      YAML::Node found;
+      for (auto c : curves)
+        if (c.IsMap() && c["name"].IsScalar() && c["name"].Scalar() == cname) found.reset(c);
+      YAML::Node pts = found["control_points"];
+      if (!pts.IsDefined()) pts.reset(found["fit"]["points"]);
+      for (size_t i = 1; i + 1 < pts.size(); ++i)
+        for (int c : e.perturb[pi].components) {
+          YAML::Node x = pts[i][c];
+          const double moved = *parse_fraction(x.Scalar()) + amplitude * symmetric_unit(g);
+          x = fmt::format("{}", moved);
+        }
+    }
+}
+
+// The text of one run's model: the model cloned, moved (amplitude > 0), its mesh size set.
+std::string variant_text(const YAML::Node& model, const Entry& e, std::optional<double> amplitude,
+                         int variant, std::optional<double> mesh_size) {
+  YAML::Node m = YAML::Clone(model);
+  if (amplitude && *amplitude > 0) move_points(m, e, *amplitude, variant);
+  if (mesh_size) {
+    YAML::Node value(fmt::format("{}", *mesh_size));
+    apply_set(m, "mesh.target_edge_length", value);
+  }
+  flow_numeric_lists(m);
+  YAML::Emitter out;
+  out << m;
+  return "# Written by sbrm batch: a perturbed or overridden model (see ../../summary.json).\n"
+         "# Reproduce a failure with `sbrm check model.yaml` in this folder.\n" +
+         std::string(out.c_str()) + "\n";
+}
+
+// Appends the runs of an entry to man.runs (with their index and id); problems of its model are
+// reported to `reader`, and the entry then gives no run.
+void expand_entry(const Entry& e, bool is_sweep, YamlReader& reader, Manifest& man) {
+  const std::string original = read_text_file(e.model_path.string()).value_or("");
+  const std::string stem = e.name.empty() ? fs::path(e.model).stem().string() : e.name;
+  const bool needs_yaml = !e.set.empty() || !e.perturb.empty() || !e.mesh_sizes.empty();
+  YAML::Node model;
+  if (needs_yaml && !load_model(e, is_sweep, original, reader, model)) return;
+  const bool curves_ok = check_perturbed_curves(e, model, reader);
+  if (!apply_sets(e, model, reader) || !curves_ok) return;
+
+  // One run per (amplitude, variant, mesh size); an entry of `models` is one run.
+  const std::vector<double> amps = is_sweep && !e.amplitudes.empty() ? e.amplitudes : std::vector<double>{};
+  const std::vector<double> sizes = e.mesh_sizes;
+  const int nvar = amps.empty() ? 1 : e.variants;
+  const size_t na = std::max<size_t>(amps.size(), 1), ns = std::max<size_t>(sizes.size(), 1);
+  for (size_t a = 0; a < na; ++a)
+    for (int v = 0; v < nvar; ++v)
+      for (size_t s = 0; s < ns; ++s) {
+        RunSpec r;
+        r.model = e.model;
+        r.stages = e.stages;
+        r.meshers = e.meshers;
+        r.limits = e.limits;
+        r.keep_reports_only = e.keep_reports_only;
+        r.label = stem;
+        if (!amps.empty()) {
+          r.amplitude = amps[a];
+          r.variant = v;
+          r.label += fmt::format(" a={:g} v={}", amps[a], v);
+        }
+        if (!sizes.empty()) {
+          r.mesh_size = sizes[s];
+          r.label += fmt::format(" h={:g}", sizes[s]);
+        }
+        r.model_text = needs_yaml ? variant_text(model, e, r.amplitude, v, r.mesh_size) : original;
+        r.generated = needs_yaml;
+        r.index = man.runs.size();
+        r.id = run_id(r);
+        man.runs.push_back(std::move(r));
+      }
+}
+
+// The manifest reader: every message names the dotted key path ("key 'sweep.perturb[0].curves'").
+class ManifestParser : public YamlReader {
+ public:
+  explicit ManifestParser(std::string file) : YamlReader(std::move(file), Naming::KeyPaths) {}
+
+  Manifest parse(const YAML::Node& root, const fs::path& base);
+
+ private:
+  void read_models(const YAML::Node& models, const Entry& defaults, const fs::path& base,
+                   std::vector<Entry>& entries);
+  Entry read_sweep(const YAML::Node& sweep, const Entry& defaults, const fs::path& base);
+  void read_perturb(const YAML::Node& pert, std::vector<Perturb>& out);
+  void read_seed(const YAML::Node& n, const std::string& path, std::uint64_t& seed);
+  // Keys shared by a models[] entry, the sweep and the top level (defaults for the others).
+  void common(const YAML::Node& n, const std::string& path, Entry& e);
+  void model_keys(const YAML::Node& n, const std::string& path, const fs::path& base, Entry& e);
+  std::vector<std::string> stages(const YAML::Node& n, const std::string& key);
+  std::vector<std::string> meshers(const YAML::Node& n, const std::string& key);
+  void limits(const YAML::Node& n, const std::string& key, Limits& l);
+
+  std::optional<double> number_at_least(const YAML::Node& n, const std::string& key, double lo, bool strict);
+  std::vector<std::string> text_list(const YAML::Node& n, const std::string& key);
+  std::vector<double> number_list(const YAML::Node& n, const std::string& key, double lo, bool strict);
+};
+
+std::optional<double> ManifestParser::number_at_least(const YAML::Node& n, const std::string& key, double lo,
+                                                      bool strict) {
+  auto v = finite_number(n, key, "");
+  if (v && (strict ? !(*v > lo) : !(*v >= lo))) {
+    error(n, key,
+          fmt::format("{:g} is out of range; expected a number {} {:g}", *v, strict ? ">" : ">=", lo));
+    return std::nullopt;
+  }
+  return v;
+}
+
+std::vector<std::string> ManifestParser::text_list(const YAML::Node& n, const std::string& key) {
+  std::vector<std::string> out;
+  if (n.IsScalar())
+    out.push_back(n.Scalar());
+  else if (!n.IsSequence() || n.size() == 0)
+    error(n, key, fmt::format("expected a non-empty list of names, found {}", yaml_kind(n)));
+  else
+    for (const auto& c : n)
+      if (auto s = text(c, key, "")) out.push_back(*s);
+  return out;
+}
+
+std::vector<double> ManifestParser::number_list(const YAML::Node& n, const std::string& key, double lo,
+                                                bool strict) {
+  std::vector<double> out;
+  if (!n.IsSequence() || n.size() == 0) {
+    error(n, key, fmt::format("expected a non-empty list of numbers, found {}", yaml_kind(n)));
+    return out;
+  }
+  for (const auto& c : n)
+    if (auto v = number_at_least(c, key, lo, strict)) out.push_back(*v);
+  return out;
+}
+
+std::vector<std::string> ManifestParser::stages(const YAML::Node& n, const std::string& key) {
+  std::vector<std::string> names;
+  for (const auto& c : n.IsSequence() ? n : YAML::Node()) {
+    auto s = text(c, key, "");
+    if (!s) continue;
+    std::vector<std::string> valid;
+    bool found = false;
+    for (const auto& st : kStages) {
+      valid.push_back(st.name);
+      found = found || *s == st.name;
+    }
+    if (found) {
+      if (std::find(names.begin(), names.end(), *s) != names.end())
+        error(c, key, fmt::format("stage '{}' is listed twice", *s));
+      else
+        names.push_back(*s);
+    } else if (std::find(kLaterStages.begin(), kLaterStages.end(), *s) != kLaterStages.end()) {
+      error(c, key,
+            fmt::format("stage '{}' is not built in this version of sbrm (built: {})", *s, join(valid)));
+    } else {
+      const std::string near = nearest_name(*s, valid);
+      error(c, key,
+            fmt::format("unknown stage '{}'{}; expected some of {}", *s,
+                        near.empty() ? "" : fmt::format(" (did you mean '{}'?)", near), join(valid)));
+    }
+  }
+  if (!n.IsSequence() || n.size() == 0) {
+    error(n, key, fmt::format("expected a non-empty list of stages, found {}", yaml_kind(n)));
+    return names;
+  }
+  // In table order; a stage's prerequisite must be there too.
+  std::vector<std::string> ordered;
+  for (const auto& st : kStages)
+    if (std::find(names.begin(), names.end(), st.name) != names.end()) {
+      if (st.needs && std::find(names.begin(), names.end(), st.needs) == names.end())
+        error(n, key, fmt::format("stage '{}' needs stage '{}' as well", st.name, st.needs));
+      ordered.push_back(st.name);
+    }
+  return ordered;
+}
+
+std::vector<std::string> ManifestParser::meshers(const YAML::Node& n, const std::string& key) {
+  auto s = text(n, key, "");
+  if (!s) return {};
+  std::vector<std::string> built(std::begin(kMeshers), std::end(kMeshers));
+  std::vector<std::string> all = built;
+  all.insert(all.end(), kLaterMeshers.begin(), kLaterMeshers.end());
+  if (*s == "both") {
+    for (const auto& m : all)
+      if (std::find(built.begin(), built.end(), m) == built.end()) {
+        error(n, key,
+              fmt::format("mesher 'both' needs '{}', which is not built in this version of sbrm (built: {})",
+                          m, join(built)));
+        return {};
+      }
+    return all;
+  }
+  if (std::find(built.begin(), built.end(), *s) != built.end()) return {*s};
+  if (std::find(all.begin(), all.end(), *s) != all.end()) {
+    error(n, key,
+          fmt::format("mesher '{}' is not built in this version of sbrm (built: {})", *s, join(built)));
+    return {};
+  }
+  const std::string near = nearest_name(*s, all);
+  error(n, key,
+        fmt::format("unknown mesher '{}'{}; expected {} or both", *s,
+                    near.empty() ? "" : fmt::format(" (did you mean '{}'?)", near), join(all, ", ")));
+  return {};
+}
+
+void ManifestParser::limits(const YAML::Node& n, const std::string& key, Limits& l) {
+  if (!check_map(n, key, "the limits of each run", {"time", "memory"})) return;
+  if (n["time"]) {
+    if (auto v = number_at_least(n["time"], key_path(key, "time"), 0, true)) l.time_s = *v;
+  }
+  if (n["memory"]) {
+    if (auto v = number_at_least(n["memory"], key_path(key, "memory"), 0, false)) l.memory_mb = *v;
+  }
+}
+
+void ManifestParser::common(const YAML::Node& n, const std::string& path, Entry& e) {
+  if (n["stages"]) e.stages = stages(n["stages"], key_path(path, "stages"));
+  if (n["mesher"]) e.meshers = meshers(n["mesher"], key_path(path, "mesher"));
+  if (n["limits"]) limits(n["limits"], key_path(path, "limits"), e.limits);
+  if (n["keep"]) {
+    const std::string key = key_path(path, "keep");
+    const auto k = text(n["keep"], key, "");
+    if (k && *k != "all" && *k != "reports")
+      error(n["keep"], key, fmt::format("'{}' is not all | reports", *k));
+    else if (k)
+      e.keep_reports_only = *k == "reports";
+  }
+}
+
+void ManifestParser::model_keys(const YAML::Node& n, const std::string& path, const fs::path& base,
+                                Entry& e) {
+  e.node = n;
+  const YAML::Node m = need(n, "model", path, "the model file, relative to the manifest's folder");
+  if (m.IsDefined() && !m.IsNull())
+    if (auto s = text(m, key_path(path, "model"), "")) {
+      e.model = *s;
+      e.model_path = fs::path(*s).is_absolute() ? fs::path(*s) : base / *s;
+      if (!fs::is_regular_file(e.model_path))
+        error(m, key_path(path, "model"),
+              fmt::format("cannot open the model file '{}' (resolved to '{}')", *s, e.model_path.string()));
+    }
+  if (n["name"])
+    if (auto s = text(n["name"], key_path(path, "name"), "")) e.name = *s;
+  if (const YAML::Node s = n["set"]; s) {
+    const std::string key = key_path(path, "set");
+    if (!s.IsMap() || s.size() == 0)
+      error(s, key,
+            fmt::format("expected a mapping of model keys (dotted, e.g. mesh.tetgen.time_limit) to "
+                        "values, found {}",
+                        yaml_kind(s)));
+    else
+      for (auto it = s.begin(); it != s.end(); ++it) {
+        const std::string k = it->first.Scalar();
+        if (k.empty() || k.front() == '.' || k.back() == '.' || has_empty_segment(k))
+          error(it->first, key,
+                fmt::format("'{}' is not a dotted model key such as mesh.target_edge_length", k));
+        else
+          e.set.emplace_back(k, it->second);
+      }
+  }
+}
+
+void ManifestParser::read_seed(const YAML::Node& n, const std::string& path, std::uint64_t& seed) {
+  if (n["seed"])
+    if (auto v = number_at_least(n["seed"], key_path(path, "seed"), 0, false))
+      seed = static_cast<std::uint64_t>(*v);
+}
+
+void ManifestParser::read_models(const YAML::Node& models, const Entry& defaults, const fs::path& base,
+                                 std::vector<Entry>& entries) {
+  if (!models.IsSequence() || models.size() == 0) {
+    error(models, "models",
+          fmt::format("expected a non-empty list of model entries, found {}", yaml_kind(models)));
+    return;
+  }
+  for (size_t i = 0; i < models.size(); ++i) {
+    const YAML::Node n = models[i];
+    const std::string path = fmt::format("models[{}]", i);
+    Entry e = defaults;
+    if (n.IsScalar()) {  // a bare file name
+      YAML::Node m;
+      m["model"] = n;
+      model_keys(m, path, base, e);
+      e.node = n;
+    } else if (check_map(n, path, "a model entry",
+                         {"model", "name", "set", "stages", "mesher", "limits", "keep"})) {
+      model_keys(n, path, base, e);
+      common(n, path, e);
+    }
+    entries.push_back(std::move(e));
+  }
+}
+
+Entry ManifestParser::read_sweep(const YAML::Node& sweep, const Entry& defaults, const fs::path& base) {
+  Entry e = defaults;
+  model_keys(sweep, "sweep", base, e);
+  common(sweep, "sweep", e);
+  read_seed(sweep, "sweep", e.seed);
+  if (sweep["variants"]) {
+    auto v = number_at_least(sweep["variants"], "sweep.variants", 1, false);
+    if (v && *v != std::floor(*v)) error(sweep["variants"], "sweep.variants", "expected a whole number >= 1");
+    if (v) e.variants = static_cast<int>(*v);
+  }
+  if (sweep["mesh_sizes"]) e.mesh_sizes = number_list(sweep["mesh_sizes"], "sweep.mesh_sizes", 0, true);
+  if (const YAML::Node pert = sweep["perturb"]; pert) read_perturb(pert, e.perturb);
+  if (!sweep["amplitudes"]) {
+    if (!e.perturb.empty())
+      error(sweep, "sweep.amplitudes", "missing required key 'amplitudes' (a list of amplitudes in metres)");
+  } else {
+    e.amplitudes = number_list(sweep["amplitudes"], "sweep.amplitudes", 0, false);
+    if (e.perturb.empty())
+      error(sweep["amplitudes"], "sweep.amplitudes", "amplitudes need 'perturb' (which curves move)");
+  }
+  return e;
+}
+
+void ManifestParser::read_perturb(const YAML::Node& pert, std::vector<Perturb>& out) {
+  if (!pert.IsSequence() || pert.size() == 0) {
+    error(pert, "sweep.perturb",
+          fmt::format("expected a list of {{curves: [...], components: [x, y, z]}}, found {}",
+                      yaml_kind(pert)));
+    return;
+  }
+  for (size_t i = 0; i < pert.size(); ++i) {
+    const std::string key = fmt::format("sweep.perturb[{}]", i);
+    if (!check_map(pert[i], key, "a perturbation", {"curves", "components"})) continue;
+    Perturb p;
+    const YAML::Node cs = pert[i]["curves"];
+    if (!cs)
+      error(pert[i], key + ".curves", "missing required key 'curves' (the names of the curves to move)");
+    else if (!cs.IsSequence() || cs.size() == 0)
+      error(cs, key + ".curves",
+            fmt::format("expected a non-empty list of curve names, found {}", yaml_kind(cs)));
+    else
+      for (const auto& c : cs)
+        if (auto s = text(c, key + ".curves", "")) {
+          p.curves.push_back(*s);
+          p.curve_nodes.push_back(c);
+        }
+    if (const YAML::Node comp = pert[i]["components"]; comp) {
+      for (const auto& s : text_list(comp, key + ".components")) {
+        const int c = s == "x" ? 0 : s == "y" ? 1 : s == "z" ? 2 : -1;
+        if (c < 0)
+          error(comp, key + ".components",
+                fmt::format("'{}' is not a component; expected some of x, y, z", s));
+        else if (std::find(p.components.begin(), p.components.end(), c) == p.components.end())
+          p.components.push_back(c);
+      }
+    } else {
+      p.components = {0, 1, 2};
+    }
+    std::sort(p.components.begin(), p.components.end());
+    out.push_back(std::move(p));
+  }
+}
+
 Manifest ManifestParser::parse(const YAML::Node& root, const fs::path& base) {
   Manifest man;
-  man.file = file_;
+  man.file = file();
   if (!check_map(root, "", "a batch manifest",
                  {"name", "description", "stages", "mesher", "limits", "keep", "seed", "models", "sweep"}))
     return man;
   if (root["name"])
-    if (auto s = text(root["name"], "name")) man.name = *s;
+    if (auto s = text(root["name"], "name", "")) man.name = *s;
   Entry defaults;
   defaults.stages = {"check", "mesh"};
   defaults.meshers = {"tetgen"};
   common(root, "", defaults);
-  if (root["seed"])
-    if (auto v = number_at_least(root["seed"], "seed", 0, false))
-      defaults.seed = static_cast<std::uint64_t>(*v);
+  read_seed(root, "", defaults.seed);
 
   std::vector<Entry> entries;
   const YAML::Node models = root["models"], sweep = root["sweep"];
@@ -401,248 +610,17 @@ Manifest ManifestParser::parse(const YAML::Node& root, const fs::path& base) {
     error(root, "",
           "expected 'models' (a list of model entries), 'sweep' (one model and its "
           "perturbations) or both");
-  if (models) {
-    if (!models.IsSequence() || models.size() == 0) {
-      error(models, "models",
-            fmt::format("expected a non-empty list of model entries, found {}", kind_of(models)));
-    } else {
-      for (size_t i = 0; i < models.size(); ++i) {
-        const YAML::Node n = models[i];
-        const std::string prefix = fmt::format("models[{}].", i);
-        Entry e = defaults;
-        if (n.IsScalar()) {  // a bare file name
-          YAML::Node m;
-          m["model"] = n;
-          model_keys(m, prefix, base, e);
-          e.node = n;
-        } else if (check_map(n, fmt::format("models[{}]", i), "a model entry",
-                             {"model", "name", "set", "stages", "mesher", "limits", "keep"})) {
-          model_keys(n, prefix, base, e);
-          common(n, prefix, e);
-        }
-        entries.push_back(std::move(e));
-      }
-    }
-  }
+  if (models) read_models(models, defaults, base, entries);
   if (sweep && check_map(sweep, "sweep", "a sweep",
                          {"model", "name", "set", "stages", "mesher", "limits", "keep", "perturb",
                           "amplitudes", "variants", "mesh_sizes", "seed"})) {
     man.has_sweep = true;
-    Entry e = defaults;
-    model_keys(sweep, "sweep.", base, e);
-    common(sweep, "sweep.", e);
-    if (sweep["seed"])
-      if (auto v = number_at_least(sweep["seed"], "sweep.seed", 0, false))
-        e.seed = static_cast<std::uint64_t>(*v);
-    if (sweep["variants"]) {
-      auto v = number_at_least(sweep["variants"], "sweep.variants", 1, false);
-      if (v && *v != std::floor(*v))
-        error(sweep["variants"], "sweep.variants", "expected a whole number >= 1");
-      if (v) e.variants = static_cast<int>(*v);
-    }
-    if (sweep["mesh_sizes"]) e.mesh_sizes = number_list(sweep["mesh_sizes"], "sweep.mesh_sizes", 0, true);
-    const YAML::Node pert = sweep["perturb"];
-    if (pert) {
-      if (!pert.IsSequence() || pert.size() == 0) {
-        error(pert, "sweep.perturb",
-              fmt::format("expected a list of {{curves: [...], components: [x, y, z]}}, found {}",
-                          kind_of(pert)));
-      } else {
-        for (size_t i = 0; i < pert.size(); ++i) {
-          const std::string key = fmt::format("sweep.perturb[{}]", i);
-          if (!check_map(pert[i], key, "a perturbation", {"curves", "components"})) continue;
-          Perturb p;
-          const YAML::Node cs = pert[i]["curves"];
-          if (!cs)
-            error(pert[i], key + ".curves",
-                  "missing required key 'curves' (the names of the curves to move)");
-          else if (!cs.IsSequence() || cs.size() == 0)
-            error(cs, key + ".curves",
-                  fmt::format("expected a non-empty list of curve names, found {}", kind_of(cs)));
-          else
-            for (const auto& c : cs)
-              if (auto s = text(c, key + ".curves")) {
-                p.curves.push_back(*s);
-                p.curve_nodes.push_back(c);
-              }
-          if (const YAML::Node comp = pert[i]["components"]; comp) {
-            for (const auto& s : text_list(comp, key + ".components")) {
-              const int c = s == "x" ? 0 : s == "y" ? 1 : s == "z" ? 2 : -1;
-              if (c < 0)
-                error(comp, key + ".components",
-                      fmt::format("'{}' is not a component; expected some of x, y, z", s));
-              else if (std::find(p.components.begin(), p.components.end(), c) == p.components.end())
-                p.components.push_back(c);
-            }
-          } else {
-            p.components = {0, 1, 2};
-          }
-          std::sort(p.components.begin(), p.components.end());
-          e.perturb.push_back(std::move(p));
-        }
-      }
-    }
-    if (!sweep["amplitudes"]) {
-      if (!e.perturb.empty())
-        error(sweep, "sweep.amplitudes",
-              "missing required key 'amplitudes' (a list of amplitudes in metres)");
-    } else {
-      e.amplitudes = number_list(sweep["amplitudes"], "sweep.amplitudes", 0, false);
-      if (e.perturb.empty())
-        error(sweep["amplitudes"], "sweep.amplitudes", "amplitudes need 'perturb' (which curves move)");
-    }
-    entries.push_back(std::move(e));
+    entries.push_back(read_sweep(sweep, defaults, base));
   }
-  if (!diags.empty()) return man;
+  if (!diagnostics().empty()) return man;
 
-  // Expand the entries into runs.
-  for (size_t ei = 0; ei < entries.size(); ++ei) {
-    Entry& e = entries[ei];
-    const bool is_sweep = man.has_sweep && ei + 1 == entries.size();
-    std::ifstream in(e.model_path, std::ios::binary);
-    std::ostringstream bytes;
-    bytes << in.rdbuf();
-    const std::string original = bytes.str();
-    const std::string stem = e.name.empty() ? fs::path(e.model).stem().string() : e.name;
-    const bool needs_yaml = !e.set.empty() || !e.perturb.empty() || !e.mesh_sizes.empty();
-    YAML::Node model;
-    if (needs_yaml) {
-      try {
-        model = YAML::Load(original);
-      } catch (const YAML::Exception& ex) {
-        error(
-            e.node["model"], is_sweep ? "sweep.model" : "model",
-            fmt::format("the model file '{}' is not valid YAML ({}), so it cannot be perturbed or overridden",
-                        e.model, ex.msg));
-        continue;
-      }
-      if (!model.IsMap()) {
-        error(
-            e.node["model"], is_sweep ? "sweep.model" : "model",
-            fmt::format("the model file '{}' is not a YAML mapping, so it cannot be perturbed or overridden",
-                        e.model));
-        continue;
-      }
-    }
-    // The curves to move must be in the model, with interior points (control points, or the
-    // points of a fit) of three numbers each.
-    bool bad = false;
-    for (const Perturb& p : e.perturb) {
-      std::vector<std::string> names;
-      const YAML::Node curves = model["curves"];
-      if (curves.IsSequence())
-        for (const auto& c : curves)
-          if (c.IsMap() && c["name"].IsScalar()) names.push_back(c["name"].Scalar());
-      for (size_t k = 0; k < p.curves.size(); ++k) {
-        YAML::Node found;
-        if (curves.IsSequence())
-          for (auto c : curves)
-            if (c.IsMap() && c["name"].IsScalar() && c["name"].Scalar() == p.curves[k]) found.reset(c);
-        if (!found.IsDefined() || found.IsNull()) {
-          const std::string near = nearest_name(p.curves[k], names);
-          error(p.curve_nodes[k], "sweep.perturb.curves",
-                fmt::format("curve '{}' is not in the model '{}'{}", p.curves[k], e.model,
-                            near.empty() ? "" : fmt::format("; did you mean '{}'?", near)));
-          bad = true;
-          continue;
-        }
-        YAML::Node pts = found["control_points"];
-        if (!pts.IsDefined() && found["fit"].IsMap()) pts.reset(found["fit"]["points"]);
-        if (!pts.IsSequence() || pts.size() < 3) {
-          error(p.curve_nodes[k], "sweep.perturb.curves",
-                fmt::format(
-                    "curve '{}' has no interior control points (or fit points) to move: only its two ends, "
-                    "where it meets other curves, which stay fixed",
-                    p.curves[k]));
-          bad = true;
-          continue;
-        }
-        for (size_t i = 1; i + 1 < pts.size(); ++i)
-          for (int c : p.components)
-            if (!pts[i].IsSequence() || pts[i].size() != 3 || !pts[i][c].IsScalar() ||
-                !scalar_number(pts[i][c].Scalar())) {
-              error(p.curve_nodes[k], "sweep.perturb.curves",
-                    fmt::format("curve '{}': point {} is not a list of three numbers, so it cannot be moved",
-                                p.curves[k], i));
-              bad = true;
-              break;
-            }
-      }
-    }
-    for (const auto& [key, value] : e.set)
-      if (const std::string why = apply_set(model, key, value); !why.empty()) {
-        error(value, "set", fmt::format("cannot set '{}' in the model '{}': {}", key, e.model, why));
-        bad = true;
-      }
-    if (bad) continue;
-
-    // One run per (amplitude, variant, mesh size); an entry of `models` is one run.
-    const std::vector<double> amps = is_sweep && !e.amplitudes.empty() ? e.amplitudes : std::vector<double>{};
-    const std::vector<double> sizes = e.mesh_sizes;
-    const int nvar = amps.empty() ? 1 : e.variants;
-    const size_t na = std::max<size_t>(amps.size(), 1), ns = std::max<size_t>(sizes.size(), 1);
-    for (size_t a = 0; a < na; ++a)
-      for (int v = 0; v < nvar; ++v)
-        for (size_t s = 0; s < ns; ++s) {
-          RunSpec r;
-          r.model = e.model;
-          r.stages = e.stages;
-          r.meshers = e.meshers;
-          r.limits = e.limits;
-          r.keep_reports_only = e.keep_reports_only;
-          r.label = stem;
-          if (!amps.empty()) {
-            r.amplitude = amps[a];
-            r.variant = v;
-            r.label += fmt::format(" a={:g} v={}", amps[a], v);
-          }
-          if (!sizes.empty()) {
-            r.mesh_size = sizes[s];
-            r.label += fmt::format(" h={:g}", sizes[s]);
-          }
-          if (!needs_yaml) {
-            r.model_text = original;
-          } else {
-            YAML::Node m = YAML::Clone(model);
-            if (!amps.empty() && amps[a] > 0) {
-              // The same random offsets for a variant at every amplitude, scaled: a variant's
-              // rows show the amplitude at which it starts to fail.
-              std::mt19937_64 g(splitmix64(e.seed * 0x100000001B3ull + static_cast<std::uint64_t>(v)));
-              // Apply the moves to the clone through the same paths as in the original.
-              YAML::Node curves = m["curves"];
-              for (size_t pi = 0; pi < e.perturb.size(); ++pi)
-                for (const std::string& cname : e.perturb[pi].curves) {
-                  YAML::Node found;
-                  for (auto c : curves)
-                    if (c.IsMap() && c["name"].IsScalar() && c["name"].Scalar() == cname) found.reset(c);
-                  YAML::Node pts = found["control_points"];
-                  if (!pts.IsDefined()) pts.reset(found["fit"]["points"]);
-                  for (size_t i = 1; i + 1 < pts.size(); ++i)
-                    for (int c : e.perturb[pi].components) {
-                      YAML::Node x = pts[i][c];
-                      const double moved = *scalar_number(x.Scalar()) + amps[a] * symmetric_unit(g);
-                      x = fmt::format("{}", moved);
-                    }
-                }
-            }
-            if (!sizes.empty()) {
-              YAML::Node value(fmt::format("{}", sizes[s]));
-              apply_set(m, "mesh.target_edge_length", value);
-            }
-            flow_numeric_lists(m);
-            YAML::Emitter out;
-            out << m;
-            r.model_text =
-                "# Written by sbrm batch: a perturbed or overridden model (see ../../summary.json).\n"
-                "# Reproduce a failure with `sbrm check model.yaml` in this folder.\n" +
-                std::string(out.c_str()) + "\n";
-            r.generated = true;
-          }
-          r.index = man.runs.size();
-          r.id = run_id(r);
-          man.runs.push_back(std::move(r));
-        }
-  }
+  for (size_t ei = 0; ei < entries.size(); ++ei)
+    expand_entry(entries[ei], man.has_sweep && ei + 1 == entries.size(), *this, man);
   std::set<std::string> seen;
   for (size_t i = 0; i < man.runs.size(); ++i)
     if (seen.insert(man.runs[i].id).second) man.distinct.push_back(i);
@@ -677,35 +655,23 @@ std::string run_id(const RunSpec& r) {
 }
 
 Manifest read_manifest(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
+  const std::optional<std::string> text = read_text_file(path);
+  if (!text)
     throw InvalidInput({{{path, 0, 0}, "", "cannot open the manifest (does it exist and is it readable?)"}});
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  const std::string text = ss.str();
-  if (text.find_first_not_of(" \t\r\n") == std::string::npos)
+  if (text->find_first_not_of(" \t\r\n") == std::string::npos)
     throw InvalidInput({{{path, 0, 0},
                          "",
                          "the manifest is empty; expected a YAML mapping with 'models' or 'sweep' "
                          "(see data/README.md, Batch manifests)"}});
   YAML::Node root;
   try {
-    root = YAML::Load(text);
+    root = YAML::Load(*text);
   } catch (const YAML::Exception& e) {
-    throw InvalidInput({{{path, e.mark.line + 1, e.mark.column + 1},
-                         "",
-                         fmt::format("the manifest is not valid YAML: {}", e.msg)}});
+    throw InvalidInput(
+        {{yaml_location(path, e.mark), "", fmt::format("the manifest is not valid YAML: {}", e.msg)}});
   }
-  ManifestParser p(path);
-  Manifest m;
-  try {
-    m = p.parse(root, fs::path(path).parent_path());
-  } catch (const YAML::Exception& e) {
-    p.diags.push_back(
-        {{path, e.mark.line + 1, e.mark.column + 1}, "", fmt::format("unreadable entry: {}", e.msg)});
-  }
-  if (!p.diags.empty()) throw InvalidInput(std::move(p.diags));
-  return m;
+  ManifestParser reader(path);
+  return reader.run([&] { return reader.parse(root, fs::path(path).parent_path()); });
 }
 
 }  // namespace sbrm::app::batch
