@@ -1,5 +1,5 @@
 # sbrm batch's manifest, workers and summaries: a library of their own so that tests link them.
-add_library(sbrm_batch STATIC batch_manifest.cpp batch_worker.cpp batch_summary.cpp)
+add_library(sbrm_batch STATIC batch_manifest.cpp batch_sweep.cpp batch_worker.cpp batch_summary.cpp)
 target_include_directories(sbrm_batch PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sbrm_batch PUBLIC sbrm::core sbrm::meshing nlohmann_json::nlohmann_json PRIVATE yaml-cpp fmt::fmt
                       sbrm_warnings)
