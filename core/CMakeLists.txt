@@ -4,6 +4,7 @@ add_library(sbrm_core
   nurbs_fit.cpp
   coons_patch.cpp
   model.cpp
+  box_sides.cpp
   model_parser.cpp
   model_parser_curves.cpp
   model_parser_patches.cpp

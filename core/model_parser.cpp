@@ -9,6 +9,8 @@
 
 #include <algorithm>
 
+#include "core/box_sides.hpp"
+
 namespace sbrm {
 namespace detail {
 
@@ -67,21 +69,22 @@ void ModelReader::read_box(const YAML::Node& n, Model& m) {
   }
 }
 
-// Boundary surfaces named by the simulation options must exist.
+// Boundary surfaces named by the simulation options must exist: a side of the box or a patch.
 void ModelReader::check_boundary_surfaces(const YAML::Node& root, const Model& m) {
-  std::vector<std::string> surfaces = {"side_xmin", "side_xmax", "side_ymin", "side_ymax"};
+  const std::vector<std::string> sides(kSideNames.begin(), kSideNames.end());
+  std::vector<std::string> surfaces = sides;
   for (const auto& p : m.patches) surfaces.push_back(p.name);
   for (const char* key : {"inflow", "outlet"}) {
     const YAML::Node b = root["simulation"].IsDefined() ? root["simulation"][key] : YAML::Node();
     const std::string& name =
         std::string(key) == "inflow" ? m.simulation.inflow_surface : m.simulation.outlet_surface;
-    if (name.empty() || std::find(surfaces.begin(), surfaces.end(), name) != surfaces.end()) continue;
+    if (name.empty() || side_index(name) ||
+        std::any_of(m.patches.begin(), m.patches.end(), [&](const PatchDef& p) { return p.name == name; }))
+      continue;
     const std::string near = nearest_name(name, surfaces);
-    error(
-        b["surface"], "simulation options",
-        fmt::format("{} surface '{}' does not exist{}; expected a patch name or one of side_xmin, side_xmax, "
-                    "side_ymin, side_ymax",
-                    key, name, near.empty() ? "" : fmt::format(" (did you mean '{}'?)", near)));
+    error(b["surface"], "simulation options",
+          fmt::format("{} surface '{}' does not exist{}; expected a patch name or one of {}", key, name,
+                      near.empty() ? "" : fmt::format(" (did you mean '{}'?)", near), join(sides)));
   }
 }
 

@@ -8,14 +8,10 @@
 #include <map>
 #include <unordered_map>
 
+#include "core/box_sides.hpp"
 #include "meshing/cdt2.hpp"
 
 namespace sbrm {
-
-const char* side_name(int side) {
-  static const char* n[4] = {"side_xmin", "side_xmax", "side_ymin", "side_ymax"};
-  return n[side];
-}
 
 namespace {
 
