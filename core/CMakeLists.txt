@@ -4,7 +4,12 @@ add_library(sbrm_core
   nurbs_fit.cpp
   coons_patch.cpp
   model.cpp
+  box_sides.cpp
   model_parser.cpp
+  model_parser_curves.cpp
+  model_parser_patches.cpp
+  model_parser_regions_wells.cpp
+  model_parser_options.cpp
   histogram.cpp
   tet_mesh.cpp
   quality.cpp
@@ -12,6 +17,7 @@ add_library(sbrm_core
   io/vtu_writer.cpp
   io/tet_mesh_writers.cpp
   io/tet_mesh_readers.cpp
+  io/yaml_reader.cpp
 )
 add_library(sbrm::core ALIAS sbrm_core)
 target_include_directories(sbrm_core PUBLIC ${PROJECT_SOURCE_DIR})
