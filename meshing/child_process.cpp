@@ -45,7 +45,7 @@ std::vector<T> receive_array(PipeReader& r, std::int64_t n, const char* what, in
   SBRM_CHECK(n >= 0 && static_cast<std::size_t>(n) <= (r.s.size() - r.pos) / (sizeof(T) * per_item),
              "malformed message from the mesher process: " << n << " " << what);
   std::vector<T> v(static_cast<std::size_t>(n) * per_item);
-  r.bytes(v.data(), v.size() * sizeof(T));
+  if (!v.empty()) r.bytes(v.data(), v.size() * sizeof(T));  // an empty vector's data() may be null: no memcpy
   return v;
 }
 
