@@ -174,6 +174,20 @@ void print_mesh_summary(const std::string& path, const std::string& out_dir, Mes
       m.wells.size(), ms.wells.extra_points.size(), ms.wells.crossings, m.well_spacing());
   std::cout << fmt::format("  {:<9} {}: {} nodes, {} tets in {:.2f} s (peak {:.0f} MiB)\n", label(run.mesher),
                            run.options, tm.points.size(), tm.tets.size(), run.seconds, run.peak_rss_mb);
+  if (ms.mesher_mesh) {
+    const ImproveStats& is = ms.improve;
+    std::cout << fmt::format(
+        "  improve   {} passes in {:.2f} s: {} face flips, {} edge removals, {} interior and {} facet "
+        "vertices "
+        "moved; {} -> {} tets\n",
+        is.passes, is.seconds, is.flips23, is.edge_removals, is.smoothed, is.facet_smoothed, is.tets_before,
+        is.tets_after);
+    const MeshQuality b = measure_quality(*ms.mesher_mesh);
+    std::cout << fmt::format(
+        "  before    aspect ratio max {:.3g}, {:.2f}% above 6; dihedral {:.2f}..{:.2f} deg (the mesher's "
+        "mesh)\n",
+        b.aspect_max, 100 * b.fraction_aspect_above_6, b.dihedral_min, b.dihedral_max);
+  }
   if (!a.fidelity.empty())
     std::cout << fmt::format(
         "  fidelity  worst symmetric Hausdorff distance {:.3g} m (facet_distance {:.3g} m)\n",

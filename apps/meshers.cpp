@@ -91,6 +91,25 @@ MesherRun run_cgal(const Model&, const Plc&, const PlacedWells&, const CgalMeshO
 }
 #endif
 
+static void improve_stage(MeshStage& ms, const Model& m, nlohmann::ordered_json& timings) {
+  // TetGen returns the PLC's points, then the well nodes, in their input order, then its own.
+  const size_t num_fixed = ms.plc.points.size() + ms.wells.extra_points.size();
+  ms.mesher_mesh = ms.run.mesh;
+  ms.improve = improve_mesh(ms.run.mesh, std::vector<char>(num_fixed, 1), m.mesh.improve);
+  timings["improve_s"] = ms.improve.seconds;
+  const auto t0 = Clock::now();
+  const std::vector<std::string> broken = improvement_kept(*ms.mesher_mesh, ms.run.mesh, num_fixed);
+  timings["improve_check_s"] = seconds_since(t0);
+  if (!broken.empty()) {
+    std::string msg =
+        "the mesh improvement stage broke the mesh (a bug in sbrm: please report the model; "
+        "mesh.improve: false meshes without it):";
+    for (const auto& b : broken) msg += "\n  " + b;
+    throw MeshingFailed(msg, FailureKind::BadMesh);
+  }
+  check_invariants(ms.run.mesh);
+}
+
 MeshStage mesh_stage(const Model& m, const SurfaceStages& st, Mesher mesher,
                      nlohmann::ordered_json& timings) {
   MeshStage ms;
@@ -105,6 +124,7 @@ MeshStage mesh_stage(const Model& m, const SurfaceStages& st, Mesher mesher,
   timings["mesher_s"] = ms.run.seconds;
   timings[std::string(to_string(mesher)) + "_s"] = ms.run.seconds;
   check_invariants(ms.run.mesh);
+  if (mesher == Mesher::TetGen && m.mesh.improve.enabled) improve_stage(ms, m, timings);
   return ms;
 }
 

@@ -14,6 +14,7 @@
 #include "core/quality.hpp"
 #include "core/tet_mesh.hpp"
 #include "meshing/conformity.hpp"
+#include "meshing/mesh_improve.hpp"
 #include "meshing/plc.hpp"
 #include "meshing/surface_fidelity.hpp"
 #include "meshing/wells.hpp"
@@ -56,7 +57,9 @@ MesherRun run_cgal(const Model& m, const Plc& plc, const PlacedWells& wells,
 struct MeshStage {
   Plc plc;  ///< the PLC the mesh conforms to (TetGen's: with the well crossings)
   PlacedWells wells;
-  MesherRun run;
+  MesherRun run;                       ///< the mesh that is written: the improved one where the stage ran
+  std::optional<TetMesh> mesher_mesh;  ///< the mesher's own mesh, when the improvement stage ran
+  ImproveStats improve;
 };
 MeshStage mesh_stage(const Model& m, const SurfaceStages& st, Mesher mesher, nlohmann::ordered_json& timings);
 

@@ -33,6 +33,17 @@ struct CgalMeshOptions {
   bool parallel = false;  ///< TBB parallel meshing where built (the result then varies between runs)
 };
 
+/// The improvement stage after the mesher (meshing/mesh_improve.hpp): model file mesh.improve,
+/// either true/false or a mapping of these keys.
+struct ImproveOptions {
+  bool enabled = true;
+  int max_passes = 8;           ///< rounds of flips and smoothing; stops earlier when a round gains nothing
+  double aspect_work = 3.0;     ///< tets with a larger aspect ratio (TetGen's) are worked on (> 1.2247)
+  bool flips = true;            ///< face and edge flips
+  bool smoothing = true;        ///< vertices inside a region move
+  bool facet_smoothing = true;  ///< Steiner vertices inside coordinate-plane facets move within them
+};
+
 struct MeshOptions {
   double target_edge_length = 0;  ///< [m]; 0 = automatic (1/20 of the longest box side)
   double tolerance = 1e-3;        ///< points closer than this are the same point [m]
@@ -42,6 +53,7 @@ struct MeshOptions {
   double well_spacing = 0;   ///< node spacing along wells [m]; 0 = target edge length / 2
   double well_size = 0;      ///< target edge length at the wells [m]; 0 = the well spacing
   double well_growth = 0.5;  ///< growth of the target edge length per metre away from a well [-]
+  ImproveOptions improve;
 };
 
 }  // namespace sbrm

@@ -76,6 +76,7 @@ class ModelReader : public YamlReader {
   void read_mesh(const YAML::Node& n, MeshOptions& o);
   bool read_tetgen(const YAML::Node& t, TetgenMeshOptions& o);
   void read_cgal(const YAML::Node& c, CgalMeshOptions& o);
+  void read_improve(const YAML::Node& mesh, ImproveOptions& o);
   void read_simulation(const YAML::Node& n, SimulationOptions& s);
   void read_boundaries(const YAML::Node& n, const std::string& obj, SimulationOptions& s);
 

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+
 #include "core/model_parser.hpp"
 
 namespace sbrm::detail {
@@ -10,7 +12,7 @@ void ModelReader::read_mesh(const YAML::Node& n, MeshOptions& o) {
   const std::string obj = "mesh options";
   if (!check_map(n, obj, "mesh options",
                  {"target_edge_length", "tolerance", "curve_sampling", "tetgen", "cgal", "well_spacing",
-                  "well_size", "well_growth"}))
+                  "well_size", "well_growth", "improve"}))
     return;
   positive_number(n, "target_edge_length", obj, o.target_edge_length, "m");
   positive_number(n, "tolerance", obj, o.tolerance, "m");
@@ -21,6 +23,7 @@ void ModelReader::read_mesh(const YAML::Node& n, MeshOptions& o) {
   if (n["curve_sampling"].IsDefined())
     if (auto s = choice(n["curve_sampling"], obj, "curve_sampling", {"arc_length", "parameter"}))
       o.sampling = *s == "arc_length" ? CurveSamplingRule::ArcLength : CurveSamplingRule::Parameter;
+  if (const YAML::Node i = n["improve"]; i.IsDefined()) read_improve(n, o.improve);
   if (const YAML::Node t = n["tetgen"]; t.IsDefined() && !read_tetgen(t, o.tetgen)) return;
   if (const YAML::Node c = n["cgal"]; c.IsDefined()) read_cgal(c, o.cgal);
 }
@@ -42,6 +45,34 @@ bool ModelReader::read_tetgen(const YAML::Node& t, TetgenMeshOptions& o) {
   if (auto v = optional_number(t, "time_limit", obj, o.time_limit_s); v && !(*v > 0))
     error(t["time_limit"], obj, fmt::format("time_limit {:g} s must be positive", *v));
   return true;
+}
+
+// mesh.improve: true, false, or a mapping of the stage's options.
+void ModelReader::read_improve(const YAML::Node& mesh, ImproveOptions& o) {
+  const YAML::Node n = mesh["improve"];
+  if (n.IsScalar()) {
+    flag(mesh, "improve", "mesh options", o.enabled);
+    return;
+  }
+  const std::string obj = "mesh.improve options";
+  if (!check_map(n, obj, "improvement stage options",
+                 {"enabled", "max_passes", "aspect_work", "flips", "smoothing", "facet_smoothing"}))
+    return;
+  for (auto [key, target] : {std::pair{"enabled", &o.enabled},
+                             {"flips", &o.flips},
+                             {"smoothing", &o.smoothing},
+                             {"facet_smoothing", &o.facet_smoothing}})
+    flag(n, key, obj, *target);
+  double passes = o.max_passes;
+  if (auto v = optional_number(n, "max_passes", obj, passes); v) {
+    if (!(*v >= 0 && *v <= 100 && *v == std::floor(*v)))
+      error(n["max_passes"], obj, fmt::format("max_passes {:g} must be a whole number in [0, 100]", *v));
+    else
+      o.max_passes = static_cast<int>(*v);
+  }
+  if (auto v = optional_number(n, "aspect_work", obj, o.aspect_work); v && !(*v > 1.2248))
+    error(n["aspect_work"], obj,
+          fmt::format("aspect_work {:g} must exceed 1.2248 (the regular tet's aspect ratio is 1.2247)", *v));
 }
 
 void ModelReader::read_cgal(const YAML::Node& c, CgalMeshOptions& o) {

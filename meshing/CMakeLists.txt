@@ -17,6 +17,7 @@ add_library(sbrm_meshing
   tetgen_backend.cpp  # TetGen: the only file that includes tetgen.h
   child_process.cpp   # forked guard for the mesher calls, and the one codec of their replies
   face_labels.cpp     # boundary-face labels spread across shared edges (the CGAL meshes)
+  mesh_improve.cpp    # flips and smoothing after the mesher (exact orientation predicates)
   well_snapping.cpp   # CGAL kd-tree: well nodes to the nearest mesh nodes (the CGAL meshes)
   surface_fidelity.cpp  # CGAL AABB trees: Hausdorff distances mesh faces <-> surfaces
 )

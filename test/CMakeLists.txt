@@ -13,6 +13,7 @@ add_executable(sbrm_unit_tests
   meshing/tetgen_test.cpp
   meshing/child_process_test.cpp
   meshing/well_snapping_test.cpp
+  meshing/mesh_improve_test.cpp
   core/quality_test.cpp
   solver/buckley_leverett_test.cpp
   solver/dual_mesh_test.cpp

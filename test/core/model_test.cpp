@@ -59,6 +59,24 @@ TEST(Model, ReadsJsonToo) {
   EXPECT_EQ(a.patches.size(), 1u);
 }
 
+TEST(Model, ReadsTheImprovementStageOptions) {
+  EXPECT_TRUE(parse_model(kSmall, "m.yaml").mesh.improve.enabled);  // on by default
+  EXPECT_FALSE(parse_model(std::string(kSmall) + "mesh: {improve: false}\n", "m.yaml").mesh.improve.enabled);
+  const Model m = parse_model(
+      std::string(kSmall) + "mesh: {improve: {max_passes: 3, aspect_work: 4, flips: false}}\n", "m.yaml");
+  EXPECT_EQ(m.mesh.improve.max_passes, 3);
+  EXPECT_EQ(m.mesh.improve.aspect_work, 4.0);
+  EXPECT_FALSE(m.mesh.improve.flips);
+  EXPECT_TRUE(m.mesh.improve.smoothing);
+  EXPECT_THAT(
+      [&] { parse_model(std::string(kSmall) + "mesh: {improve: {aspect_work: 1.2}}\n", "m.yaml"); },
+      ThrowsMessage<InvalidInput>(AllOf(HasSubstr("m.yaml:10:"), HasSubstr("aspect_work 1.2 must exceed"))));
+  EXPECT_THAT([&] { parse_model(std::string(kSmall) + "mesh: {improve: {max_passes: 2.5}}\n", "m.yaml"); },
+              ThrowsMessage<InvalidInput>(HasSubstr("max_passes 2.5 must be a whole number")));
+  EXPECT_THAT([&] { parse_model(std::string(kSmall) + "mesh: {improve: {smooth: true}}\n", "m.yaml"); },
+              ThrowsMessage<InvalidInput>(HasSubstr("did you mean 'smoothing'")));
+}
+
 TEST(Model, ReportsLineColumnAndSuggestion) {
   std::string text = kSmall;
   text.replace(text.find("control_points: [[0, 10"), 14, "contorl_points");
