@@ -46,7 +46,7 @@ Measured measure(MesherRun run, const Plc& plc, const Model& m, const PlacedWell
   x.json["surface_fidelity"] = fidelity_json(x.a.fidelity, x.run.facet_distance);
   x.json["conformity"] = conformity_json(x.a, false);
   x.json["exactness"] = exactness_json(x.a);
-  x.json["dual"] = wrong_sign_json(*x.a.wrong_sign);
+  x.json["dual"] = dual_json(*x.a.dual);
   return x;
 }
 
@@ -127,8 +127,8 @@ std::string markdown(const Model& m, const std::string& path, const Measured& t,
                   c.a.conformity.ok(c.a.tolerance.area_rel) ? "ok" : "failed", c.a.tolerance.distance_m,
                   100 * c.a.tolerance.area_rel));
   row("CVFEM wrong-sign edges (isotropic K)",
-      fmt::format("{} of {}", t.a.wrong_sign->total, t.a.wrong_sign->edges),
-      fmt::format("{} of {}", c.a.wrong_sign->total, c.a.wrong_sign->edges));
+      fmt::format("{} of {}", t.a.dual->wrong_sign.total, t.a.dual->wrong_sign.edges),
+      fmt::format("{} of {}", c.a.dual->wrong_sign.total, c.a.dual->wrong_sign.edges));
   s += "\n## Region volumes [m^3]\n\n| region | exact (PLC) | TetGen | CGAL |\n|---|---:|---:|---:|\n";
   for (size_t r = 0; r < t.a.quality.regions.size() && r < c.a.quality.regions.size(); ++r) {
     s += fmt::format("| {} | {:.9g} | {:.9g} | {:.9g} |\n", t.a.quality.regions[r].name, t.a.exact_volume[r],
@@ -198,7 +198,8 @@ int compare(const std::string& path, const std::string& out_dir) {
           "{} slivers; volume error {:.2e}; Hausdorff {:.3g} m; {} wrong-sign edges\n",
           label(x->run.mesher), x->run.mesh.points.size(), x->run.mesh.tets.size(), x->run.seconds,
           x->run.peak_rss_mb, 100 * x->a.quality.fraction_aspect_above_6, x->a.quality.dihedral_min,
-          x->a.slivers, x->a.exactness.worst_volume_rel_error, x->a.max_hausdorff(), x->a.wrong_sign->total);
+          x->a.slivers, x->a.exactness.worst_volume_rel_error, x->a.max_hausdorff(),
+          x->a.dual->wrong_sign.total);
     std::cout << fmt::format("  wrote   {}/compare.md, compare.json, compare.svg, tetgen.vtu, cgal.vtu\n",
                              out_dir);
     return 0;

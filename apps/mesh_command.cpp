@@ -6,6 +6,7 @@
 #include <future>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "apps/commands.hpp"
 #include "apps/failure.hpp"
@@ -37,7 +38,8 @@ const char* to_string(MeshCommand c) {
 namespace {
 
 void write_quality_files(const std::filesystem::path& csv_path, const std::filesystem::path& svg_path,
-                         const TetMesh& mesh, const MeshQuality& q, const std::string& title) {
+                         const TetMesh& mesh, const MeshQuality& q, const MeshQuality* before,
+                         const std::string& title) {
   fmt::memory_buffer csv;
   fmt::format_to(std::back_inserter(csv),
                  "tet,region,volume_m3,aspect_ratio,radius_edge,min_dihedral_deg,max_dihedral_deg\n");
@@ -48,12 +50,16 @@ void write_quality_files(const std::filesystem::path& csv_path, const std::files
                    tq.max_dihedral_deg());
   }
   write_text_file(csv_path, fmt::to_string(csv));
-  write_histogram_svg(svg_path, {{fmt::format("{}: tet aspect ratio (TetGen's, paper figure 8)", title),
-                                  "aspect ratio (longest edge / smallest height)",
-                                  {{"tets", q.aspect_hist}}},
-                                 {fmt::format("{}: dihedral angles", title),
-                                  "dihedral angle [degrees]",
-                                  {{"dihedral angles", q.dihedral_hist}}}});
+  std::vector<HistogramSeries> aspect{{before ? "improved (written)" : "tets", q.aspect_hist}},
+      dihedral{{before ? "improved (written)" : "dihedral angles", q.dihedral_hist}};
+  if (before) {
+    aspect.insert(aspect.begin(), {"mesher's mesh", before->aspect_hist});
+    dihedral.insert(dihedral.begin(), {"mesher's mesh", before->dihedral_hist});
+  }
+  write_histogram_svg(svg_path,
+                      {{fmt::format("{}: tet aspect ratio (TetGen's, paper figure 8)", title),
+                        "aspect ratio (longest edge / smallest height)", aspect},
+                       {fmt::format("{}: dihedral angles", title), "dihedral angle [degrees]", dihedral}});
 }
 
 std::string wells_csv(const Model& m, const MeshStage& ms) {
@@ -95,9 +101,12 @@ class MeshWriters {
   }
   // The destructor of a std::async future waits: an exception that leaves the command waits for
   // the writers before what they read is freed.
-  void add_quality(const TetMesh& tm, const MeshQuality& q, const std::string& title) {
-    jobs_.push_back(std::async(
-        std::launch::async, [&, title] { write_quality_files(quality_csv_, quality_svg_, tm, q, title); }));
+  /// `before`: the mesher's own mesh's quality when the improvement stage ran (overlaid in the SVG).
+  void add_quality(const TetMesh& tm, const MeshQuality& q, const MeshQuality* before,
+                   const std::string& title) {
+    jobs_.push_back(std::async(std::launch::async, [&, before, title] {
+      write_quality_files(quality_csv_, quality_svg_, tm, q, before, title);
+    }));
   }
   void wait() {
     for (auto& j : jobs_) j.get();
@@ -109,9 +118,48 @@ class MeshWriters {
   std::vector<std::future<void>> jobs_;
 };
 
+// The mesher's own mesh, measured as the written one is, when the improvement stage ran.
+Assessment assess_mesher_mesh(const MeshStage& ms, const Model& m) {
+  MesherRun before = ms.run;
+  before.mesh = *ms.mesher_mesh;
+  return assess(before, ms.plc, m, {.wrong_sign_edges = true});
+}
+
+nlohmann::ordered_json improvement_json(const Model& m, const MeshStage& ms, const Assessment& before,
+                                        const Assessment& after) {
+  const ImproveStats& s = ms.improve;
+  const ImproveOptions& o = m.mesh.improve;
+  nlohmann::ordered_json j;
+  j["options"] = {{"max_passes", o.max_passes},
+                  {"aspect_work", o.aspect_work},
+                  {"flips", o.flips},
+                  {"smoothing", o.smoothing},
+                  {"facet_smoothing", o.facet_smoothing}};
+  j["passes"] = s.passes;
+  j["face_flips_2_3"] = s.flips23;
+  j["edge_removals"] = s.edge_removals;
+  j["interior_vertices_moved"] = s.smoothed;
+  j["facet_vertices_moved"] = s.facet_smoothed;
+  j["points"] = {{"fixed", s.fixed_points}, {"facet", s.facet_points}, {"free", s.free_points}};
+  j["tets_before"] = s.tets_before;
+  j["tets_after"] = s.tets_after;
+  j["seconds"] = s.seconds;
+  j["kept"] =
+      "checked: every tet positive (exact orientation), PLC vertices and well nodes bit for bit, "
+      "surface faces and markers, region volumes to 1e-12 of the mesher's";
+  j["before"] = {{"quality", quality_json(before.quality)},
+                 {"slivers_below_5_deg", before.slivers},
+                 {"dual", dual_json(*before.dual)}};
+  j["after"] = {{"quality", quality_json(after.quality)},
+                {"slivers_below_5_deg", after.slivers},
+                {"dual", dual_json(*after.dual)}};
+  return j;
+}
+
 nlohmann::ordered_json mesh_report(const std::string& path, MeshCommand command, const Model& m,
                                    const SurfaceStages& st, const MeshStage& ms, const Assessment& a,
-                                   nlohmann::ordered_json sim, const nlohmann::ordered_json& timings) {
+                                   const Assessment* before, nlohmann::ordered_json sim,
+                                   const nlohmann::ordered_json& timings) {
   nlohmann::ordered_json r;
   r["sbrm_version"] = SBRM_VERSION;
   r["command"] = to_string(command);
@@ -121,6 +169,10 @@ nlohmann::ordered_json mesh_report(const std::string& path, MeshCommand command,
   r["mesh"] = mesh_json(ms.run, a, m, ms.wells);
   if (!a.fidelity.empty()) r["surface_fidelity"] = fidelity_json(a.fidelity, ms.run.facet_distance);
   r["quality"] = quality_json(a.quality);
+  r["mesh_dual"] = dual_json(*a.dual);
+  r["improvement"] =
+      before ? improvement_json(m, ms, *before, a) : nlohmann::ordered_json{{"enabled", false}};
+  if (before) r["improvement"]["enabled"] = true;
   if (!sim.is_null()) {
     r["dual"] = sim["dual"];
     sim.erase("dual");
@@ -134,9 +186,21 @@ nlohmann::ordered_json mesh_report(const std::string& path, MeshCommand command,
   return r;
 }
 
+void print_dual_line(const char* label, const DualFigures& d) {
+  std::cout << fmt::format(
+      "  {:<9} {} of {} edges wrong-sign ({:.1f}%, isotropic K); smallest control volume {:.3g} m^3 = "
+      "1/{:.0f} of "
+      "the median, at ({:.6g}, {:.6g}, {:.6g})\n",
+      label, d.wrong_sign.total, d.wrong_sign.edges,
+      100.0 * static_cast<double>(d.wrong_sign.total) /
+          static_cast<double>(std::max<size_t>(d.wrong_sign.edges, 1)),
+      d.cv_min, d.cv_min > 0 ? d.cv_median / d.cv_min : 0.0, d.cv_min_at.x, d.cv_min_at.y, d.cv_min_at.z);
+}
+
 void print_mesh_summary(const std::string& path, const std::string& out_dir, MeshCommand command,
                         const Model& m, const SurfaceStages& st, const MeshStage& ms, const Assessment& a,
-                        const nlohmann::ordered_json& report, double mesh_stages_s) {
+                        const Assessment* before, const nlohmann::ordered_json& report,
+                        double mesh_stages_s) {
   const MesherRun& run = ms.run;
   const TetMesh& tm = run.mesh;
   const MeshQuality& q = a.quality;
@@ -174,28 +238,32 @@ void print_mesh_summary(const std::string& path, const std::string& out_dir, Mes
       m.wells.size(), ms.wells.extra_points.size(), ms.wells.crossings, m.well_spacing());
   std::cout << fmt::format("  {:<9} {}: {} nodes, {} tets in {:.2f} s (peak {:.0f} MiB)\n", label(run.mesher),
                            run.options, tm.points.size(), tm.tets.size(), run.seconds, run.peak_rss_mb);
-  if (ms.mesher_mesh) {
+  if (before) {
     const ImproveStats& is = ms.improve;
+    const MeshQuality& b = before->quality;
+    std::cout << fmt::format(
+        "  before    aspect ratio max {:.3g}, {:.2f}% above 6; dihedral {:.2f}..{:.2f} deg; {} below 5 deg "
+        "(the "
+        "mesher's mesh)\n",
+        b.aspect_max, 100 * b.fraction_aspect_above_6, b.dihedral_min, b.dihedral_max, before->slivers);
+    print_dual_line("", *before->dual);
     std::cout << fmt::format(
         "  improve   {} passes in {:.2f} s: {} face flips, {} edge removals, {} interior and {} facet "
         "vertices "
-        "moved; {} -> {} tets\n",
+        "moved; {} -> {} tets; kept exactly (checked)\n",
         is.passes, is.seconds, is.flips23, is.edge_removals, is.smoothed, is.facet_smoothed, is.tets_before,
         is.tets_after);
-    const MeshQuality b = measure_quality(*ms.mesher_mesh);
-    std::cout << fmt::format(
-        "  before    aspect ratio max {:.3g}, {:.2f}% above 6; dihedral {:.2f}..{:.2f} deg (the mesher's "
-        "mesh)\n",
-        b.aspect_max, 100 * b.fraction_aspect_above_6, b.dihedral_min, b.dihedral_max);
   }
   if (!a.fidelity.empty())
     std::cout << fmt::format(
         "  fidelity  worst symmetric Hausdorff distance {:.3g} m (facet_distance {:.3g} m)\n",
         a.max_hausdorff(), run.facet_distance);
   std::cout << fmt::format(
-      "  quality   aspect ratio max {:.3g}, {:.2f}% above 6; dihedral {:.2f}..{:.2f} deg; radius-edge max "
-      "{:.3g}\n",
-      q.aspect_max, 100 * q.fraction_aspect_above_6, q.dihedral_min, q.dihedral_max, q.radius_edge_max);
+      "  quality   aspect ratio max {:.3g}, {:.2f}% above 6; dihedral {:.2f}..{:.2f} deg; {} below 5 deg; "
+      "radius-edge max {:.3g}\n",
+      q.aspect_max, 100 * q.fraction_aspect_above_6, q.dihedral_min, q.dihedral_max, a.slivers,
+      q.radius_edge_max);
+  if (a.dual) print_dual_line("CVFEM", *a.dual);
   std::cout << fmt::format(
       "  volumes   worst region volume error {:.2e} relative to the exact PLC volumes; conformity {}\n",
       a.exactness.worst_volume_rel_error, conformity_ok ? "ok" : "FAILED");
@@ -247,8 +315,11 @@ int mesh(const std::string& path, const std::string& out_dir, Mesher mesher, Mes
     // memory limit) leaves this scope, the writers are joined before `a` is freed.
     Assessment a;
     MeshWriters writers(out, m, st, ms);
-    a = assess(ms.run, ms.plc, m, {.fidelity = mesher == Mesher::Cgal}, &timings);
-    writers.add_quality(ms.run.mesh, a.quality, m.name.empty() ? "mesh" : m.name);
+    a = assess(ms.run, ms.plc, m, {.fidelity = mesher == Mesher::Cgal, .wrong_sign_edges = true}, &timings);
+    std::optional<Assessment> before;
+    if (ms.mesher_mesh) before = assess_mesher_mesh(ms, m);
+    writers.add_quality(ms.run.mesh, a.quality, before ? &before->quality : nullptr,
+                        m.name.empty() ? "mesh" : m.name);
     writers.wait();
     timings["write_s"] = seconds_since(t_write);
     const double mesh_stages_s = seconds_since(t_start);  // everything up to here: the meshing path
@@ -262,10 +333,12 @@ int mesh(const std::string& path, const std::string& out_dir, Mesher mesher, Mes
     timings["outside_" + key + "_s"] = outside;
     timings["outside_over_" + key] = ms.run.seconds > 0 ? outside / ms.run.seconds : 0.0;
 
-    const nlohmann::ordered_json report = mesh_report(path, command, m, st, ms, a, std::move(sim), timings);
+    const nlohmann::ordered_json report =
+        mesh_report(path, command, m, st, ms, a, before ? &*before : nullptr, std::move(sim), timings);
     write_text_file(out.file("report.json"), report.dump(2) + "\n");
     out.commit();
-    print_mesh_summary(path, out_dir, command, m, st, ms, a, report, mesh_stages_s);
+    print_mesh_summary(path, out_dir, command, m, st, ms, a, before ? &*before : nullptr, report,
+                       mesh_stages_s);
     return 0;
   });
 }
@@ -290,12 +363,13 @@ int quality(const std::string& mesh_path, const std::string& out_dir) {
     // CVFEM's mesh-quality figure: edges whose assembled coefficient has the wrong sign, here for
     // an isotropic unit permeability (a property of the mesh alone; sbrm simulate reports it for
     // the model's own K).
-    const WrongSignEdges ws = isotropic_wrong_sign_edges(m);
-    r["dual"] = wrong_sign_json(ws);
+    const DualFigures dual = dual_figures(m);
+    const WrongSignEdges& ws = dual.wrong_sign;
+    r["dual"] = dual_json(dual);
     r["timings"] = {{"total_s", seconds_since(t0)}};
     if (!out_dir.empty()) {
       OutputDir out(out_dir);
-      write_quality_files(out.file("quality.csv"), out.file("quality.svg"), m, q,
+      write_quality_files(out.file("quality.csv"), out.file("quality.svg"), m, q, nullptr,
                           std::filesystem::path(mesh_path).filename().string());
       write_text_file(out.file("report.json"), r.dump(2) + "\n");
       out.commit();

@@ -4,6 +4,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <limits>
+
 #include "meshing/tetgen_backend.hpp"
 #include "meshing/well_snapping.hpp"
 #include "solver/dual_mesh.hpp"
@@ -134,11 +137,27 @@ double Assessment::max_hausdorff() const {
   return w;
 }
 
-WrongSignEdges isotropic_wrong_sign_edges(const TetMesh& mesh) {
+DualFigures dual_figures(const TetMesh& mesh) {
   const DualMesh dual = build_dual_mesh(mesh);
   const Permeability unit{std::vector<double>(mesh.tets.size(), 1.0),
                           std::vector<double>(mesh.tets.size(), 1.0)};
-  return count_wrong_sign_edges(mesh, dual, edge_transmissibility(mesh, dual, unit));
+  DualFigures f;
+  f.wrong_sign = count_wrong_sign_edges(mesh, dual, edge_transmissibility(mesh, dual, unit));
+  std::vector<double> cv;
+  for (size_t i = 0; i < dual.cv_volume.size(); ++i)
+    if (dual.cv_volume[i] > 0) cv.push_back(dual.cv_volume[i]);  // nodes on no tet have none
+  if (cv.empty()) return f;
+  const auto mid = cv.begin() + static_cast<std::ptrdiff_t>(cv.size() / 2);
+  std::nth_element(cv.begin(), mid, cv.end());
+  f.cv_median = *mid;
+  f.cv_min = std::numeric_limits<double>::max();
+  for (size_t i = 0; i < dual.cv_volume.size(); ++i) {
+    const double v = dual.cv_volume[i];
+    if (!(v > 0)) continue;
+    if (v < f.cv_min) f.cv_min = v, f.cv_min_at = mesh.points[i];
+    f.cv_below_median_100 += v < f.cv_median / 100;
+  }
+  return f;
 }
 
 Assessment assess(const MesherRun& run, const Plc& plc, const Model& m, const AssessOptions& what,
@@ -162,7 +181,7 @@ Assessment assess(const MesherRun& run, const Plc& plc, const Model& m, const As
   for (const auto& rv : a.quality.regions) mesh_volume.push_back(rv.volume);
   a.exactness = mesh_exactness(mesh_volume, a.exact_volume, a.conformity, a.tolerance);
   a.exact_mesher = run.facet_distance == 0;  // CGAL approximates curved surfaces within its facet distance
-  if (what.wrong_sign_edges) timed("wrong_sign_s", [&] { a.wrong_sign = isotropic_wrong_sign_edges(tm); });
+  if (what.wrong_sign_edges) timed("dual_s", [&] { a.dual = dual_figures(tm); });
   return a;
 }
 

@@ -63,6 +63,17 @@ struct MeshStage {
 };
 MeshStage mesh_stage(const Model& m, const SurfaceStages& st, Mesher mesher, nlohmann::ordered_json& timings);
 
+/// The mesh's median-dual figures that CVFEM feels: the wrong-sign edges for an isotropic unit
+/// permeability (no M-matrix there) and the control volumes (the explicit time step scales with
+/// the smallest).
+struct DualFigures {
+  WrongSignEdges wrong_sign;
+  double cv_min = 0, cv_median = 0;  ///< [m^3]
+  Vec3 cv_min_at;                    ///< the node of the smallest control volume
+  size_t cv_below_median_100 = 0;    ///< control volumes below 1/100 of the median
+};
+DualFigures dual_figures(const TetMesh& mesh);
+
 /// Everything measured on a mesh, by the same code for every command.
 struct Assessment {
   MeshQuality quality;
@@ -70,10 +81,10 @@ struct Assessment {
   ConformityTolerance tolerance;
   Conformity conformity;
   MeshExactness exactness;
-  bool exact_mesher = true;                  ///< the mesher keeps the PLC (TetGen): exactness is a verdict
-  std::vector<SurfaceFidelity> fidelity;     ///< when asked for (CGAL; compare)
-  std::optional<WrongSignEdges> wrong_sign;  ///< for an isotropic unit K, when asked for
-  size_t slivers = 0;                        ///< tets with a dihedral angle below 5 degrees
+  bool exact_mesher = true;               ///< the mesher keeps the PLC (TetGen): exactness is a verdict
+  std::vector<SurfaceFidelity> fidelity;  ///< when asked for (CGAL; compare)
+  std::optional<DualFigures> dual;        ///< when asked for (AssessOptions::wrong_sign_edges)
+  size_t slivers = 0;                     ///< tets with a dihedral angle below 5 degrees
   double max_hausdorff() const;
 };
 struct AssessOptions {
@@ -83,9 +94,6 @@ struct AssessOptions {
 /// `plc`: the PLC the mesh was made from (its exact volumes, its facets for the conformity).
 Assessment assess(const MesherRun& run, const Plc& plc, const Model& m, const AssessOptions& what,
                   nlohmann::ordered_json* timings = nullptr);
-
-/// The CVFEM wrong-sign edges of a mesh for an isotropic unit permeability (a property of the mesh).
-WrongSignEdges isotropic_wrong_sign_edges(const TetMesh& mesh);
 
 }  // namespace app
 }  // namespace sbrm

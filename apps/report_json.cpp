@@ -129,8 +129,18 @@ nlohmann::ordered_json exactness_json(const Assessment& a) {
           {"conformity_ok", e.conformity_ok}};
 }
 
-nlohmann::ordered_json wrong_sign_json(const WrongSignEdges& ws) {
-  return {{"permeability", "isotropic, unit"}, {"edges", ws.edges}, {"wrong_sign_edges", ws.total}};
+nlohmann::ordered_json dual_json(const DualFigures& d) {
+  return {{"permeability", "isotropic, unit"},
+          {"edges", d.wrong_sign.edges},
+          {"wrong_sign_edges", d.wrong_sign.total},
+          {"wrong_sign_fraction", d.wrong_sign.edges ? static_cast<double>(d.wrong_sign.total) /
+                                                           static_cast<double>(d.wrong_sign.edges)
+                                                     : 0.0},
+          {"control_volume_min_m3", d.cv_min},
+          {"control_volume_median_m3", d.cv_median},
+          {"control_volume_min_over_median", d.cv_median > 0 ? d.cv_min / d.cv_median : 0.0},
+          {"control_volume_min_at", {d.cv_min_at.x, d.cv_min_at.y, d.cv_min_at.z}},
+          {"control_volumes_below_median_over_100", d.cv_below_median_100}};
 }
 
 }  // namespace sbrm::app

@@ -22,7 +22,7 @@ nlohmann::ordered_json fidelity_json(const std::vector<SurfaceFidelity>& f, doub
 nlohmann::ordered_json conformity_json(const Assessment& a, bool per_surface);
 /// "exactness": the verdict of mesh_exactness (meshing/conformity.hpp).
 nlohmann::ordered_json exactness_json(const Assessment& a);
-/// "dual" of a mesh alone: the wrong-sign edges for an isotropic unit K.
-nlohmann::ordered_json wrong_sign_json(const WrongSignEdges& ws);
+/// "dual" of a mesh alone: the wrong-sign edges for an isotropic unit K, the control volumes.
+nlohmann::ordered_json dual_json(const DualFigures& d);
 
 }  // namespace sbrm::app

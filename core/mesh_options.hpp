@@ -15,6 +15,9 @@ struct TetgenMeshOptions {
   double min_dihedral = 10;   ///< -q<r>/<d>: minimum dihedral angle [degrees]
   double max_volume = 0;      ///< -a<V>: global maximum tet volume [m^3]; 0 = none
   bool keep_surface = false;  ///< -Y: no Steiner points on the surfaces
+  int optimize_level = 2;     ///< -O<l>: TetGen's own mesh optimisation level, 0..10 (TetGen's default 2)
+  int optimize_scheme = 7;    ///< -O<l>/<ops>: 1 flips, 2 vertex smoothing, 4 vertex insertion/deletion (7)
+  double max_dihedral = 165;  ///< -o/<d>: the dihedral angle TetGen's optimisation works below [degrees]
   double time_limit_s = 600;  ///< stop TetGen after this long [s]
 };
 

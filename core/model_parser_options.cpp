@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <tuple>
 
 #include "core/model_parser.hpp"
 
@@ -32,7 +33,8 @@ void ModelReader::read_mesh(const YAML::Node& n, MeshOptions& o) {
 bool ModelReader::read_tetgen(const YAML::Node& t, TetgenMeshOptions& o) {
   const std::string obj = "mesh.tetgen options";
   if (!check_map(t, obj, "TetGen options",
-                 {"quality", "radius_edge", "min_dihedral", "max_volume", "keep_surface", "time_limit"}))
+                 {"quality", "radius_edge", "min_dihedral", "max_volume", "keep_surface", "time_limit",
+                  "optimize_level", "optimize_scheme", "max_dihedral"}))
     return false;
   flag(t, "quality", obj, o.quality);
   flag(t, "keep_surface", obj, o.keep_surface);
@@ -42,6 +44,18 @@ bool ModelReader::read_tetgen(const YAML::Node& t, TetgenMeshOptions& o) {
     error(t["min_dihedral"], obj, fmt::format("min_dihedral {:g} degrees must be in [0, 70)", *v));
   if (auto v = optional_number(t, "max_volume", obj, o.max_volume); v && !(*v >= 0))
     error(t["max_volume"], obj, fmt::format("max_volume {:g} m^3 must be at least 0 (0: none)", *v));
+  for (auto [key, target, hi] :
+       {std::tuple{"optimize_level", &o.optimize_level, 10}, {"optimize_scheme", &o.optimize_scheme, 7}}) {
+    double x = *target;
+    if (auto v = optional_number(t, key, obj, x); v) {
+      if (!(*v >= 0 && *v <= hi && *v == std::floor(*v)))
+        error(t[key], obj, fmt::format("{} {:g} must be a whole number in [0, {}]", key, *v, hi));
+      else
+        *target = static_cast<int>(*v);
+    }
+  }
+  if (auto v = optional_number(t, "max_dihedral", obj, o.max_dihedral); v && !(*v > 90 && *v < 180))
+    error(t["max_dihedral"], obj, fmt::format("max_dihedral {:g} degrees must be in (90, 180)", *v));
   if (auto v = optional_number(t, "time_limit", obj, o.time_limit_s); v && !(*v > 0))
     error(t["time_limit"], obj, fmt::format("time_limit {:g} s must be positive", *v));
   return true;

@@ -52,11 +52,14 @@ std::string tetgen_switches(const TetgenOptions& o, bool sizing, bool regional_v
   if (o.quality)        // q<r>/<d>: radius-edge bound / minimum dihedral angle
     s += fmt::format("q{:g}/{:g}", o.radius_edge, o.min_dihedral);
   if (o.max_volume > 0) s += fmt::format("a{:g}", o.max_volume);  // a<V>: global volume bound
-  if (regional_volume) s += "a";  // a: the regions' own volume bounds (regionlist)
-  s += "A";                       // A: region attributes from the seeds
-  if (sizing) s += "m";           // m: sizing from the point metrics (well refinement)
-  if (o.keep_surface) s += "Y";   // Y: no Steiner points on the boundary
-  s += "Q";                       // Q: quiet
+  if (regional_volume) s += "a";                        // a: the regions' own volume bounds (regionlist)
+  s += "A";                                             // A: region attributes from the seeds
+  if (sizing) s += "m";                                 // m: sizing from the point metrics (well refinement)
+  if (o.keep_surface) s += "Y";                         // Y: no Steiner points on the boundary
+  if (o.optimize_level != 2 || o.optimize_scheme != 7)  // O<l>/<ops>: TetGen's optimisation (default O2/7)
+    s += fmt::format("O{}/{}", o.optimize_level, o.optimize_scheme);
+  if (o.max_dihedral != 165) s += fmt::format("o/{:g}", o.max_dihedral);  // o/<d>: its target angle
+  s += "Q";                                                               // Q: quiet
   return s;
 }
 
