@@ -87,52 +87,83 @@ MesherRun cgal_at_matched_count(const Model& m, const Plc& plc, size_t tetgen_te
   return cg;
 }
 
-std::string markdown(const Model& m, const std::string& path, const Measured& t, const Measured& c,
-                     const nlohmann::ordered_json& attempts) {
+struct Column {
+  const char* label;  // TetGen, TetGen + improvement, CGAL Mesh_3
+  const Measured* x;
+};
+
+std::string markdown(const Model& m, const std::string& path, const std::vector<Column>& cols,
+                     const Measured& c, const ImproveStats& improve, const nlohmann::ordered_json& attempts) {
+  const Measured& t = *cols.front().x;
   std::string s = fmt::format(
-      "# sbrm compare: {}\n\nModel `{}`; both meshers on the same PLC (wells left out), "
+      "# sbrm compare: {}\n\nModel `{}`; the meshers on the same PLC (wells left out), "
       "measured by the same code (core/quality, meshing/surface_fidelity, meshing/conformity, "
       "solver/cvfem).\n\n",
       m.name, path);
   s += fmt::format(
-      "- TetGen: `{}`\n- CGAL: {}\n- size matching: {} CGAL run(s); tet counts within {:.0f}% when the "
-      "last ratio lies in [{:.2f}, {:.2f}]\n\n",
-      t.run.options, c.run.options, attempts.size(), 100 * kMatch, 1 - kMatch, 1 + kMatch);
-  s += "| | TetGen | CGAL Mesh_3 |\n|---|---:|---:|\n";
-  auto row = [&](const std::string& name, const std::string& a, const std::string& b) {
-    s += fmt::format("| {} | {} | {} |\n", name, a, b);
+      "- TetGen: `{}`\n- TetGen + improvement: the TetGen mesh after the improvement stage (mesh.improve; "
+      "{} passes, {} face flips, {} edge removals, {} + {} vertices moved, {:.2f} s)\n- CGAL: {}\n- size "
+      "matching: {} CGAL run(s) against TetGen's count; tet counts within {:.0f}% when the last ratio lies "
+      "in "
+      "[{:.2f}, {:.2f}]\n\n",
+      t.run.options, improve.passes, improve.flips23, improve.edge_removals, improve.smoothed,
+      improve.facet_smoothed, improve.seconds, c.run.options, attempts.size(), 100 * kMatch, 1 - kMatch,
+      1 + kMatch);
+  s += "|";
+  for (const Column& col : cols) s += fmt::format(" | {}", col.label);
+  s += " |\n|---";
+  for (size_t k = 0; k < cols.size(); ++k) s += "|---:";
+  s += "|\n";
+  auto row = [&](const std::string& name, auto&& cell) {
+    s += "| " + name;
+    for (const Column& col : cols) s += " | " + cell(*col.x);
+    s += " |\n";
   };
-  row("nodes", fmt::format("{}", t.run.mesh.points.size()), fmt::format("{}", c.run.mesh.points.size()));
-  row("tets", fmt::format("{}", t.run.mesh.tets.size()), fmt::format("{}", c.run.mesh.tets.size()));
-  row("wall time [s]", fmt::format("{:.2f}", t.run.seconds), fmt::format("{:.2f}", c.run.seconds));
-  row("peak memory [MiB]", fmt::format("{:.0f}", t.run.peak_rss_mb),
-      fmt::format("{:.0f}", c.run.peak_rss_mb));
-  row("aspect ratio max / mean",
-      fmt::format("{:.3g} / {:.3g}", t.a.quality.aspect_max, t.a.quality.aspect_mean),
-      fmt::format("{:.3g} / {:.3g}", c.a.quality.aspect_max, c.a.quality.aspect_mean));
-  row("tets with aspect ratio > 6", fmt::format("{:.2f}%", 100 * t.a.quality.fraction_aspect_above_6),
-      fmt::format("{:.2f}%", 100 * c.a.quality.fraction_aspect_above_6));
-  row("dihedral min / max [deg]",
-      fmt::format("{:.2f} / {:.2f}", t.a.quality.dihedral_min, t.a.quality.dihedral_max),
-      fmt::format("{:.2f} / {:.2f}", c.a.quality.dihedral_min, c.a.quality.dihedral_max));
-  row("slivers (dihedral < 5 deg)", fmt::format("{}", t.a.slivers), fmt::format("{}", c.a.slivers));
-  row("radius-edge max", fmt::format("{:.3g}", t.a.quality.radius_edge_max),
-      fmt::format("{:.3g}", c.a.quality.radius_edge_max));
-  row("worst region volume error", fmt::format("{:.2e}", t.a.exactness.worst_volume_rel_error),
-      fmt::format("{:.2e}", c.a.exactness.worst_volume_rel_error));
-  row("max Hausdorff distance to the surfaces [m]", fmt::format("{:.3g}", t.a.max_hausdorff()),
-      fmt::format("{:.3g}", c.a.max_hausdorff()));
-  row("boundary conformity", t.a.conformity.ok(t.a.tolerance.area_rel) ? "ok" : "failed",
-      fmt::format("{} (within {:.3g} m, area {:.1f}%)",
-                  c.a.conformity.ok(c.a.tolerance.area_rel) ? "ok" : "failed", c.a.tolerance.distance_m,
-                  100 * c.a.tolerance.area_rel));
-  row("CVFEM wrong-sign edges (isotropic K)",
-      fmt::format("{} of {}", t.a.dual->wrong_sign.total, t.a.dual->wrong_sign.edges),
-      fmt::format("{} of {}", c.a.dual->wrong_sign.total, c.a.dual->wrong_sign.edges));
-  s += "\n## Region volumes [m^3]\n\n| region | exact (PLC) | TetGen | CGAL |\n|---|---:|---:|---:|\n";
-  for (size_t r = 0; r < t.a.quality.regions.size() && r < c.a.quality.regions.size(); ++r) {
-    s += fmt::format("| {} | {:.9g} | {:.9g} | {:.9g} |\n", t.a.quality.regions[r].name, t.a.exact_volume[r],
-                     t.a.quality.regions[r].volume, c.a.quality.regions[r].volume);
+  row("nodes", [](const Measured& x) { return fmt::format("{}", x.run.mesh.points.size()); });
+  row("tets", [](const Measured& x) { return fmt::format("{}", x.run.mesh.tets.size()); });
+  row("wall time [s]", [](const Measured& x) { return fmt::format("{:.2f}", x.run.seconds); });
+  row("peak memory [MiB]", [](const Measured& x) { return fmt::format("{:.0f}", x.run.peak_rss_mb); });
+  row("aspect ratio max / mean", [](const Measured& x) {
+    return fmt::format("{:.3g} / {:.3g}", x.a.quality.aspect_max, x.a.quality.aspect_mean);
+  });
+  row("tets with aspect ratio > 6",
+      [](const Measured& x) { return fmt::format("{:.2f}%", 100 * x.a.quality.fraction_aspect_above_6); });
+  row("dihedral min / max [deg]", [](const Measured& x) {
+    return fmt::format("{:.2f} / {:.2f}", x.a.quality.dihedral_min, x.a.quality.dihedral_max);
+  });
+  row("slivers (dihedral < 5 deg)", [](const Measured& x) { return fmt::format("{}", x.a.slivers); });
+  row("radius-edge max",
+      [](const Measured& x) { return fmt::format("{:.3g}", x.a.quality.radius_edge_max); });
+  row("worst region volume error",
+      [](const Measured& x) { return fmt::format("{:.2e}", x.a.exactness.worst_volume_rel_error); });
+  row("max Hausdorff distance to the surfaces [m]",
+      [](const Measured& x) { return fmt::format("{:.3g}", x.a.max_hausdorff()); });
+  row("boundary conformity", [](const Measured& x) {
+    const bool ok = x.a.conformity.ok(x.a.tolerance.area_rel);
+    if (x.a.exact_mesher) return std::string(ok ? "ok" : "failed");
+    return fmt::format("{} (within {:.3g} m, area {:.1f}%)", ok ? "ok" : "failed", x.a.tolerance.distance_m,
+                       100 * x.a.tolerance.area_rel);
+  });
+  row("CVFEM wrong-sign edges (isotropic K)", [](const Measured& x) {
+    const WrongSignEdges& w = x.a.dual->wrong_sign;
+    return fmt::format(
+        "{} of {} ({:.1f}%)", w.total, w.edges,
+        100.0 * static_cast<double>(w.total) / static_cast<double>(std::max<size_t>(w.edges, 1)));
+  });
+  row("smallest control volume / median", [](const Measured& x) {
+    return fmt::format("1/{:.0f}", x.a.dual->cv_min > 0 ? x.a.dual->cv_median / x.a.dual->cv_min : 0.0);
+  });
+  s += "\n## Region volumes [m^3]\n\n| region | exact (PLC)";
+  for (const Column& col : cols) s += fmt::format(" | {}", col.label);
+  s += " |\n|---|---:";
+  for (size_t k = 0; k < cols.size(); ++k) s += "|---:";
+  s += "|\n";
+  for (size_t r = 0; r < t.a.quality.regions.size(); ++r) {
+    s += fmt::format("| {} | {:.9g}", t.a.quality.regions[r].name, t.a.exact_volume[r]);
+    for (const Column& col : cols)
+      s += r < col.x->a.quality.regions.size() ? fmt::format(" | {:.9g}", col.x->a.quality.regions[r].volume)
+                                               : std::string(" | ");
+    s += " |\n";
   }
   s += fmt::format(
       "\n## Surface fidelity: symmetric Hausdorff distance [m] (CGAL facet distance {:.3g} m)\n\n"
@@ -147,6 +178,24 @@ std::string markdown(const Model& m, const std::string& path, const Measured& t,
   return s;
 }
 
+// The TetGen mesh after the improvement stage (the model's mesh.improve options, on even when the
+// model turns the stage off: the column shows what it does), checked as every run checks it.
+std::pair<MesherRun, ImproveStats> improved(const MesherRun& tetgen, const Plc& plc, const Model& m) {
+  MesherRun r = tetgen;
+  ImproveOptions o = m.mesh.improve;
+  o.enabled = true;
+  const ImproveStats s = improve_mesh(r.mesh, std::vector<char>(plc.points.size(), 1), o);
+  const std::vector<std::string> broken = improvement_kept(tetgen.mesh, r.mesh, plc.points.size());
+  if (!broken.empty())
+    throw MeshingFailed(
+        "the mesh improvement stage broke the mesh (a bug in sbrm: please report the model): " +
+            broken.front(),
+        FailureKind::BadMesh);
+  r.seconds = s.seconds;
+  r.options = "improvement stage";
+  return {std::move(r), s};
+}
+
 }  // namespace
 
 int compare(const std::string& path, const std::string& out_dir) {
@@ -159,6 +208,8 @@ int compare(const std::string& path, const std::string& out_dir) {
     m.wells.clear();  // the same PLC for both meshers: Mesh_3 takes no interior well points
     const PlacedWells none;
     Measured tet = measure(run_tetgen(m, st.plc, none), st.plc, m, none);
+    auto [improved_run, improve] = improved(tet.run, st.plc, m);
+    Measured imp = measure(std::move(improved_run), st.plc, m, none);
     nlohmann::ordered_json attempts = nlohmann::ordered_json::array();
     Measured cgx =
         measure(cgal_at_matched_count(m, st.plc, tet.run.mesh.tets.size(), attempts), st.plc, m, none);
@@ -172,36 +223,51 @@ int compare(const std::string& path, const std::string& out_dir) {
     j["size_matching"] = {{"target", fmt::format("CGAL tets within {:.0f}% of TetGen's", 100 * kMatch)},
                           {"attempts", attempts}};
     j["tetgen"] = tet.json;
+    j["tetgen_improved"] = imp.json;
+    j["tetgen_improved"]["improvement"] = {{"passes", improve.passes},
+                                           {"face_flips_2_3", improve.flips23},
+                                           {"edge_removals", improve.edge_removals},
+                                           {"interior_vertices_moved", improve.smoothed},
+                                           {"facet_vertices_moved", improve.facet_smoothed},
+                                           {"seconds", improve.seconds}};
     j["cgal"] = cgx.json;
     j["timings"] = {{"total_s", seconds_since(t_start)}};
-    write_histogram_svg(
-        out.file("compare.svg"),
-        {{fmt::format("{}: tet aspect ratio", m.name),
-          "aspect ratio (longest edge / smallest height)",
-          {{"TetGen", tet.a.quality.aspect_hist}, {"CGAL Mesh_3", cgx.a.quality.aspect_hist}}},
-         {fmt::format("{}: dihedral angles", m.name),
-          "dihedral angle [degrees]",
-          {{"TetGen", tet.a.quality.dihedral_hist}, {"CGAL Mesh_3", cgx.a.quality.dihedral_hist}}},
-         {fmt::format("{}: radius-edge ratio", m.name),
-          "circumradius / shortest edge",
-          {{"TetGen", tet.a.quality.radius_edge_hist}, {"CGAL Mesh_3", cgx.a.quality.radius_edge_hist}}}});
+    write_histogram_svg(out.file("compare.svg"), {{fmt::format("{}: tet aspect ratio", m.name),
+                                                   "aspect ratio (longest edge / smallest height)",
+                                                   {{"TetGen", tet.a.quality.aspect_hist},
+                                                    {"TetGen + improvement", imp.a.quality.aspect_hist},
+                                                    {"CGAL Mesh_3", cgx.a.quality.aspect_hist}}},
+                                                  {fmt::format("{}: dihedral angles", m.name),
+                                                   "dihedral angle [degrees]",
+                                                   {{"TetGen", tet.a.quality.dihedral_hist},
+                                                    {"TetGen + improvement", imp.a.quality.dihedral_hist},
+                                                    {"CGAL Mesh_3", cgx.a.quality.dihedral_hist}}},
+                                                  {fmt::format("{}: radius-edge ratio", m.name),
+                                                   "circumradius / shortest edge",
+                                                   {{"TetGen", tet.a.quality.radius_edge_hist},
+                                                    {"TetGen + improvement", imp.a.quality.radius_edge_hist},
+                                                    {"CGAL Mesh_3", cgx.a.quality.radius_edge_hist}}}});
     const RegionProperties props = region_properties(m);
     write_mesh_vtu(out.file("tetgen.vtu"), tet.run.mesh, props);
+    write_mesh_vtu(out.file("tetgen_improved.vtu"), imp.run.mesh, props);
     write_mesh_vtu(out.file("cgal.vtu"), cgx.run.mesh, props);
-    write_text_file(out.file("compare.md"), markdown(m, path, tet, cgx, attempts));
+    const std::vector<Column> cols{{"TetGen", &tet}, {"TetGen + improvement", &imp}, {"CGAL Mesh_3", &cgx}};
+    write_text_file(out.file("compare.md"), markdown(m, path, cols, cgx, improve, attempts));
     write_text_file(out.file("compare.json"), j.dump(2) + "\n");
     out.commit();
     std::cout << "sbrm compare " << path << " -> " << out_dir << "\n";
-    for (const Measured* x : {&tet, &cgx})
+    for (const Column& col : cols) {
+      const Measured* x = col.x;
       std::cout << fmt::format(
-          "  {:<7} {} nodes, {} tets, {:.2f} s, {:.0f} MiB; aspect > 6: {:.2f}%, dihedral min {:.2f} deg, "
+          "  {:<20} {} nodes, {} tets, {:.2f} s, {:.0f} MiB; aspect > 6: {:.2f}%, dihedral min {:.2f} deg, "
           "{} slivers; volume error {:.2e}; Hausdorff {:.3g} m; {} wrong-sign edges\n",
-          label(x->run.mesher), x->run.mesh.points.size(), x->run.mesh.tets.size(), x->run.seconds,
-          x->run.peak_rss_mb, 100 * x->a.quality.fraction_aspect_above_6, x->a.quality.dihedral_min,
-          x->a.slivers, x->a.exactness.worst_volume_rel_error, x->a.max_hausdorff(),
-          x->a.dual->wrong_sign.total);
-    std::cout << fmt::format("  wrote   {}/compare.md, compare.json, compare.svg, tetgen.vtu, cgal.vtu\n",
-                             out_dir);
+          col.label, x->run.mesh.points.size(), x->run.mesh.tets.size(), x->run.seconds, x->run.peak_rss_mb,
+          100 * x->a.quality.fraction_aspect_above_6, x->a.quality.dihedral_min, x->a.slivers,
+          x->a.exactness.worst_volume_rel_error, x->a.max_hausdorff(), x->a.dual->wrong_sign.total);
+    }
+    std::cout << fmt::format(
+        "  wrote   {}/compare.md, compare.json, compare.svg, tetgen.vtu, tetgen_improved.vtu, cgal.vtu\n",
+        out_dir);
     return 0;
   });
 }

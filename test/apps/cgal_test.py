@@ -89,22 +89,31 @@ if mode == "mesh":
         assert s["mesh_faces"] > 0 and np.isfinite(s["hausdorff_m"]), s
     print(f"ok: CGAL mesh of {len(tets)} tets read back by meshio and gmsh, volumes within {voltol:g}")
 elif mode == "compare":
+    def aspect_ratios(p, t):
+        """Longest edge / smallest height (TetGen's aspect ratio), from the points and tets alone."""
+        a, b, cc, d = (p[t[:, i]] for i in range(4))
+        vol = np.abs(np.einsum("ij,ij->i", np.cross(b - a, cc - a), d - a)) / 6
+        lmax = np.max([np.linalg.norm(x - y, axis=1) for x, y in ((a, b), (a, cc), (a, d), (b, cc), (b, d), (cc, d))], axis=0)
+        amax = np.max([np.linalg.norm(np.cross(y - x, z - x), axis=1) / 2
+                       for x, y, z in ((b, cc, d), (a, cc, d), (a, b, d), (a, b, cc))], axis=0)
+        return lmax * amax / (3 * vol)
+
     tet = os.path.join(work, "tetgen")
     run("mesh", model, "-o", tet)
     report = json.load(open(os.path.join(tet, "report.json")))
     out = os.path.join(work, "compare")
     run("compare", model, "-o", out)
-    for f in ("compare.md", "compare.json", "compare.svg", "tetgen.vtu", "cgal.vtu"):
+    for f in ("compare.md", "compare.json", "compare.svg", "tetgen.vtu", "tetgen_improved.vtu", "cgal.vtu"):
         assert os.path.isfile(os.path.join(out, f)), f
     c = json.load(open(os.path.join(out, "compare.json")))
-    for m in ("tetgen", "cgal"):
+    for m in ("tetgen", "tetgen_improved", "cgal"):
         assert set(c[m]["mesh"]) == set(report["mesh"]), (m, set(c[m]["mesh"]) ^ set(report["mesh"]))
         assert set(c[m]["quality"]) == set(report["quality"]), m
-        assert c[m]["mesh"]["mesher"] == m
+        assert c[m]["mesh"]["mesher"] == m.split("_")[0]
     nt, nc = c["tetgen"]["mesh"]["tets"], c["cgal"]["mesh"]["tets"]
     assert 0.8 <= nc / nt <= 1.2, (nt, nc)
     # The VTUs, read by meshio: volumes recomputed here
-    for m, tol in (("tetgen", 1e-9), ("cgal", voltol)):
+    for m, tol in (("tetgen", 1e-9), ("tetgen_improved", 1e-12), ("cgal", voltol)):
         v = meshio.read(os.path.join(out, f"{m}.vtu"))
         assert len(v.cells_dict["tetra"]) == c[m]["mesh"]["tets"]
         regs = c[m]["mesh"]["regions"]
@@ -114,6 +123,12 @@ elif mode == "compare":
     extent = np.linalg.norm(np.ptp(meshio.read(os.path.join(out, "tetgen.vtu")).points, axis=0))
     for s in c["tetgen"]["surface_fidelity"]["surfaces"]:
         assert s["hausdorff_m"] <= 1e-9 * extent, ("TetGen keeps the surfaces exactly", s)
+    # The improvement column: its aspect-ratio figure recomputed from its VTU, and no worse than TetGen's.
+    v = meshio.read(os.path.join(out, "tetgen_improved.vtu"))
+    frac = float(np.mean(aspect_ratios(v.points, v.cells_dict["tetra"]) > 6))
+    assert abs(frac - c["tetgen_improved"]["quality"]["aspect_ratio"]["fraction_above_6"]) < 1e-12, frac
+    assert frac <= c["tetgen"]["quality"]["aspect_ratio"]["fraction_above_6"], frac
+    assert c["tetgen_improved"]["quality"]["dihedral_deg"]["min"] >= c["tetgen"]["quality"]["dihedral_deg"]["min"] - 1e-9
     slivers = c["cgal"]["mesh"]["slivers_below_5deg"]
     assert slivers >= 0 and c["cgal"]["dual"]["edges"] > 0
     print(f"ok: TetGen {nt} tets, CGAL {nc} tets; same keys as report.json; volumes checked")

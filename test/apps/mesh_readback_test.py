@@ -54,7 +54,8 @@ names = [rr["name"] for rr in model["regions"]]
 for k, rr in enumerate(mesh["regions"]):
     got = vol[region == k].sum()
     assert (region == k).any(), f"region {names[k]} has no tets"
-    assert abs(got - rr["exact_volume"]) <= 1e-6 * rr["exact_volume"], (names[k], got, rr["exact_volume"])
+    # 1e-12: TetGen keeps the PLC and the improvement stage keeps every region's volume
+    assert abs(got - rr["exact_volume"]) <= 1e-12 * rr["exact_volume"], (names[k], got, rr["exact_volume"])
     kh = v.cell_data_dict["kh"]["tetra"][region == k]
     assert np.allclose(kh, model["regions"][k].get("kh", 100)), names[k]
 
@@ -75,6 +76,25 @@ dh = dihedrals(a, b, c, d)
 print(f"numpy: min dihedral {dh.min():.3f} deg (report {q['dihedral_deg']['min']:.3f})")
 assert dh.min() > 0.5, dh.min()
 assert abs(dh.min() - q["dihedral_deg"]["min"]) < 1e-6 and abs(dh.max() - q["dihedral_deg"]["max"]) < 1e-6
+
+# The aspect ratio (longest edge / smallest height), recomputed here, against report.json; the
+# improvement stage ran (on by default) and its before/after figures say it helped.
+edges = [(a, b), (a, c), (a, d), (b, c), (b, d), (c, d)]
+lmax = np.max([np.linalg.norm(x - y, axis=1) for x, y in edges], axis=0)
+amax = np.max([np.linalg.norm(np.cross(y - x, z - x), axis=1) / 2 for x, y, z in ((b, c, d), (a, c, d), (a, b, d), (a, b, c))], axis=0)
+aspect = lmax * amax / (3 * vol)
+assert abs(aspect.max() - q["aspect_ratio"]["max"]) <= 1e-9 * aspect.max(), (aspect.max(), q["aspect_ratio"]["max"])
+assert abs(np.mean(aspect > 6) - q["aspect_ratio"]["fraction_above_6"]) < 1e-12
+imp = rep["improvement"]
+if model.get("mesh", {}).get("improve", True) is not False:
+    assert imp["enabled"] is True, imp
+    before, after = imp["before"], imp["after"]
+    assert after["quality"] == q, "the written mesh is the improved one"
+    assert after["quality"]["aspect_ratio"]["fraction_above_6"] <= before["quality"]["aspect_ratio"]["fraction_above_6"]
+    assert after["quality"]["dihedral_deg"]["min"] >= before["quality"]["dihedral_deg"]["min"] - 1e-12
+    assert imp["tets_after"] == len(tets)
+    print(f"improvement: aspect > 6 {100 * before['quality']['aspect_ratio']['fraction_above_6']:.2f}% -> "
+          f"{100 * np.mean(aspect > 6):.2f}%, {imp['tets_before']} -> {imp['tets_after']} tets")
 
 # meshio: mesh.msh (Gmsh 4.1), the same mesh and named physical groups
 g = meshio.read(os.path.join(out, "mesh.msh"))
