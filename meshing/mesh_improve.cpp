@@ -49,6 +49,7 @@ using Tet = std::array<Index, 4>;
 using Clock = std::chrono::steady_clock;
 // Smallest gains taken (of the squared quality): below them a pass would creep for ever.
 constexpr double kSmoothGain = 1.02, kFlipGain = 1.001;
+constexpr int kSmoothIterations = 3;  // steepest-ascent steps per vertex and pass
 constexpr RegionId kDead = std::numeric_limits<RegionId>::min();
 
 std::array<Index, 3> sorted3(Index a, Index b, Index c) {
@@ -408,7 +409,7 @@ class Improver {
     Vec3 x = x0;
     double f = f0;
     if (const Vec3 c = project(centroid); star_min(v, c) > f) x = c, f = star_min(v, c);
-    for (int it = 0; it < 6; ++it) {
+    for (int it = 0; it < kSmoothIterations; ++it) {
       // Gradient of the worst tet's quality at x.
       Index worst = kNone;
       double wq = std::numeric_limits<double>::max();
