@@ -8,7 +8,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
 #include <limits>
 #include <numeric>
 
@@ -47,6 +46,23 @@ double quality2(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
 
 using Tet = std::array<Index, 4>;
 using Clock = std::chrono::steady_clock;
+// A fixed-capacity list for the local operations (no allocation in the inner loops).
+template <class T, size_t N>
+struct Small {
+  std::array<T, N> v;
+  size_t n = 0;
+  bool push(const T& x) {
+    if (n == N) return false;
+    v[n++] = x;
+    return true;
+  }
+  const T* begin() const { return v.data(); }
+  const T* end() const { return v.data() + n; }
+  T& operator[](size_t i) { return v[i]; }
+  const T& operator[](size_t i) const { return v[i]; }
+  size_t size() const { return n; }
+};
+
 // Smallest gains taken (of the squared quality): below them a pass would creep for ever.
 constexpr double kSmoothGain = 1.02, kFlipGain = 1.001;
 constexpr int kSmoothIterations = 3;  // steepest-ascent steps per vertex and pass
@@ -79,22 +95,11 @@ class Improver {
     ImproveStats s;
     s.tets_before = m_.tets.size();
     const double q_work = 1.0 / (o_.aspect_work * o_.aspect_work);  // squared, as q()
-    if (std::getenv("SBRM_IMPROVE_TRACE")) fmt::print(stderr, "start: {} above 6\n", count_below(1.0 / 36));
     for (s.passes = 0; s.passes < o_.max_passes;) {
       ++s.passes;
       size_t changes = 0;
-      const auto t0 = Clock::now();
       if (o_.flips) changes += flip_pass(q_work, s);
-      const auto t1 = Clock::now();
       if (o_.smoothing || o_.facet_smoothing) changes += smooth_pass(q_work, s);
-      const auto t2 = Clock::now();
-      if (std::getenv("SBRM_IMPROVE_TRACE"))
-        fmt::print(stderr, "  flips {:.2f} s smoothing {:.2f} s\n",
-                   std::chrono::duration<double>(t1 - t0).count(),
-                   std::chrono::duration<double>(t2 - t1).count());
-      if (std::getenv("SBRM_IMPROVE_TRACE"))
-        fmt::print(stderr, "pass {}: {} changes, flips {} {}, smoothed {} {}; {} above 6\n", s.passes,
-                   changes, s.flips23, s.edge_removals, s.smoothed, s.facet_smoothed, count_below(1.0 / 36));
       if (changes == 0) break;
     }
     compact();
@@ -217,17 +222,22 @@ class Improver {
   }
 
   // Live tets containing all of the given points (2 or 3): the first point's tets, filtered by
-  // stamps of the others' (linear in the lists' lengths).
-  std::vector<Index> tets_with(std::initializer_list<Index> pts) {
+  // stamps of the others' (linear in the lists' lengths). Into `out`; false when more than fit
+  // (then the caller leaves that place alone).
+  bool tets_with(std::initializer_list<Index> pts, Small<Index, 64>& out) {
+    out.n = 0;
     auto it = pts.begin();
-    const Index first = *it;
-    std::vector<Index> r = inc_[first];
-    for (++it; it != pts.end(); ++it) {
-      ++stamp_now_;
-      for (Index t : inc_[*it]) stamp_[t] = stamp_now_;
-      r.erase(std::remove_if(r.begin(), r.end(), [&](Index t) { return stamp_[t] != stamp_now_; }), r.end());
-    }
-    return r;
+    const Index first = *it++;
+    const unsigned s1 = ++stamp_now_;
+    for (Index t : inc_[*it]) stamp_[t] = s1;
+    ++it;
+    const unsigned s2 = it != pts.end() ? ++stamp_now_ : s1;
+    if (it != pts.end())
+      for (Index t : inc_[*it])
+        if (stamp_[t] == s1) stamp_[t] = s2;
+    for (Index t : inc_[first])
+      if (stamp_[t] == s2 && !out.push(t)) return false;
+    return true;
   }
   std::vector<unsigned> stamp_;    // per tet
   const double q_bad_ = 1.0 / 36;  // squared quality of aspect ratio 6
@@ -252,7 +262,8 @@ class Improver {
   bool alive(Index t) const { return m_.tet_region[t] != kDead; }
 
   // Replace `old` by `fresh` if every fresh tet is positive and the worst quality rises.
-  bool replace(const std::vector<Index>& old, const std::vector<Tet>& fresh, double old_min) {
+  template <class Old, class Fresh>
+  bool replace(const Old& old, const Fresh& fresh, double old_min) {
     double new_min = std::numeric_limits<double>::max();
     int bad = 0;
     for (const Tet& t : fresh) {
@@ -282,8 +293,8 @@ class Improver {
     const Index d = k[i];
     Index a = k[(i + 1) % 4], b = k[(i + 2) % 4], c = k[(i + 3) % 4];
     if (constrained(a, b, c)) return false;
-    std::vector<Index> two = tets_with({a, b, c});
-    if (two.size() != 2) return false;
+    Small<Index, 64> two;
+    if (!tets_with({a, b, c}, two) || two.size() != 2) return false;
     const Index u = two[0] == t ? two[1] : two[0];
     if (m_.tet_region[u] != m_.tet_region[t]) return false;
     Index e = kNone;
@@ -291,17 +302,20 @@ class Improver {
       if (w != a && w != b && w != c) e = w;
     if (!positive({a, b, c, d})) std::swap(a, b);
     const double old_min = std::min(q(m_.tets[t]), q(m_.tets[u]));
-    return replace({t, u}, {{a, b, e, d}, {b, c, e, d}, {c, a, e, d}}, old_min);
+    const std::array<Index, 2> old{t, u};
+    const std::array<Tet, 3> fresh{Tet{a, b, e, d}, Tet{b, c, e, d}, Tet{c, a, e, d}};
+    return replace(old, fresh, old_min);
   }
 
   // Edge removal: the n tets around the interior edge (a, b) become 2 (n - 2) tets, the ring
   // triangulated as the best fan.
   bool remove_edge(Index a, Index b) {
-    std::vector<Index> around = tets_with({a, b});
+    Small<Index, 64> around;
+    if (!tets_with({a, b}, around)) return false;
     const size_t n = around.size();
     if (n < 3 || n > 7) return false;
     const RegionId r = m_.tet_region[around[0]];
-    std::vector<std::array<Index, 2>> links;  // the two other corners of each tet
+    Small<std::array<Index, 2>, 7> links;  // the two other corners of each tet
     double old_min = std::numeric_limits<double>::max();
     for (Index t : around) {
       if (m_.tet_region[t] != r) return false;
@@ -309,42 +323,44 @@ class Improver {
       int j = 0;
       for (Index w : m_.tets[t])
         if (w != a && w != b) l[j++] = w;
-      links.push_back(l);
+      links.push(l);
       old_min = std::min(old_min, q(m_.tets[t]));
     }
     // Chain the links into the ring around the edge.
-    std::vector<Index> ring{links[0][0], links[0][1]};
-    std::vector<char> used(n, 0);
+    std::array<Index, 8> ring{links[0][0], links[0][1]};
+    size_t nring = 2;
+    std::array<char, 7> used{};
     used[0] = 1;
-    while (ring.size() < n) {
+    while (nring < n) {
       bool found = false;
       for (size_t j = 0; j < n && !found; ++j) {
         if (used[j]) continue;
-        if (links[j][0] == ring.back())
-          ring.push_back(links[j][1]), found = true;
-        else if (links[j][1] == ring.back())
-          ring.push_back(links[j][0]), found = true;
+        if (links[j][0] == ring[nring - 1])
+          ring[nring++] = links[j][1], found = true;
+        else if (links[j][1] == ring[nring - 1])
+          ring[nring++] = links[j][0], found = true;
         if (found) used[j] = 1;
       }
       if (!found) return false;  // not a closed ring: the edge is on the boundary
     }
-    for (Index c : ring)
-      if (constrained(a, b, c)) return false;
-    if (!positive({a, b, ring[0], ring[1]})) std::reverse(ring.begin(), ring.end());
-    std::vector<Tet> best;
+    for (size_t j = 0; j < n; ++j)
+      if (constrained(a, b, ring[j])) return false;
+    if (!positive({a, b, ring[0], ring[1]}))
+      std::reverse(ring.begin(), ring.begin() + static_cast<std::ptrdiff_t>(n));
+    Small<Tet, 10> best, fresh;
     double best_min = old_min;
     for (size_t k = 0; k < (n == 3 ? 1 : n); ++k) {
-      std::vector<Tet> fresh;
+      fresh.n = 0;
       double mn = std::numeric_limits<double>::max();
       for (size_t j = 1; j + 1 < n && mn > best_min; ++j) {  // a fan no better than the best: dropped
         const Index p = ring[k], s = ring[(k + j) % n], t = ring[(k + j + 1) % n];
-        fresh.push_back({p, s, t, b});
-        fresh.push_back({p, t, s, a});
-        mn = std::min({mn, q(fresh[fresh.size() - 2]), q(fresh.back())});
+        fresh.push({p, s, t, b});
+        fresh.push({p, t, s, a});
+        mn = std::min({mn, q(fresh[fresh.size() - 2]), q(fresh[fresh.size() - 1])});
       }
-      if (mn > best_min * kFlipGain) best_min = mn, best = std::move(fresh);
+      if (mn > best_min * kFlipGain) best_min = mn, best = fresh;
     }
-    return !best.empty() && replace(around, best, old_min);
+    return best.size() > 0 && replace(around, best, old_min);
   }
 
   size_t flip_pass(double q_work, ImproveStats& s) {
@@ -480,12 +496,6 @@ class Improver {
       ++(cls_[v] == PointClass::Facet ? s.facet_smoothed : s.smoothed);
     }
     return changes;
-  }
-
-  size_t count_below(double q2) const {
-    size_t n = 0;
-    for (Index t = 0; t < static_cast<Index>(m_.tets.size()); ++t) n += alive(t) && q(m_.tets[t]) < q2;
-    return n;
   }
 
   void compact() {
