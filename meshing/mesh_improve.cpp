@@ -44,6 +44,23 @@ double quality2(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
   return six_v * six_v / (a2max * lmax2);
 }
 
+// The cosine of the tet's smallest dihedral angle (the largest of the six cosines).
+double smallest_angle_cos(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+  // Outward normals of the faces opposite a, b, c, d (for a positive tet): n0, -n1, n2, -n3; the
+  // angle at the edge between faces k and l has cos = -(o_k . o_l) / (|o_k| |o_l|).
+  const Vec3 n0 = cross(c - b, d - b), n1 = cross(c - a, d - a), n2 = cross(b - a, d - a),
+             n3 = cross(b - a, c - a);
+  const double s0 = dot(n0, n0), s1 = dot(n1, n1), s2 = dot(n2, n2), s3 = dot(n3, n3);
+  if (!(s0 > 0 && s1 > 0 && s2 > 0 && s3 > 0)) return 1.0;
+  return std::max({dot(n0, n1) / std::sqrt(s0 * s1), -dot(n0, n2) / std::sqrt(s0 * s2),
+                   dot(n0, n3) / std::sqrt(s0 * s3), dot(n1, n2) / std::sqrt(s1 * s2),
+                   -dot(n1, n3) / std::sqrt(s1 * s3), dot(n2, n3) / std::sqrt(s2 * s3)});
+}
+
+// No operation makes a dihedral angle below 5 degrees (the sliver bound the reports count), or
+// below the smallest one it replaces.
+constexpr double kCos5 = 0.9961946980917455;
+
 using Tet = std::array<Index, 4>;
 using Clock = std::chrono::steady_clock;
 // A fixed-capacity list for the local operations (no allocation in the inner loops).
@@ -128,6 +145,14 @@ class Improver {
   // Every decision compares squared qualities (improve_quality^2, signed).
   double q(const Tet& t) const {
     return quality2(m_.points[t[0]], m_.points[t[1]], m_.points[t[2]], m_.points[t[3]]);
+  }
+  double angle_cos(const Tet& t) const {
+    return smallest_angle_cos(m_.points[t[0]], m_.points[t[1]], m_.points[t[2]], m_.points[t[3]]);
+  }
+  double star_angle_cos(Index v) const {
+    double c = -1;
+    for (Index t : inc_[v]) c = std::max(c, angle_cos(m_.tets[t]));
+    return c;
   }
   bool positive(const Tet& t) const {
     return exact::orientation(m_.points[t[0]], m_.points[t[1]], m_.points[t[2]], m_.points[t[3]]) > 0;
@@ -274,6 +299,10 @@ class Improver {
     }
     for (Index t : old) bad -= q(m_.tets[t]) < q_bad_;
     if (bad > 0) return false;  // never more tets above the aspect ratio the targets count
+    double old_cos = kCos5;
+    for (Index t : old) old_cos = std::max(old_cos, angle_cos(m_.tets[t]));
+    for (const Tet& t : fresh)
+      if (angle_cos(t) > old_cos + 1e-12) return false;
     for (const Tet& t : fresh)
       if (!positive(t)) return false;
     const RegionId r = m_.tet_region[old[0]];
@@ -464,8 +493,9 @@ class Improver {
     star_min(v, x0, &bad0);
     star_min(v, x, &bad1);
     if (bad1 > bad0) return false;
+    const double cos0 = std::max(kCos5, star_angle_cos(v));
     m_.points[v] = x;
-    if (star_positive(v)) {
+    if (star_angle_cos(v) <= cos0 + 1e-12 && star_positive(v)) {
       for (Index t : inc_[v]) {
         tried_[t] = 0;
         for (Index w : m_.tets[t]) dirty_[w] = 1;

@@ -12,8 +12,9 @@
 /// coordinate exactly. What flips: interior faces (2-3) and interior edges (edge removal: 3-2,
 /// 4-4 and n-2n-4 for rings up to 7), never a face or an edge on a constrained face. Every
 /// operation is decided with exact orientation predicates (no tet turns flat or inverted) and is
-/// taken only if it raises the smallest quality of the tets it touches, so the worst tet of the
-/// mesh never gets worse.
+/// taken only if it raises the smallest quality of the tets it touches (so the worst tet of the
+/// mesh never gets worse), adds no tet above aspect ratio 6, and makes no dihedral angle below 5
+/// degrees or below the smallest one it replaces (so the mesh's smallest angle never gets smaller).
 
 #include <cstddef>
 #include <string>

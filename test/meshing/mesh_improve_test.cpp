@@ -79,8 +79,10 @@ TEST(MeshImprove, UnitCubeKeepsVolumeCornersWellNodesAndFaces) {
   EXPECT_EQ(after.faces, before.faces);
   EXPECT_GT(s.flips23 + s.edge_removals, 0u);
   EXPECT_GT(s.smoothed, 0u);
-  // Better where it matters: the worst tet and the count of bad ones.
-  EXPECT_GT(worst_quality(after), 2 * worst_quality(before));
+  // Better where it matters: the count of bad tets; the worst tet and the smallest dihedral angle
+  // never worse (the stage creates no angle below 5 degrees or below the smallest it replaces).
+  EXPECT_GE(worst_quality(after), worst_quality(before));
+  EXPECT_GE(measure_quality(after).dihedral_min, measure_quality(before).dihedral_min);
   EXPECT_LT(above(after, 6), above(before, 6) / 3);
   for (size_t i = 0; i < after.points.size(); ++i)  // every point stays in the cube
     for (int k = 0; k < 3; ++k) ASSERT_TRUE(after.points[i][k] >= 0 && after.points[i][k] <= 1);
@@ -152,6 +154,7 @@ TEST_P(ImproveOnModels, ExactVolumesConformityAndBetterTets) {
   const Conformity c = boundary_conformity(plc, after, 1e-9 * norm(m.box.extent()));
   EXPECT_TRUE(c.ok(1e-12)) << "largest relative area error " << c.max_area_rel_error;
   EXPECT_GE(worst_quality(after), worst_quality(before));
+  EXPECT_GE(q.dihedral_min, measure_quality(before).dihedral_min);
   EXPECT_LE(above(after, 6), above(before, 6));
 }
 
