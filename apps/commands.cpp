@@ -41,6 +41,7 @@ int check(const std::string& path, const std::string& out_dir) {
     const SurfaceStages st = surface_stages(m, timings);
     r["valid_model"] = true;
     r["plc"] = plc_json(st);
+    r["geometry"] = geometry_json(st);
     r["timings"] = timings;
     r["ok"] = st.check.ok();
     if (!st.check.ok()) {
@@ -157,6 +158,7 @@ nlohmann::ordered_json build_report(const std::string& path, const Model& m, con
                   {"max_corner_gap_m", pd.patch.orientation().max_gap()}});
   }
   r["plc"] = plc_json(st);
+  r["geometry"] = geometry_json(st);
   r["timings"] = timings;
   r["files"] = {"curves.vtu", "patches.vtu", "surface.vtu", "model.poly", "report.json"};
   return r;

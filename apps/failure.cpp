@@ -105,6 +105,7 @@ int fail_plc_check(const Model& m, const SurfaceStages& st, const std::string& c
   Failure f = plc_check_failure(st);
   f.details["valid_model"] = true;
   f.details["plc"] = plc_json(st);
+  f.details["geometry"] = geometry_json(st);
   return fail(command, m.file, out_dir, f);
 }
 

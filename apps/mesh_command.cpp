@@ -118,6 +118,7 @@ nlohmann::ordered_json mesh_report(const std::string& path, MeshCommand command,
   r["model"] = {{"file", path}, {"name", m.name}};
   r["ok"] = true;
   r["plc"] = plc_json(st);
+  r["geometry"] = geometry_json(st);
   r["mesh"] = mesh_json(ms.run, a, m, ms.wells);
   if (!a.fidelity.empty()) r["surface_fidelity"] = fidelity_json(a.fidelity, ms.run.facet_distance);
   r["quality"] = quality_json(a.quality);

@@ -54,6 +54,11 @@ SurfaceStages surface_stages(const Model& m, nlohmann::ordered_json& timings) {
   t0 = Clock::now();
   st.check = check_plc(st.plc, m.mesh.tolerance);
   timings["plc_check_s"] = seconds_since(t0);
+  t0 = Clock::now();
+  std::vector<std::string> curve_names;
+  for (const auto& c : m.curves) curve_names.push_back(c.name);
+  st.geometry = measure_plc_geometry(st.plc, st.surface.curve_points, curve_names);
+  timings["plc_geometry_s"] = seconds_since(t0);
   return st;
 }
 
@@ -112,15 +117,20 @@ nlohmann::ordered_json plc_json(const SurfaceStages& st) {
   j["region_volume_sum_m3"] = sum;
   j["cells"] = plc.num_cells;
   auto probs = nlohmann::ordered_json::array();
-  for (const auto& p : st.check.problems)
+  for (const auto& p : st.check.problems) {
     probs.push_back({{"kind", to_string(p.kind)},
                      {"message", p.message},
                      {"where", {p.where.x, p.where.y, p.where.z}},
                      {"surfaces", p.surfaces}});
+    if (p.gap_m >= 0) probs.back()["gap_m"] = p.gap_m;
+  }
   j["check"] = {{"ok", st.check.ok()},
                 {"pairs_tested", st.check.pairs_tested},
                 {"phase_s",
-                 {{"points", st.check.points_s}, {"broad", st.check.broad_s}, {"narrow", st.check.narrow_s}}},
+                 {{"points", st.check.points_s},
+                  {"broad", st.check.broad_s},
+                  {"narrow", st.check.narrow_s},
+                  {"near_contact", st.check.near_s}}},
                 {"problems", probs}};
   return j;
 }
@@ -141,6 +151,73 @@ void print_plc_lines(const SurfaceStages& st) {
       "  check     {} ({} candidate facet pairs tested exactly)\n",
       st.check.ok() ? "ok: no open edges, no self-intersections, one seed per cell" : "FAILED",
       st.check.pairs_tested);
+  print_geometry_line(st);
+}
+
+namespace {
+
+nlohmann::ordered_json xyz(const Vec3& p) { return {p.x, p.y, p.z}; }
+
+std::string region_name(const Plc& plc, int r) {
+  return r >= 0 && static_cast<size_t>(r) < plc.region_names.size() ? plc.region_names[r] : "";
+}
+
+}  // namespace
+
+nlohmann::ordered_json geometry_json(const SurfaceStages& st) {
+  const Plc& plc = st.plc;
+  const PlcGeometry& g = st.geometry;
+  nlohmann::ordered_json j;
+  j["junction_edges"] = g.junction_edges;
+  nlohmann::ordered_json junctions = nlohmann::ordered_json::array();
+  for (const JunctionWedge& w : g.junctions)
+    junctions.push_back({{"curve", w.curve},
+                         {"edges", w.edges},
+                         {"smallest_wedge_deg", w.angle_deg},
+                         {"surfaces", {plc.surface_name(w.surface_a), plc.surface_name(w.surface_b)}},
+                         {"region", region_name(plc, w.region)},
+                         {"where", xyz(w.where)},
+                         {"edge", {xyz(w.edge_from), xyz(w.edge_to)}}});
+  if (g.junctions.empty()) {
+    j["dihedral_bound_deg"] = nullptr;
+  } else {
+    const JunctionWedge& w = g.junctions.front();
+    j["dihedral_bound_deg"] = w.angle_deg;
+    j["smallest_wedge"] = junctions.front();
+  }
+  if (g.has_closest) {
+    const FacetGap& c = g.closest;
+    j["closest_approach"] = {{"gap_m", c.gap_m},
+                             {"surfaces", {plc.surface_name(c.surface_a), plc.surface_name(c.surface_b)}},
+                             {"where", xyz(c.where())},
+                             {"points", {xyz(c.on_a), xyz(c.on_b)}}};
+  } else {
+    j["closest_approach"] = nullptr;
+  }
+  j["junctions"] = junctions;
+  j["seconds"] = g.seconds;
+  return j;
+}
+
+void print_geometry_line(const SurfaceStages& st) {
+  const Plc& plc = st.plc;
+  const PlcGeometry& g = st.geometry;
+  std::string bound = "no junctions";
+  if (!g.junctions.empty()) {
+    const JunctionWedge& w = g.junctions.front();
+    bound = fmt::format(
+        "smallest wedge {:.3f} deg ('{}'|'{}' along {} at {}): no mesh's smallest dihedral is larger",
+        w.angle_deg, plc.surface_name(w.surface_a), plc.surface_name(w.surface_b), w.curve,
+        fmt::format("({:.6g}, {:.6g}, {:.6g})", w.where.x, w.where.y, w.where.z));
+  }
+  std::cout << fmt::format("  geometry  {}\n", bound);
+  if (g.has_closest) {
+    const FacetGap& c = g.closest;
+    const Vec3 p = c.where();
+    std::cout << fmt::format(
+        "  geometry  closest approach {:.3g} m between '{}' and '{}' at ({:.6g}, {:.6g}, {:.6g})\n", c.gap_m,
+        plc.surface_name(c.surface_a), plc.surface_name(c.surface_b), p.x, p.y, p.z);
+  }
 }
 
 }  // namespace sbrm::app

@@ -13,6 +13,7 @@
 #include "meshing/curve_sampling.hpp"
 #include "meshing/plc.hpp"
 #include "meshing/plc_check.hpp"
+#include "meshing/plc_geometry.hpp"
 #include "meshing/surface_assembly.hpp"
 
 namespace sbrm::app {
@@ -33,14 +34,22 @@ struct SurfaceStages {
   SurfaceMesh surface;
   Plc plc;
   PlcCheckResult check;
+  PlcGeometry
+      geometry;  ///< the junction wedges (the bound of the smallest dihedral) and the closest approach
 };
 
-/// Sampling, surface mesh, PLC and its check, each timed into `timings`.
+/// Sampling, surface mesh, PLC, its check and its geometry, each timed into `timings`.
 SurfaceStages surface_stages(const Model& m, nlohmann::ordered_json& timings);
 /// PLC problems as errors located at the first patch involved; returns 1.
 int report_plc_problems(const Model& m, const SurfaceStages& st, const char* command,
                         const std::string& written = "nothing was written");
 nlohmann::ordered_json plc_json(const SurfaceStages& st);
+/// The summary's surface, PLC, regions, check and geometry lines.
 void print_plc_lines(const SurfaceStages& st);
+/// report.json's "geometry": the bound of the smallest dihedral angle (the smallest junction wedge),
+/// every junction's smallest wedge, and the closest approach between facets that do not meet.
+nlohmann::ordered_json geometry_json(const SurfaceStages& st);
+/// The summary's "geometry" line: the bound and the closest approach, with where they are.
+void print_geometry_line(const SurfaceStages& st);
 
 }  // namespace sbrm::app

@@ -10,6 +10,7 @@ add_library(sbrm_meshing
   plc.cpp
   exact_predicates.cpp  # CGAL: exact predicates (Epick) and rationals for plc.cpp and wells.cpp
   plc_check.cpp       # CGAL: box_intersection_d + exact predicates
+  plc_geometry.cpp    # CGAL: box_intersection_d + exact rational distances (junction wedges, near contacts)
   plc_writers.cpp
   curved_surface.cpp
   wells.cpp

@@ -6,6 +6,8 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Exact_rational.h>
 
+#include <algorithm>
+
 namespace sbrm::exact {
 namespace {
 
@@ -53,6 +55,33 @@ bool triangle_has_on(const Vec3& p, const Vec3& q, const Vec3& r, const Vec3& s)
 
 bool segment_meets_triangle(const Vec3& a, const Vec3& b, const Vec3& p, const Vec3& q, const Vec3& r) {
   return CGAL::do_intersect(K::Segment_3(cg(a), cg(b)), K::Triangle_3(cg(p), cg(q), cg(r)));
+}
+
+std::vector<size_t> order_around_edge(const Vec3& pa, const Vec3& pb, const std::vector<Vec3>& corners) {
+  const size_t n = corners.size();
+  size_t ref = n;
+  for (size_t i = 0; i < n && ref == n; ++i)
+    if (!collinear(pa, pb, corners[i])) ref = i;
+  auto half_of = [&](size_t i) {
+    if (ref == n || collinear(pa, pb, corners[i])) return -1;
+    const int o = orientation(pa, pb, corners[ref], corners[i]);
+    if (o != 0) return o > 0 ? 0 : 1;
+    return coplanar_orientation(pa, pb, corners[ref], corners[i]) > 0 ? 0 : 1;
+  };
+  std::vector<std::pair<int, size_t>> keyed;
+  keyed.reserve(n);
+  for (size_t i = 0; i < n; ++i) keyed.emplace_back(half_of(i), i);
+  std::sort(keyed.begin(), keyed.end(), [&](const auto& x, const auto& y) {
+    if (x.first != y.first) return x.first < y.first;
+    if (x.first >= 0) {
+      const int o = orientation(pa, pb, corners[x.second], corners[y.second]);
+      if (o != 0) return o > 0;
+    }
+    return x.second < y.second;
+  });
+  std::vector<size_t> order(n);
+  for (size_t i = 0; i < n; ++i) order[i] = keyed[i].second;
+  return order;
 }
 
 int compare_vertical_distance(const Vec3& s, const Triangle& t1, const Triangle& t2, int dx, int dy) {

@@ -6,6 +6,7 @@
 /// the one for the exact values of the given doubles: no tolerance, no rounding.
 
 #include <array>
+#include <vector>
 
 #include "core/vec3.hpp"
 
@@ -29,6 +30,15 @@ bool triangle_has_on(const Vec3& p, const Vec3& q, const Vec3& r, const Vec3& s)
 
 /// Does the closed segment [a, b] meet the closed triangle (p, q, r) (not degenerate)?
 bool segment_meets_triangle(const Vec3& a, const Vec3& b, const Vec3& p, const Vec3& q, const Vec3& r);
+
+/// The half-planes bounded by the line through pa and pb that contain the points corners[i], in
+/// counter-clockwise order about the axis pb - pa (right-handed), decided exactly: the indices of
+/// `corners` in that order. The order starts at the first corner not on the line (the reference):
+/// a half-plane is in the first half-turn [0, pi) when its corner lies on the positive side of the
+/// reference's plane (pa, pb, c_ref), or on the reference's half-plane itself; within a half-turn,
+/// c_u comes before c_w when orientation(pa, pb, c_u, c_w) > 0. Corners on the line (degenerate
+/// facets) have no angle and come first; ties (half-planes at one angle) keep their index order.
+std::vector<size_t> order_around_edge(const Vec3& pa, const Vec3& pb, const std::vector<Vec3>& corners);
 
 using Triangle = std::array<Vec3, 3>;
 

@@ -122,6 +122,8 @@ std::string to_string(PlcProblemKind kind) {
       return "t_junction";
     case PlcProblemKind::Intersection:
       return "intersection";
+    case PlcProblemKind::NearContact:
+      return "near_contact";
   }
   return "unknown";  // not reached: every kind is listed above (-Wswitch)
 }
@@ -221,37 +223,18 @@ Plc build_plc(const Model& m, const SurfaceMesh& sm) {
       ++reported_open;
     } else {
       if (k > 2) ++plc.num_nonmanifold_edges;
-      // Angles about the axis d = pb - pa, counter-clockwise (right-handed about d), from the
-      // half-plane of a reference facet (the first that is not degenerate): a facet's half-plane
-      // is in the first half-turn [0, pi) when its opposite corner c lies on the positive side of
-      // the reference's plane (pa, pb, c_ref), or on the reference's half-plane itself; within a
-      // half-turn, c_u comes before c_w when orientation(pa, pb, c_u, c_w) > 0 (the sine of the
-      // angle from u to w). Degenerate facets (c on the edge's line) have no angle: first, by
-      // index; so are facets at one angle (overlapping ones). Two facets need no order.
+      // The facets in counter-clockwise order about the axis d = pb - pa, decided exactly
+      // (exact::order_around_edge; degenerate facets and facets at one angle by index). Two facets
+      // need no order.
       std::vector<const EdgeUse*> around;
       for (size_t u = i; u < j; ++u) around.push_back(&uses[u]);
       if (k > 2) {
-        const EdgeUse* ref = nullptr;
-        auto corner = [&](const EdgeUse* e) -> const Vec3& { return P[e->opposite]; };
-        for (const EdgeUse* e : around)
-          if (!ref && !exact::collinear(pa, pb, corner(e))) ref = e;
-        auto half_of = [&](const EdgeUse* e) {
-          if (!ref || exact::collinear(pa, pb, corner(e))) return -1;
-          const int o = exact::orientation(pa, pb, corner(ref), corner(e));
-          if (o != 0) return o > 0 ? 0 : 1;
-          return exact::coplanar_orientation(pa, pb, corner(ref), corner(e)) > 0 ? 0 : 1;
-        };
-        std::vector<std::pair<int, const EdgeUse*>> keyed;
-        for (const EdgeUse* e : around) keyed.emplace_back(half_of(e), e);
-        std::sort(keyed.begin(), keyed.end(), [&](const auto& x, const auto& y) {
-          if (x.first != y.first) return x.first < y.first;
-          if (x.first >= 0) {
-            const int o = exact::orientation(pa, pb, corner(x.second), corner(y.second));
-            if (o != 0) return o > 0;
-          }
-          return x.second->tri < y.second->tri;
-        });
-        for (size_t u = 0; u < k; ++u) around[u] = keyed[u].second;
+        std::vector<Vec3> corners;
+        for (const EdgeUse* e : around) corners.push_back(P[e->opposite]);
+        const std::vector<size_t> order = exact::order_around_edge(pa, pb, corners);
+        std::vector<const EdgeUse*> sorted;
+        for (size_t u : order) sorted.push_back(around[u]);
+        around = std::move(sorted);
       }
       for (size_t u = 0; u < around.size(); ++u) {
         const EdgeUse& lo = *around[u];

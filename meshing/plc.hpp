@@ -34,6 +34,7 @@ enum class PlcProblemKind {
   Overlap,          ///< overlap: coplanar facets sharing a vertex or an edge that overlap
   TJunction,        ///< t_junction: a vertex of one facet on another facet, not its vertex
   Intersection,     ///< intersection: facets crossing each other
+  NearContact,      ///< near_contact: facets of surfaces that do not meet there closer than the tolerance
 };
 
 /// The kind's spelling in reports: open_edge, seed_outside, ..., intersection.
@@ -45,6 +46,7 @@ struct PlcProblem {
   std::string message;
   Vec3 where;
   std::vector<int> surfaces;
+  double gap_m = -1;  ///< near_contact: the distance between the two surfaces there [m]; -1 for other kinds
 };
 
 struct Plc {

@@ -18,6 +18,8 @@
 #include <thread>
 #include <unordered_map>
 
+#include "meshing/plc_geometry.hpp"
+
 namespace sbrm {
 namespace {
 
@@ -296,6 +298,31 @@ PlcCheckResult check_plc(const Plc& plc, double tol, size_t max_reported) {
   for (auto& f : found)
     for (auto& [c, p] : f) report(std::move(p));
   lap(res.narrow_s);
+  // Near contacts: facets of surfaces that do not meet there (no shared vertex; on one surface, far
+  // apart on it) closer than the tolerance. They pass the exact checks above, but a mesh between
+  // them needs tets thinner than the tolerance, where rounding decides which side a point is on.
+  for (const FacetGap& g : near_contacts(plc, tol)) {
+    // Corners within the tolerance are already the duplicate points above: their cause, not a second problem.
+    bool duplicate = false;
+    for (Index u : T[g.tri_a])
+      for (Index w : T[g.tri_b]) duplicate |= distance(P[u], P[w]) <= tol;
+    if (duplicate) continue;
+    const std::string surf =
+        g.surface_a == g.surface_b
+            ? fmt::format("two facets of surface '{}' that lie far apart on it", sname(g.surface_a))
+            : fmt::format("surfaces '{}' and '{}'", sname(g.surface_a), sname(g.surface_b));
+    report(
+        {PlcProblemKind::NearContact,
+         fmt::format("{} come within {:.3g} m of each other near {} without meeting, closer than the "
+                     "tolerance {:g} m (mesh.tolerance); expected surfaces that do not meet to stay at least "
+                     "the tolerance apart (move them apart, or let them meet along a curve of the model)",
+                     surf, g.gap_m, fmt_point(g.where()), tol),
+         g.where(),
+         g.surface_a == g.surface_b ? std::vector<int>{g.surface_a}
+                                    : std::vector<int>{g.surface_a, g.surface_b},
+         g.gap_m});
+  }
+  lap(res.near_s);
   for (const auto& [key, n] : per_key) {
     if (listed_of_key[key] == n) continue;  // all listed
     const PlcProblem& f = first_of_key[key];
@@ -304,7 +331,7 @@ PlcCheckResult check_plc(const Plc& plc, double tol, size_t max_reported) {
     res.problems.push_back({f.kind,
                             fmt::format("... {} {} problems in all{}{}", n, to_string(f.kind),
                                         where.empty() ? "" : " between ", where),
-                            f.where, f.surfaces});
+                            f.where, f.surfaces, f.gap_m});
   }
   return res;
 }

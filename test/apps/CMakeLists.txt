@@ -49,6 +49,14 @@ foreach(case json failed_build_leaves_nothing rebuild_replaces_outputs check_rep
                    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_${case} ${case})
 endforeach()
 
+# The geometric bound before meshing (issue #13): the smallest junction wedge of planar wedges of
+# known angle, and a near contact of two surfaces 20 micrometres apart (test/data/geometry/).
+foreach(case wedge_5 wedge_2 wedge_0_5 parallel)
+  add_test(NAME geometry.${case}
+           COMMAND ${SBRM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/geometry_test.py $<TARGET_FILE:sbrm>
+                   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/geometry_${case} ${case})
+endforeach()
+
 # Appendix A: distance coordinates against parametric coordinates on a stretched patch.
 add_test(NAME surface.curved_surface.aspect_ratio
          COMMAND ${SBRM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/curved_surface_test.py $<TARGET_FILE:sbrm>

@@ -1,0 +1,88 @@
+#!/usr/bin/python3
+"""The geometric bound before meshing (issue #13, item 1), against analytic truth.
+Usage: geometry_test.py SBRM SOURCE_DIR WORKDIR CASE
+
+wedge_THETA: a planar wedge of THETA degrees along the curve J (test/data/geometry/make_models.py):
+  `sbrm check` and `sbrm build` report the bound (the smallest junction wedge) equal to THETA within
+  1e-9 degrees, between the patches W and h_east, along J, at a point of J.
+parallel: two surfaces 20 micrometres apart over the square x in [400, 600], y in [200, 300]:
+  `sbrm check` fails with near_contact, gap 2e-5 m, surfaces lower and upper, a point over the square;
+  `sbrm build` writes no results; `sbrm batch` counts the run as plc_check_failed.
+"""
+import json
+import os
+import shutil
+import subprocess
+import sys
+
+sbrm, src, work, case = sys.argv[1:5]
+shutil.rmtree(work, ignore_errors=True)
+os.makedirs(work)
+models = os.path.join(src, "test/data/geometry")
+
+
+def run(*args):
+    return subprocess.run([sbrm, *args], capture_output=True, text=True, timeout=300)
+
+
+def report(folder):
+    return json.load(open(os.path.join(folder, "report.json")))
+
+
+if case.startswith("wedge_"):
+    theta = {"wedge_5": 5.0, "wedge_2": 2.0, "wedge_0_5": 0.5}[case]
+    model = os.path.join(models, {"wedge_5": "wedge_5deg", "wedge_2": "wedge_2deg", "wedge_0_5": "wedge_0_5deg"}[case] + ".yaml")
+    for command in ("check", "build"):
+        out = os.path.join(work, command)
+        r = run(command, model, "-o", out)
+        assert r.returncode == 0, (command, r.stdout, r.stderr)
+        assert "geometry  smallest wedge" in r.stdout and "along J" in r.stdout, r.stdout
+        g = report(out)["geometry"]
+        bound = g["dihedral_bound_deg"]
+        print(command, "bound", repr(bound), "truth", theta, "error", bound - theta)
+        assert abs(bound - theta) <= 1e-9, (bound, theta)
+        w = g["smallest_wedge"]
+        assert w["curve"] == "J" and sorted(w["surfaces"]) == ["W", "h_east"] and w["region"] == "wedge", w
+        x, y, z = w["where"]
+        assert x == 500 and z == 300 and 0 <= y <= 500, w["where"]  # on J: x = 500, z = 300
+        assert g["junctions"][0] == w and all(j["smallest_wedge_deg"] >= bound for j in g["junctions"]), g
+        # The other wedges of the model: 90 - theta between W and the side x = 1000, right angles elsewhere.
+        w_e = [j for j in g["junctions"] if j["curve"] == "w_e"][0]
+        assert abs(w_e["smallest_wedge_deg"] - (90 - theta)) <= 1e-9, w_e
+        # Nothing comes within the tolerance; the closest approach is between facets near J.
+        c = g["closest_approach"]
+        assert c["gap_m"] > 1e-3 and sorted(c["surfaces"]) == ["W", "h_east"], c
+elif case == "parallel":
+    model = os.path.join(models, "parallel_20um.yaml")
+    out = os.path.join(work, "check")
+    r = run("check", model, "-o", out)
+    assert r.returncode == 1, (r.returncode, r.stdout, r.stderr)
+    assert "PLC check (near_contact)" in r.stderr and "'lower' and 'upper'" in r.stderr, r.stderr
+    rep = report(out)
+    assert rep["ok"] is False and rep["error"]["kind"] == "plc_check" and rep["error"]["code"] == "near_contact", rep["error"]
+    probs = rep["plc"]["check"]["problems"]
+    assert probs and {p["kind"] for p in probs} == {"near_contact"}, probs
+    names = [s["name"] for s in rep["plc"]["surfaces"]]
+    truth = 300.00002 - 300  # the two planes' distance, of the doubles the model writes
+    for p in probs:
+        assert sorted(names[s] for s in p["surfaces"]) == ["lower", "upper"], p
+        x, y, z = p["where"]
+        assert abs(p["gap_m"] - truth) <= 1e-10, p
+        assert 400 <= x <= 600 and 200 <= y <= 300 and abs(z - 300.00001) <= 1e-10, p
+    c = rep["geometry"]["closest_approach"]
+    assert abs(c["gap_m"] - truth) <= 1e-10 and sorted(c["surfaces"]) == ["lower", "upper"], c
+    # sbrm build stops before writing anything but its failure report.
+    out = os.path.join(work, "build")
+    r = run("build", model, "-o", out)
+    assert r.returncode == 1 and os.listdir(out) == ["report.json"], (r.returncode, os.listdir(out))
+    assert report(out)["error"]["code"] == "near_contact"
+    # sbrm batch: caught before meshing.
+    man = os.path.join(work, "batch.yaml")
+    open(man, "w").write(f"models:\n  - {{model: {model}, name: parallel}}\n")
+    r = run("batch", man, "-o", os.path.join(work, "batch"))
+    assert r.returncode == 0, r.stderr
+    rows = json.load(open(os.path.join(work, "batch", "summary.json")))["table"]
+    assert rows[0]["status"] == "plc_check_failed" and rows[0]["code"] == "near_contact", rows[0]
+else:
+    sys.exit(f"unknown case {case}")
+print("ok")
