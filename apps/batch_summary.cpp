@@ -228,7 +228,10 @@ json write_summaries(const Manifest& m, const fs::path& out) {
   for (size_t i = 0; i < std::size(kColumns); ++i) csv += (i ? "," : "") + std::string(kColumns[i]);
   csv += "\n";
   for (const json& r : rows) {
-    for (size_t i = 0; i < std::size(kColumns); ++i) csv += (i ? "," : "") + csv_field(r[kColumns[i]]);
+    // A missing run's row has no figure columns: operator[] of a const json on a missing key is
+    // undefined (it read past the row's end and crashed the dump of a garbage value, SIGSEGV).
+    for (size_t i = 0; i < std::size(kColumns); ++i)
+      csv += (i ? "," : "") + (r.contains(kColumns[i]) ? csv_field(r[kColumns[i]]) : std::string());
     csv += "\n";
   }
   write_atomic(out / "summary.csv", csv);
