@@ -31,7 +31,8 @@ int mesh(const std::string& model_path, const std::string& out_dir, Mesher meshe
 /// OUT/compare.md, compare.json, compare.svg, tetgen.vtu, cgal.vtu.
 int compare(const std::string& model_path, const std::string& out_dir);
 
-/// sbrm quality MESH [-o OUT]: measure any mesh file sbrm writes (.vtu, .msh, TetGen .node/.ele).
-int quality(const std::string& mesh_path, const std::string& out_dir);
+/// sbrm quality MESH [-o OUT] [--model MODEL]: measure any mesh file sbrm writes (.vtu, .msh, TetGen
+/// .node/.ele); with a model, also the bound of the smallest dihedral angle (report.json "geometry").
+int quality(const std::string& mesh_path, const std::string& out_dir, const std::string& model_path = "");
 
 }  // namespace sbrm::app

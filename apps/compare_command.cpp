@@ -88,7 +88,7 @@ MesherRun cgal_at_matched_count(const Model& m, const Plc& plc, size_t tetgen_te
 }
 
 std::string markdown(const Model& m, const std::string& path, const Measured& t, const Measured& c,
-                     const nlohmann::ordered_json& attempts) {
+                     const nlohmann::ordered_json& attempts, const Plc& plc, const PlcGeometry& geometry) {
   std::string s = fmt::format(
       "# sbrm compare: {}\n\nModel `{}`; both meshers on the same PLC (wells left out), "
       "measured by the same code (core/quality, meshing/surface_fidelity, meshing/conformity, "
@@ -98,6 +98,13 @@ std::string markdown(const Model& m, const std::string& path, const Measured& t,
       "- TetGen: `{}`\n- CGAL: {}\n- size matching: {} CGAL run(s); tet counts within {:.0f}% when the "
       "last ratio lies in [{:.2f}, {:.2f}]\n\n",
       t.run.options, c.run.options, attempts.size(), 100 * kMatch, 1 - kMatch, 1 + kMatch);
+  if (!geometry.junctions.empty()) {
+    const JunctionWedge& w = geometry.junctions.front();
+    s += fmt::format(
+        "The bound of the smallest dihedral angle (no conforming mesh exceeds it): {:.3f} deg, the smallest "
+        "junction wedge of the PLC ('{}'|'{}' along {}, compare.json `geometry`).\n\n",
+        w.angle_deg, plc.surface_name(w.surface_a), plc.surface_name(w.surface_b), w.curve);
+  }
   s += "| | TetGen | CGAL Mesh_3 |\n|---|---:|---:|\n";
   auto row = [&](const std::string& name, const std::string& a, const std::string& b) {
     s += fmt::format("| {} | {} | {} |\n", name, a, b);
@@ -169,6 +176,7 @@ int compare(const std::string& path, const std::string& out_dir) {
     j["command"] = "compare";
     j["model"] = {{"file", path}, {"name", m.name}};
     j["plc"] = plc_json(st);
+    j["geometry"] = geometry_json(st);
     j["size_matching"] = {{"target", fmt::format("CGAL tets within {:.0f}% of TetGen's", 100 * kMatch)},
                           {"attempts", attempts}};
     j["tetgen"] = tet.json;
@@ -188,17 +196,18 @@ int compare(const std::string& path, const std::string& out_dir) {
     const RegionProperties props = region_properties(m);
     write_mesh_vtu(out.file("tetgen.vtu"), tet.run.mesh, props);
     write_mesh_vtu(out.file("cgal.vtu"), cgx.run.mesh, props);
-    write_text_file(out.file("compare.md"), markdown(m, path, tet, cgx, attempts));
+    write_text_file(out.file("compare.md"), markdown(m, path, tet, cgx, attempts, st.plc, st.geometry));
     write_text_file(out.file("compare.json"), j.dump(2) + "\n");
     out.commit();
     std::cout << "sbrm compare " << path << " -> " << out_dir << "\n";
     for (const Measured* x : {&tet, &cgx})
       std::cout << fmt::format(
-          "  {:<7} {} nodes, {} tets, {:.2f} s, {:.0f} MiB; aspect > 6: {:.2f}%, dihedral min {:.2f} deg, "
-          "{} slivers; volume error {:.2e}; Hausdorff {:.3g} m; {} wrong-sign edges\n",
+          "  {:<7} {} nodes, {} tets, {:.2f} s, {:.0f} MiB; aspect > 6: {:.2f}%, dihedral min {:.2f} deg "
+          "(bound {:.3f}), {} slivers; volume error {:.2e}; Hausdorff {:.3g} m; {} wrong-sign edges\n",
           label(x->run.mesher), x->run.mesh.points.size(), x->run.mesh.tets.size(), x->run.seconds,
           x->run.peak_rss_mb, 100 * x->a.quality.fraction_aspect_above_6, x->a.quality.dihedral_min,
-          x->a.slivers, x->a.exactness.worst_volume_rel_error, x->a.max_hausdorff(), x->a.wrong_sign->total);
+          st.geometry.bound_deg(), x->a.slivers, x->a.exactness.worst_volume_rel_error, x->a.max_hausdorff(),
+          x->a.wrong_sign->total);
     std::cout << fmt::format("  wrote   {}/compare.md, compare.json, compare.svg, tetgen.vtu, cgal.vtu\n",
                              out_dir);
     return 0;

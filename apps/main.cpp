@@ -25,7 +25,7 @@ namespace {
 struct Cli {
   CLI::App app{"sbrm " SBRM_VERSION
                ": surface-based reservoir models from NURBS curves, Coons patches and tetrahedral meshes"};
-  std::string model, out, patch, mesher = "tetgen", mesh_file;
+  std::string model, out, patch, mesher = "tetgen", mesh_file, bound_model;
   std::vector<int> grid;
   CLI::App *check = nullptr, *build = nullptr, *surface = nullptr, *mesh = nullptr, *compare = nullptr,
            *simulate = nullptr, *run = nullptr, *quality = nullptr;
@@ -90,6 +90,9 @@ Cli::Cli() {
                                "mesh.node/.ele): aspect ratio, dihedral angles, radius-edge, volumes");
   quality->add_option("MESH", mesh_file, "mesh file")->required();
   quality->add_option("-o,--output", out, "also write OUT/quality.csv, quality.svg, report.json");
+  quality->add_option("--model", bound_model,
+                      "the model the mesh is of: print the smallest dihedral angle beside its bound (the "
+                      "smallest junction wedge of the model's PLC)");
 
   batch = std::make_unique<sbrm::app::BatchCommand>(app);
 }
@@ -106,7 +109,7 @@ int main(int argc, char** argv) {
   try {
     if (*c.check) return sbrm::app::check(c.model, c.out);
     if (*c.build) return sbrm::app::build(c.model, c.out);
-    if (*c.quality) return sbrm::app::quality(c.mesh_file, c.out);
+    if (*c.quality) return sbrm::app::quality(c.mesh_file, c.out, c.bound_model);
     using sbrm::app::MeshCommand;
     if (*c.mesh) return sbrm::app::mesh(c.model, c.out, sbrm::app::parse_mesher(c.mesher), MeshCommand::Mesh);
     if (*c.compare) return sbrm::app::compare(c.model, c.out);

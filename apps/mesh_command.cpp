@@ -6,6 +6,7 @@
 #include <future>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "apps/commands.hpp"
 #include "apps/failure.hpp"
@@ -180,9 +181,10 @@ void print_mesh_summary(const std::string& path, const std::string& out_dir, Mes
         "  fidelity  worst symmetric Hausdorff distance {:.3g} m (facet_distance {:.3g} m)\n",
         a.max_hausdorff(), run.facet_distance);
   std::cout << fmt::format(
-      "  quality   aspect ratio max {:.3g}, {:.2f}% above 6; dihedral {:.2f}..{:.2f} deg; radius-edge max "
-      "{:.3g}\n",
-      q.aspect_max, 100 * q.fraction_aspect_above_6, q.dihedral_min, q.dihedral_max, q.radius_edge_max);
+      "  quality   aspect ratio max {:.3g}, {:.2f}% above 6; dihedral {:.2f}..{:.2f} deg (bound {:.3f}); "
+      "radius-edge max {:.3g}\n",
+      q.aspect_max, 100 * q.fraction_aspect_above_6, q.dihedral_min, q.dihedral_max, st.geometry.bound_deg(),
+      q.radius_edge_max);
   std::cout << fmt::format(
       "  volumes   worst region volume error {:.2e} relative to the exact PLC volumes; conformity {}\n",
       a.exactness.worst_volume_rel_error, conformity_ok ? "ok" : "FAILED");
@@ -257,7 +259,7 @@ int mesh(const std::string& path, const std::string& out_dir, Mesher mesher, Mes
   });
 }
 
-int quality(const std::string& mesh_path, const std::string& out_dir) {
+int quality(const std::string& mesh_path, const std::string& out_dir, const std::string& model_path) {
   return run_command("quality", mesh_path, out_dir, [&] {
     const auto t0 = Clock::now();
     const TetMesh m = read_tet_mesh(mesh_path);
@@ -279,6 +281,14 @@ int quality(const std::string& mesh_path, const std::string& out_dir) {
     // the model's own K).
     const WrongSignEdges ws = isotropic_wrong_sign_edges(m);
     r["dual"] = wrong_sign_json(ws);
+    // The bound of the smallest dihedral angle: the smallest junction wedge of the model's PLC.
+    std::optional<SurfaceStages> st;
+    if (!model_path.empty()) {
+      nlohmann::ordered_json unused;
+      st = surface_stages(read_model(model_path), unused);
+      r["geometry"] = geometry_json(*st);
+      r["geometry"]["model"] = model_path;
+    }
     r["timings"] = {{"total_s", seconds_since(t0)}};
     if (!out_dir.empty()) {
       OutputDir out(out_dir);
@@ -295,6 +305,15 @@ int quality(const std::string& mesh_path, const std::string& out_dir) {
         "radius-edge max {:.3g}; smallest volume {:.3g} m^3\n",
         q.aspect_max, q.aspect_mean, 100 * q.fraction_aspect_above_6, q.dihedral_min, q.dihedral_max,
         q.radius_edge_max, q.volume_min);
+    if (st && !st->geometry.junctions.empty()) {
+      const JunctionWedge& w = st->geometry.junctions.front();
+      std::cout << fmt::format(
+          "  bound     smallest dihedral {:.3f} deg against the bound {:.3f} deg of {} (its smallest "
+          "junction "
+          "wedge, '{}'|'{}' along {})\n",
+          q.dihedral_min, w.angle_deg, model_path, st->plc.surface_name(w.surface_a),
+          st->plc.surface_name(w.surface_b), w.curve);
+    }
     for (const auto& rv : q.regions)
       std::cout << fmt::format("  region    {}: {} tets, {:.9g} m^3\n", rv.name, rv.tets, rv.volume);
     std::cout << fmt::format(

@@ -340,7 +340,7 @@ PlcGeometry measure_plc_geometry(const Plc& plc, const std::vector<std::vector<I
   // The closest approach: search within a distance that grows until a pair is found.
   const GapSearch search(plc);
   const double diag = search.diagonal();
-  for (double d = 1e-6 * diag; diag > 0 && d <= 4 * diag; d *= 8) {
+  for (double d = 1e-6 * diag; diag > 0 && std::isfinite(diag) && d <= 4 * diag; d *= 8) {
     const std::vector<FacetGap> found = search.within(d);
     if (!found.empty()) {
       g.has_closest = true;

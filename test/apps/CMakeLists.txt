@@ -56,6 +56,14 @@ foreach(case wedge_5 wedge_2 wedge_0_5 parallel)
            COMMAND ${SBRM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/geometry_test.py $<TARGET_FILE:sbrm>
                    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/geometry_${case} ${case})
 endforeach()
+# The bound on the paper's model and on the sweep variant of data/sweeps/regressions/, against an
+# independent computation from surface.vtu (meshio + numpy).
+foreach(model paper/model sweeps/regressions/paper_a20_v8_wrong_regions)
+  string(REPLACE "/" "." name ${model})
+  add_test(NAME geometry.bound.${name}
+           COMMAND ${SBRM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/geometry_test.py $<TARGET_FILE:sbrm>
+                   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/geometry_bound_${name} bound:data/${model}.yaml)
+endforeach()
 
 # Appendix A: distance coordinates against parametric coordinates on a stretched patch.
 add_test(NAME surface.curved_surface.aspect_ratio

@@ -83,6 +83,67 @@ elif case == "parallel":
     assert r.returncode == 0, r.stderr
     rows = json.load(open(os.path.join(work, "batch", "summary.json")))["table"]
     assert rows[0]["status"] == "plc_check_failed" and rows[0]["code"] == "near_contact", rows[0]
+elif case.startswith("bound:"):
+    # An independent computation of the bound from `sbrm build`'s surface.vtu (meshio + numpy):
+    # every quad split along its shorter diagonal as the PLC does, every junction edge (3+ facets, or
+    # facets of two surfaces), the facets' half-planes sorted by angle about the edge, and the wedges
+    # between consecutive ones that hold a region (region_front is on the side the normal points to).
+    import meshio
+    import numpy as np
+    model = os.path.join(src, case.split(":", 1)[1])
+    out = os.path.join(work, "build")
+    r = run("build", model, "-o", out)
+    assert r.returncode == 0, r.stderr
+    g = report(out)["geometry"]
+    m = meshio.read(os.path.join(out, "surface.vtu"))
+    P = np.asarray(m.points, dtype=float)
+    tris, surf, front, back = [], [], [], []
+    sid = np.concatenate(m.cell_data["surface_id"])
+    rf = np.concatenate(m.cell_data["region_front"])
+    rb = np.concatenate(m.cell_data["region_back"])
+    cells = [c for block in m.cells for c in block.data]
+    for c, s_, f_, b_ in zip(cells, sid, rf, rb):
+        if len(c) == 4:
+            d02 = np.linalg.norm(P[c[0]] - P[c[2]]) <= np.linalg.norm(P[c[1]] - P[c[3]])
+            parts = [(c[0], c[1], c[2]), (c[0], c[2], c[3])] if d02 else [(c[0], c[1], c[3]), (c[1], c[2], c[3])]
+        else:
+            parts = [tuple(c)]
+        for t in parts:
+            tris.append(t)
+            surf.append(s_)
+            front.append(f_)
+            back.append(b_)
+    edges = {}
+    for t, (a, b, c) in enumerate(tris):
+        for u, w, o in ((a, b, c), (b, c, a), (c, a, b)):
+            edges.setdefault((min(u, w), max(u, w)), []).append((t, o))
+    best = 180.0
+    for (a, b), uses in edges.items():
+        if len(uses) < 2 or (len(uses) == 2 and surf[uses[0][0]] == surf[uses[1][0]]):
+            continue
+        e = (P[b] - P[a]) / np.linalg.norm(P[b] - P[a])
+        ref = None
+        items = []
+        for t, o in uses:
+            u = P[o] - P[a]
+            u = u - np.dot(u, e) * e
+            if ref is None:
+                ref = u / np.linalg.norm(u)
+                ref2 = np.cross(e, ref)
+            phi = np.arctan2(np.dot(u, ref2), np.dot(u, ref)) % (2 * np.pi)
+            v = tris[t]
+            n = np.cross(P[v[1]] - P[v[0]], P[v[2]] - P[v[0]])
+            # The region on this facet's side that faces the +rotation (counter-clockwise about e).
+            region = front[t] if np.dot(n, np.cross(e, u)) > 0 else back[t]
+            items.append((phi, region))
+        items.sort()
+        for i, (phi, region) in enumerate(items):
+            nxt = items[(i + 1) % len(items)][0]
+            wedge = (nxt - phi) % (2 * np.pi)
+            if region >= 0:
+                best = min(best, np.degrees(wedge))
+    print("bound", repr(g["dihedral_bound_deg"]), "numpy", repr(best), g["smallest_wedge"], g["closest_approach"])
+    assert abs(g["dihedral_bound_deg"] - best) <= 1e-7, (g["dihedral_bound_deg"], best)
 else:
     sys.exit(f"unknown case {case}")
 print("ok")
