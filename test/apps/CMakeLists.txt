@@ -51,7 +51,7 @@ endforeach()
 
 # The geometric bound before meshing (issue #13): the smallest junction wedge of planar wedges of
 # known angle, and a near contact of two surfaces 20 micrometres apart (test/data/geometry/).
-foreach(case wedge_5 wedge_2 wedge_0_5 parallel)
+foreach(case wedge_5 wedge_2 wedge_0_5 parallel mesh_below_bound)
   add_test(NAME geometry.${case}
            COMMAND ${SBRM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/geometry_test.py $<TARGET_FILE:sbrm>
                    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/geometry_${case} ${case})

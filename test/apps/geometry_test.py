@@ -83,6 +83,38 @@ elif case == "parallel":
     assert r.returncode == 0, r.stderr
     rows = json.load(open(os.path.join(work, "batch", "summary.json")))["table"]
     assert rows[0]["status"] == "plc_check_failed" and rows[0]["code"] == "near_contact", rows[0]
+elif case == "mesh_below_bound":
+    # The bound holds: TetGen's mesh of the 2-degree wedge has a dihedral angle of at most 2 degrees
+    # (recomputed from mesh.vtu by numpy), and `sbrm quality --model` prints it beside the bound.
+    import meshio
+    import numpy as np
+    model = os.path.join(models, "wedge_2deg.yaml")
+    out = os.path.join(work, "mesh")
+    r = run("mesh", model, "-o", out)
+    assert r.returncode == 0, r.stderr
+    assert "(bound 2.000)" in r.stdout, r.stdout
+    m = meshio.read(os.path.join(out, "mesh.vtu"))
+    P = np.asarray(m.points, dtype=float)
+    T = np.concatenate([b.data for b in m.cells if b.type == "tetra"])
+    smallest = 180.0
+    for i, j, k, l in ((0, 1, 2, 3), (0, 2, 1, 3), (0, 3, 1, 2), (1, 2, 0, 3), (1, 3, 0, 2), (2, 3, 0, 1)):
+        e = P[T[:, j]] - P[T[:, i]]
+        e /= np.linalg.norm(e, axis=1)[:, None]
+        u = P[T[:, k]] - P[T[:, i]]
+        w = P[T[:, l]] - P[T[:, i]]
+        u -= np.sum(u * e, axis=1)[:, None] * e
+        w -= np.sum(w * e, axis=1)[:, None] * e
+        ang = np.degrees(np.arctan2(np.linalg.norm(np.cross(u, w), axis=1), np.sum(u * w, axis=1)))
+        smallest = min(smallest, ang.min())
+    print("smallest dihedral", smallest, "bound 2")
+    assert smallest <= 2.0 + 1e-9, smallest
+    q = os.path.join(work, "quality")
+    r = run("quality", os.path.join(out, "mesh.vtu"), "--model", model, "-o", q)
+    assert r.returncode == 0, r.stderr
+    assert "against the bound 2.000 deg" in r.stdout and "along J" in r.stdout, r.stdout
+    rep = report(q)
+    assert abs(rep["geometry"]["dihedral_bound_deg"] - 2.0) <= 1e-9, rep["geometry"]
+    assert abs(rep["quality"]["dihedral_deg"]["min"] - smallest) <= 1e-6, (rep["quality"]["dihedral_deg"], smallest)
 elif case.startswith("bound:"):
     # An independent computation of the bound from `sbrm build`'s surface.vtu (meshio + numpy):
     # every quad split along its shorter diagonal as the PLC does, every junction edge (3+ facets, or
