@@ -9,6 +9,7 @@ add_executable(sbrm_unit_tests
   meshing/curve_sampling_test.cpp
   meshing/plc_test.cpp
   meshing/plc_check_test.cpp
+  meshing/plc_geometry_test.cpp
   meshing/cdt2_test.cpp
   meshing/tetgen_test.cpp
   meshing/child_process_test.cpp
