@@ -101,7 +101,8 @@ std::string markdown(const Model& m, const std::string& path, const Measured& t,
   if (!geometry.junctions.empty()) {
     const JunctionWedge& w = geometry.junctions.front();
     s += fmt::format(
-        "The bound of the smallest dihedral angle (no conforming mesh exceeds it): {:.3f} deg, the smallest "
+        "The bound of the smallest dihedral angle (no conforming mesh has a larger one): {:.3f} deg, the "
+        "smallest "
         "junction wedge of the PLC ('{}'|'{}' along {}, compare.json `geometry`).\n\n",
         w.angle_deg, plc.surface_name(w.surface_a), plc.surface_name(w.surface_b), w.curve);
   }

@@ -206,7 +206,8 @@ void print_geometry_line(const SurfaceStages& st) {
   if (!g.junctions.empty()) {
     const JunctionWedge& w = g.junctions.front();
     bound = fmt::format(
-        "smallest wedge {:.3f} deg ('{}'|'{}' along {} at {}): no mesh's smallest dihedral is larger",
+        "smallest wedge {:.3f} deg ('{}'|'{}' along {} at {}): the bound of any conforming mesh's smallest "
+        "dihedral",
         w.angle_deg, plc.surface_name(w.surface_a), plc.surface_name(w.surface_b), w.curve,
         fmt::format("({:.6g}, {:.6g}, {:.6g})", w.where.x, w.where.y, w.where.z));
   }
