@@ -356,15 +356,17 @@ std::vector<FacetGap> near_contacts(const Plc& plc, double tol) {
   std::vector<FacetGap> out;
   if (!(tol > 0)) return out;
   const GapSearch search(plc);
-  // Candidates a little beyond the tolerance; the double distances within a relative 1e-6 of it
-  // are decided exactly.
-  for (const FacetGap& g : search.within(tol * (1 + 1e-6) + 1e-12)) {
+  // Candidates a little beyond the tolerance: the double distances within `margin` of it (far more
+  // than their rounding error, relative to the coordinates' size) are decided exactly.
+  double size = 0;
+  for (const Vec3& p : plc.points) size = std::max({size, std::abs(p.x), std::abs(p.y), std::abs(p.z)});
+  const double margin = 1e-6 * tol + 1e-12 * size;
+  for (const FacetGap& g : search.within(tol + margin)) {
     const Tri A = search.tri(g.tri_a), B = search.tri(g.tri_b);
     if (CGAL::do_intersect(QK::Triangle_3(q(A[0]), q(A[1]), q(A[2])),
                            QK::Triangle_3(q(B[0]), q(B[1]), q(B[2]))))
       continue;  // they meet: an intersection or a T-junction, which the check reports
-    const bool close =
-        std::abs(g.gap_m - tol) <= 1e-6 * tol + 1e-12 ? compare_gap_exactly(A, B, tol) < 0 : g.gap_m < tol;
+    const bool close = std::abs(g.gap_m - tol) <= margin ? compare_gap_exactly(A, B, tol) < 0 : g.gap_m < tol;
     if (close) out.push_back(g);
   }
   return out;
