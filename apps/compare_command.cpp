@@ -101,9 +101,11 @@ std::string markdown(const Model& m, const std::string& path, const Measured& t,
   if (!geometry.junctions.empty()) {
     const JunctionWedge& w = geometry.junctions.front();
     s += fmt::format(
-        "The bound of the smallest dihedral angle (no conforming mesh has a larger one): {:.3f} deg, the "
-        "smallest "
-        "junction wedge of the PLC ('{}'|'{}' along {}, compare.json `geometry`).\n\n",
+        "The bound of the smallest dihedral angle: {:.3f} deg, the smallest junction wedge of the PLC "
+        "('{}'|'{}' "
+        "along {}, compare.json `geometry`); no mesh that keeps the PLC's facets has a larger smallest "
+        "dihedral (CGAL Mesh_3 approximates the curved surfaces, so for it the bound holds only "
+        "approximately).\n\n",
         w.angle_deg, plc.surface_name(w.surface_a), plc.surface_name(w.surface_b), w.curve);
   }
   s += "| | TetGen | CGAL Mesh_3 |\n|---|---:|---:|\n";
