@@ -2,6 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+#include <tuple>
+
 #include "core/model_parser.hpp"
 
 namespace sbrm::detail {
@@ -10,7 +13,7 @@ void ModelReader::read_mesh(const YAML::Node& n, MeshOptions& o) {
   const std::string obj = "mesh options";
   if (!check_map(n, obj, "mesh options",
                  {"target_edge_length", "tolerance", "curve_sampling", "tetgen", "cgal", "well_spacing",
-                  "well_size", "well_growth"}))
+                  "well_size", "well_growth", "improve"}))
     return;
   positive_number(n, "target_edge_length", obj, o.target_edge_length, "m");
   positive_number(n, "tolerance", obj, o.tolerance, "m");
@@ -21,6 +24,7 @@ void ModelReader::read_mesh(const YAML::Node& n, MeshOptions& o) {
   if (n["curve_sampling"].IsDefined())
     if (auto s = choice(n["curve_sampling"], obj, "curve_sampling", {"arc_length", "parameter"}))
       o.sampling = *s == "arc_length" ? CurveSamplingRule::ArcLength : CurveSamplingRule::Parameter;
+  if (const YAML::Node i = n["improve"]; i.IsDefined()) read_improve(n, o.improve);
   if (const YAML::Node t = n["tetgen"]; t.IsDefined() && !read_tetgen(t, o.tetgen)) return;
   if (const YAML::Node c = n["cgal"]; c.IsDefined()) read_cgal(c, o.cgal);
 }
@@ -29,7 +33,8 @@ void ModelReader::read_mesh(const YAML::Node& n, MeshOptions& o) {
 bool ModelReader::read_tetgen(const YAML::Node& t, TetgenMeshOptions& o) {
   const std::string obj = "mesh.tetgen options";
   if (!check_map(t, obj, "TetGen options",
-                 {"quality", "radius_edge", "min_dihedral", "max_volume", "keep_surface", "time_limit"}))
+                 {"quality", "radius_edge", "min_dihedral", "max_volume", "keep_surface", "time_limit",
+                  "optimize_level", "optimize_scheme", "max_dihedral"}))
     return false;
   flag(t, "quality", obj, o.quality);
   flag(t, "keep_surface", obj, o.keep_surface);
@@ -39,9 +44,49 @@ bool ModelReader::read_tetgen(const YAML::Node& t, TetgenMeshOptions& o) {
     error(t["min_dihedral"], obj, fmt::format("min_dihedral {:g} degrees must be in [0, 70)", *v));
   if (auto v = optional_number(t, "max_volume", obj, o.max_volume); v && !(*v >= 0))
     error(t["max_volume"], obj, fmt::format("max_volume {:g} m^3 must be at least 0 (0: none)", *v));
+  for (auto [key, target, hi] :
+       {std::tuple{"optimize_level", &o.optimize_level, 10}, {"optimize_scheme", &o.optimize_scheme, 7}}) {
+    double x = *target;
+    if (auto v = optional_number(t, key, obj, x); v) {
+      if (!(*v >= 0 && *v <= hi && *v == std::floor(*v)))
+        error(t[key], obj, fmt::format("{} {:g} must be a whole number in [0, {}]", key, *v, hi));
+      else
+        *target = static_cast<int>(*v);
+    }
+  }
+  if (auto v = optional_number(t, "max_dihedral", obj, o.max_dihedral); v && !(*v > 90 && *v < 180))
+    error(t["max_dihedral"], obj, fmt::format("max_dihedral {:g} degrees must be in (90, 180)", *v));
   if (auto v = optional_number(t, "time_limit", obj, o.time_limit_s); v && !(*v > 0))
     error(t["time_limit"], obj, fmt::format("time_limit {:g} s must be positive", *v));
   return true;
+}
+
+// mesh.improve: true, false, or a mapping of the stage's options.
+void ModelReader::read_improve(const YAML::Node& mesh, ImproveOptions& o) {
+  const YAML::Node n = mesh["improve"];
+  if (n.IsScalar()) {
+    flag(mesh, "improve", "mesh options", o.enabled);
+    return;
+  }
+  const std::string obj = "mesh.improve options";
+  if (!check_map(n, obj, "improvement stage options",
+                 {"enabled", "max_passes", "aspect_work", "flips", "smoothing", "facet_smoothing"}))
+    return;
+  for (auto [key, target] : {std::pair{"enabled", &o.enabled},
+                             {"flips", &o.flips},
+                             {"smoothing", &o.smoothing},
+                             {"facet_smoothing", &o.facet_smoothing}})
+    flag(n, key, obj, *target);
+  double passes = o.max_passes;
+  if (auto v = optional_number(n, "max_passes", obj, passes); v) {
+    if (!(*v >= 0 && *v <= 100 && *v == std::floor(*v)))
+      error(n["max_passes"], obj, fmt::format("max_passes {:g} must be a whole number in [0, 100]", *v));
+    else
+      o.max_passes = static_cast<int>(*v);
+  }
+  if (auto v = optional_number(n, "aspect_work", obj, o.aspect_work); v && !(*v > 1.2248))
+    error(n["aspect_work"], obj,
+          fmt::format("aspect_work {:g} must exceed 1.2248 (the regular tet's aspect ratio is 1.2247)", *v));
 }
 
 void ModelReader::read_cgal(const YAML::Node& c, CgalMeshOptions& o) {
