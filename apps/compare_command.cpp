@@ -93,7 +93,8 @@ struct Column {
 };
 
 std::string markdown(const Model& m, const std::string& path, const std::vector<Column>& cols,
-                     const Measured& c, const ImproveStats& improve, const nlohmann::ordered_json& attempts) {
+                     const Measured& c, const ImproveStats& improve, const nlohmann::ordered_json& attempts,
+                     const Plc& plc, const PlcGeometry& geometry) {
   const Measured& t = *cols.front().x;
   std::string s = fmt::format(
       "# sbrm compare: {}\n\nModel `{}`; the meshers on the same PLC (wells left out), "
@@ -109,6 +110,15 @@ std::string markdown(const Model& m, const std::string& path, const std::vector<
       t.run.options, improve.passes, improve.flips23, improve.edge_removals, improve.smoothed,
       improve.facet_smoothed, improve.seconds, c.run.options, attempts.size(), 100 * kMatch, 1 - kMatch,
       1 + kMatch);
+  if (!geometry.junctions.empty()) {
+    const JunctionWedge& w = geometry.junctions.front();
+    s += fmt::format(
+        "The bound of the smallest dihedral angle: {:.3f} deg, the smallest junction wedge of the PLC "
+        "('{}'|'{}' along {}, compare.json `geometry`); no mesh that keeps the PLC's facets has a larger "
+        "smallest dihedral (CGAL Mesh_3 approximates the curved surfaces, so for it the bound holds only "
+        "approximately).\n\n",
+        w.angle_deg, plc.surface_name(w.surface_a), plc.surface_name(w.surface_b), w.curve);
+  }
   s += "|";
   for (const Column& col : cols) s += fmt::format(" | {}", col.label);
   s += " |\n|---";
@@ -220,6 +230,7 @@ int compare(const std::string& path, const std::string& out_dir) {
     j["command"] = "compare";
     j["model"] = {{"file", path}, {"name", m.name}};
     j["plc"] = plc_json(st);
+    j["geometry"] = geometry_json(st);
     j["size_matching"] = {{"target", fmt::format("CGAL tets within {:.0f}% of TetGen's", 100 * kMatch)},
                           {"attempts", attempts}};
     j["tetgen"] = tet.json;
@@ -252,18 +263,20 @@ int compare(const std::string& path, const std::string& out_dir) {
     write_mesh_vtu(out.file("tetgen_improved.vtu"), imp.run.mesh, props);
     write_mesh_vtu(out.file("cgal.vtu"), cgx.run.mesh, props);
     const std::vector<Column> cols{{"TetGen", &tet}, {"TetGen + improvement", &imp}, {"CGAL Mesh_3", &cgx}};
-    write_text_file(out.file("compare.md"), markdown(m, path, cols, cgx, improve, attempts));
+    write_text_file(out.file("compare.md"),
+                    markdown(m, path, cols, cgx, improve, attempts, st.plc, st.geometry));
     write_text_file(out.file("compare.json"), j.dump(2) + "\n");
     out.commit();
     std::cout << "sbrm compare " << path << " -> " << out_dir << "\n";
     for (const Column& col : cols) {
       const Measured* x = col.x;
       std::cout << fmt::format(
-          "  {:<20} {} nodes, {} tets, {:.2f} s, {:.0f} MiB; aspect > 6: {:.2f}%, dihedral min {:.2f} deg, "
-          "{} slivers; volume error {:.2e}; Hausdorff {:.3g} m; {} wrong-sign edges\n",
+          "  {:<20} {} nodes, {} tets, {:.2f} s, {:.0f} MiB; aspect > 6: {:.2f}%, dihedral min {:.2f} deg "
+          "(bound {:.3f}), {} slivers; volume error {:.2e}; Hausdorff {:.3g} m; {} wrong-sign edges\n",
           col.label, x->run.mesh.points.size(), x->run.mesh.tets.size(), x->run.seconds, x->run.peak_rss_mb,
-          100 * x->a.quality.fraction_aspect_above_6, x->a.quality.dihedral_min, x->a.slivers,
-          x->a.exactness.worst_volume_rel_error, x->a.max_hausdorff(), x->a.dual->wrong_sign.total);
+          100 * x->a.quality.fraction_aspect_above_6, x->a.quality.dihedral_min, st.geometry.bound_deg(),
+          x->a.slivers, x->a.exactness.worst_volume_rel_error, x->a.max_hausdorff(),
+          x->a.dual->wrong_sign.total);
     }
     std::cout << fmt::format(
         "  wrote   {}/compare.md, compare.json, compare.svg, tetgen.vtu, tetgen_improved.vtu, cgal.vtu\n",
