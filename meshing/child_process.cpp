@@ -1,5 +1,6 @@
 #include "meshing/child_process.hpp"
 
+#include <fcntl.h>
 #include <fmt/format.h>
 #include <poll.h>
 #include <signal.h>
@@ -11,6 +12,7 @@
 #include <cerrno>
 #include <chrono>
 #include <cstdio>
+#include <new>
 
 namespace sbrm {
 
@@ -124,6 +126,66 @@ MesherReply decode_reply(const std::string& message) {
                                           << message.size() - r.pos << " bytes after the mesh");
   out.ok = true;
   return out;
+}
+
+std::size_t address_space_margin_bytes(std::size_t limit_bytes) {
+  return std::max<std::size_t>(std::size_t{16} << 20, limit_bytes / 16);
+}
+
+bool address_space_near_limit() {
+  rlimit lim{};
+  if (::getrlimit(RLIMIT_AS, &lim) != 0 || lim.rlim_cur == RLIM_INFINITY) return false;
+  // /proc/self/status, read without allocating: the line "VmPeak:   123456 kB".
+  char buf[4096];
+  const int fd = ::open("/proc/self/status", O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return false;
+  std::size_t len = 0;
+  for (;;) {
+    const ssize_t n = ::read(fd, buf + len, sizeof buf - 1 - len);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;
+    len += static_cast<std::size_t>(n);
+    if (len == sizeof buf - 1) break;
+  }
+  ::close(fd);
+  buf[len] = '\0';
+  const char* p = std::strstr(buf, "VmPeak:");
+  if (!p) return false;
+  p += 7;
+  while (*p == ' ' || *p == '\t') ++p;
+  std::size_t kb = 0;
+  for (; *p >= '0' && *p <= '9'; ++p) kb = kb * 10 + static_cast<std::size_t>(*p - '0');
+  const std::size_t peak = kb * 1024, limit = static_cast<std::size_t>(lim.rlim_cur);
+  return peak + address_space_margin_bytes(limit) >= limit;
+}
+
+namespace {
+
+// The out-of-memory guard's state: set before meshing, read by handlers that may not allocate.
+std::string g_oom_frame;
+int g_oom_fd = -1;
+
+void write_oom_frame_and_exit() {
+  [[maybe_unused]] const ssize_t n = ::write(g_oom_fd, g_oom_frame.data(), g_oom_frame.size());
+  ::_exit(0);
+}
+
+void out_of_memory() { write_oom_frame_and_exit(); }
+
+extern "C" void oom_crash_handler(int sig) {
+  const int saved = errno;
+  if (g_oom_fd >= 0 && (saved == ENOMEM || address_space_near_limit())) write_oom_frame_and_exit();
+  ::signal(sig, SIG_DFL);
+  ::raise(sig);
+}
+
+}  // namespace
+
+void install_out_of_memory_guard(const PipeWriter& w, std::string oom_frame) {
+  g_oom_frame = std::move(oom_frame);
+  g_oom_fd = w.fd;
+  std::set_new_handler(out_of_memory);
+  for (int sig : {SIGSEGV, SIGABRT, SIGBUS}) ::signal(sig, oom_crash_handler);
 }
 
 namespace {

@@ -73,6 +73,23 @@ struct MesherReply {
 /// while writing ends with a signal, which the caller reports first).
 MesherReply decode_reply(const std::string& message);
 
+/// In a mesher child: reports a failed allocation as the failure frame `oom_frame` (an encoded
+/// FailureKind::OutOfMemory) on w's pipe and ends the process, instead of letting the mesher's own
+/// error path crash. It covers a failing operator new (a new handler) and a crash (SIGSEGV,
+/// SIGABRT, SIGBUS) that has evidence of memory exhaustion: errno = ENOMEM, or the process's peak
+/// address space (VmPeak) within address_space_margin_bytes() of its RLIMIT_AS. Any other crash
+/// keeps its signal. The handlers allocate nothing.
+void install_out_of_memory_guard(const PipeWriter& w, std::string oom_frame);
+
+/// The margin under RLIMIT_AS within which a crash counts as memory exhaustion: an allocation
+/// that failed asked for more than what was left, and the meshers allocate in blocks of at most a
+/// few MiB, so max(16 MiB, limit / 16).
+std::size_t address_space_margin_bytes(std::size_t limit_bytes);
+
+/// Async-signal-safe: this process's peak address space VmPeak is within the margin of its
+/// RLIMIT_AS soft limit (false without a limit or when /proc cannot be read).
+bool address_space_near_limit();
+
 struct ChildRun {
   std::string message;     ///< everything the child wrote to the pipe
   bool timed_out = false;  ///< killed at the time limit

@@ -184,31 +184,11 @@ TetMesh to_tet_mesh(const tetgenio& out, const Plc& plc, const TetgenExtras& x) 
 
 // In the child, an allocation that fails ends the process with TetGen's own "out of memory" code:
 // TetGen's error path after a failed allocation crashes (see tetgen_mesh), so the failure is
-// reported before TetGen sees it. TetGen also allocates with malloc, whose failure the new handler
-// does not see; its error path then crashes. A crash with errno = ENOMEM (a failed allocation sets
-// it; glibc's free keeps it) is reported the same way; any other crash keeps its signal. The frame
-// is encoded before meshing: neither handler may allocate.
-std::string g_oom_frame;
-int g_oom_fd = -1;
-
-void write_oom_frame_and_exit() {
-  [[maybe_unused]] const ssize_t n = ::write(g_oom_fd, g_oom_frame.data(), g_oom_frame.size());
-  ::_exit(0);
-}
-
-void out_of_memory() { write_oom_frame_and_exit(); }
-
-extern "C" void crash_handler(int sig) {
-  if (errno == ENOMEM && g_oom_fd >= 0) write_oom_frame_and_exit();
-  ::signal(sig, SIG_DFL);
-  ::raise(sig);
-}
-
+// reported before TetGen sees it (a failing new), or when the crash comes with evidence of memory
+// exhaustion (TetGen also allocates with malloc, whose failure a new handler does not see):
+// install_out_of_memory_guard (meshing/child_process.hpp). Any other crash keeps its signal.
 void child_main(PipeWriter& w, const Plc& plc, const TetgenExtras& x, const std::string& switches) {
-  g_oom_frame = encode_failure(FailureKind::OutOfMemory, 1, tetgen_error_meaning(1));
-  g_oom_fd = w.fd;
-  std::set_new_handler(out_of_memory);
-  for (int sig : {SIGSEGV, SIGABRT, SIGBUS}) ::signal(sig, crash_handler);
+  install_out_of_memory_guard(w, encode_failure(FailureKind::OutOfMemory, 1, tetgen_error_meaning(1)));
   try {
     // Never destroyed: after TetGen throws, ~tetgenio may free what TetGen already freed (seen:
     // SIGSEGV during unwinding). This child process ends with _exit() either way.
@@ -258,6 +238,13 @@ TetgenRun tetgen_mesh(const Plc& plc, const TetgenExtras& x, const TetgenOptions
                                     "raise mesh.tetgen.time_limit or coarsen the mesh",
                                     o.time_limit_s, run.switches),
                         FailureKind::MesherTimeLimit);
+  // TetGen's own words for a failed malloc, printed before its error path crashes: evidence of
+  // memory exhaustion that the child's guard may not have seen.
+  if (child.signal != 0 && child.printed.find("Out of memory") != std::string::npos)
+    throw MeshingFailed(fmt::format("TetGen ran out of memory while meshing with -{} (it printed \"Out of "
+                                    "memory\", then crashed with signal {}){}",
+                                    run.switches, child.signal, tail),
+                        FailureKind::OutOfMemory, 1);
   if (child.signal != 0) {
     const int sig = child.signal;
     // Debian's TetGen 1.5 crashes in its own error path (terminatetetgen() frees the mesh, then

@@ -4,8 +4,13 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 
+#include <cerrno>
 #include <csignal>
+#include <cstdlib>
+#include <fstream>
+#include <string>
 
 #include "meshing/face_labels.hpp"
 
@@ -56,6 +61,53 @@ TEST(ChildProcess, ACrashIsASignalNotAMessage) {
   const ChildRun run = run_in_child([](PipeWriter&) { std::raise(SIGSEGV); }, 30, "test");
   EXPECT_EQ(run.signal, SIGSEGV);
   EXPECT_TRUE(run.message.empty());
+}
+
+// This process's address space now (VmSize), in bytes.
+std::size_t address_space_now() {
+  std::ifstream in("/proc/self/status");
+  std::string key;
+  std::size_t kb = 0;
+  while (in >> key)
+    if (key == "VmSize:") {
+      in >> kb;
+      break;
+    }
+  return kb * 1024;
+}
+
+// Under a memory limit, a crash counts as out of memory only with evidence. The child crashes with
+// errno not ENOMEM (what the flaky batch.memory_limit run saw), once after allocations failed at
+// the limit and once with most of the limit free: the first is the guard's out-of-memory frame,
+// the second keeps its signal.
+void crash_under_a_limit(PipeWriter& w, bool exhaust) {
+  const std::size_t limit = address_space_now() + (std::size_t{256} << 20);
+  rlimit lim{limit, limit};
+  if (::setrlimit(RLIMIT_AS, &lim) != 0) return;
+  install_out_of_memory_guard(w, encode_failure(FailureKind::OutOfMemory, 1, "out of memory"));
+  if (exhaust)
+    for (int k = 0; k < 100000; ++k) {
+      void* volatile block = std::malloc(std::size_t{1} << 20);  // volatile: not elided
+      if (!block) break;
+    }
+  errno = 0;
+  std::raise(SIGSEGV);
+}
+
+TEST(ChildProcess, ACrashUnderAMemoryLimitIsOutOfMemoryOnlyWithEvidence) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "AddressSanitizer reserves terabytes of address space: RLIMIT_AS cannot apply";
+#endif
+  const ChildRun exhausted = run_in_child([](PipeWriter& w) { crash_under_a_limit(w, true); }, 30, "test");
+  ASSERT_EQ(exhausted.signal, 0);
+  const MesherReply r = decode_reply(exhausted.message);
+  EXPECT_FALSE(r.ok);
+  EXPECT_EQ(r.kind, FailureKind::OutOfMemory);
+  const ChildRun healthy = run_in_child([](PipeWriter& w) { crash_under_a_limit(w, false); }, 30, "test");
+  EXPECT_EQ(healthy.signal, SIGSEGV);
+  EXPECT_TRUE(healthy.message.empty());
+  EXPECT_EQ(address_space_margin_bytes(std::size_t{110} << 20), std::size_t{16} << 20);
+  EXPECT_EQ(address_space_margin_bytes(std::size_t{4} << 30), std::size_t{256} << 20);
 }
 
 TEST(ChildProcess, TruncatedOrPaddedMessagesAreRejected) {
