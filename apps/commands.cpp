@@ -36,7 +36,9 @@ int check(const std::string& path, const std::string& out_dir) {
   r["model"] = {{"file", path}};
   try {
     const Model m = read_model(path);
+    print_model_warnings(m);
     r["model"]["name"] = m.name;
+    if (!m.warnings.empty()) r["model_warnings"] = problems_json(m.warnings);
     nlohmann::ordered_json timings;
     const SurfaceStages st = surface_stages(m, timings);
     r["valid_model"] = true;
@@ -191,6 +193,7 @@ int build(const std::string& path, const std::string& out_dir) {
     nlohmann::ordered_json timings;
     const auto t_parse = Clock::now();
     const Model m = read_model(path);
+    print_model_warnings(m);
     timings["parse_s"] = seconds_since(t_parse);
     const SurfaceStages st = surface_stages(m, timings);
     if (!st.check.ok()) return fail_plc_check(m, st, "build", out_dir);
@@ -269,6 +272,7 @@ int surface(const std::string& path, const std::string& patch_name, const std::s
   return run_command("surface", path, out_dir, [&] {
     const auto t_start = Clock::now();
     const Model m = read_model(path);
+    print_model_warnings(m);
     const PatchDef& pd = find_patch(m, path, patch_name);
     CurvedSurfaceOptions o;
     if (gu > 0) {

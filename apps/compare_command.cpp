@@ -153,6 +153,7 @@ int compare(const std::string& path, const std::string& out_dir) {
   return run_command("compare", path, out_dir, [&] {
     const auto t_start = Clock::now();
     Model m = read_model(path);
+    print_model_warnings(m);
     nlohmann::ordered_json timings;
     SurfaceStages st = surface_stages(m, timings);
     if (!st.check.ok()) return fail_plc_check(m, st, "compare", out_dir);

@@ -25,9 +25,11 @@ nlohmann::ordered_json failure_json(const Failure& f) {
   return {{"kind", to_string(f.kind)}, {"code", f.code}, {"signal", f.signal}, {"message", f.message}};
 }
 
-nlohmann::ordered_json problems_json(const InvalidInput& e) {
+nlohmann::ordered_json problems_json(const InvalidInput& e) { return problems_json(e.diagnostics()); }
+
+nlohmann::ordered_json problems_json(const std::vector<Diagnostic>& diags) {
   nlohmann::ordered_json d = nlohmann::ordered_json::array();
-  for (const auto& p : e.diagnostics())
+  for (const auto& p : diags)
     d.push_back({{"file", p.where.file},
                  {"line", p.where.line},
                  {"column", p.where.column},

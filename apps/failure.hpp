@@ -59,5 +59,6 @@ int fail_plc_check(const Model& m, const SurfaceStages& st, const std::string& c
 
 /// The diagnostics as report.json's model_problems[].
 nlohmann::ordered_json problems_json(const InvalidInput& e);
+nlohmann::ordered_json problems_json(const std::vector<Diagnostic>& diags);
 
 }  // namespace sbrm::app

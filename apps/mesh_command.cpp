@@ -222,6 +222,7 @@ int mesh(const std::string& path, const std::string& out_dir, Mesher mesher, Mes
           "-DSBRM_WITH_CGAL_MESH3=ON)");
     auto t0 = Clock::now();
     const Model m = read_model(path);
+    print_model_warnings(m);
     timings["parse_s"] = seconds_since(t0);
     const SurfaceStages st = surface_stages(m, timings);
     if (!st.check.ok()) return fail_plc_check(m, st, to_string(command), out_dir);

@@ -2,7 +2,10 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <iostream>
+#include <limits>
+#include <utility>
 
 namespace sbrm::app {
 
@@ -22,6 +25,10 @@ int report_invalid(const InvalidInput& e, const std::string& path, const char* c
 std::string box_text(const BBox3& b) {
   return fmt::format("x [{:g}, {:g}] y [{:g}, {:g}] z [{:g}, {:g}] m", b.min.x, b.max.x, b.min.y, b.max.y,
                      b.min.z, b.max.z);
+}
+
+void print_model_warnings(const Model& m) {
+  for (const auto& w : m.warnings) std::cerr << "warning: " << w.str() << "\n";
 }
 
 void print_model_line(const Model& m) {
@@ -51,25 +58,82 @@ SurfaceStages surface_stages(const Model& m, nlohmann::ordered_json& timings) {
   t0 = Clock::now();
   st.plc = build_plc(m, st.surface);
   timings["plc_s"] = seconds_since(t0);
+  // The regions' max_volume options, against the exact region volumes: before any meshing.
+  if (auto d = region_tets_over_bound(m, st.plc.region_volume)) throw InvalidInput({*d});
   t0 = Clock::now();
   st.check = check_plc(st.plc, m.mesh.tolerance);
+  // Root causes first: the geometric problems (duplicate facets, intersections, ...), then open
+  // edges, then the region seeds' problems, which usually follow from the others.
+  auto rank = [](PlcProblemKind k) {
+    switch (k) {
+      case PlcProblemKind::SeedOutside:
+      case PlcProblemKind::SeedOnSurface:
+      case PlcProblemKind::TwoSeeds:
+      case PlcProblemKind::NoSeed:
+        return 2;
+      case PlcProblemKind::OpenEdge:
+        return 1;
+      default:
+        return 0;
+    }
+  };
+  std::stable_sort(st.check.problems.begin(), st.check.problems.end(),
+                   [&](const PlcProblem& a, const PlcProblem& b) { return rank(a.kind) < rank(b.kind); });
   timings["plc_check_s"] = seconds_since(t0);
   return st;
+}
+
+std::pair<SourceLocation, std::string> plc_problem_location(const Model& m, const SurfaceStages& st,
+                                                            const PlcProblem& p) {
+  // A seed's problem is the region's: its seed is exactly the problem's point.
+  if (p.kind == PlcProblemKind::SeedOutside || p.kind == PlcProblemKind::SeedOnSurface ||
+      p.kind == PlcProblemKind::TwoSeeds)
+    for (const auto& r : m.regions)
+      if (r.seed == p.where) return {r.where, ""};
+  for (int s : p.surfaces)
+    if (st.plc.surfaces[s].kind == SurfaceKind::Patch)
+      return {m.patches[st.plc.surfaces[s].source].where, ""};
+  // Only box sides (or nothing) involved: the curve whose samples come nearest to the point.
+  Index best = kNone;
+  double best_d = std::numeric_limits<double>::infinity();
+  for (size_t c = 0; c < st.sampling.curves.size() && c < m.curves.size(); ++c)
+    for (const Vec3& q : st.sampling.curves[c].points)
+      if (const double d = distance(q, p.where); d < best_d) {
+        best_d = d;
+        best = static_cast<Index>(c);
+      }
+  if (best == kNone) return {{m.file, 1, 1}, ""};
+  return {m.curves[best].where,
+          fmt::format(" (near curve '{}', {:.3g} m from the point)", m.curves[best].name, best_d)};
 }
 
 // PLC problems as errors, located at the first patch involved (its line in the model file).
 int report_plc_problems(const Model& m, const SurfaceStages& st, const char* command,
                         const std::string& written) {
+  // Seed problems that follow from geometric ones are counted, not listed: they would bury the cause.
+  const bool geometric =
+      std::any_of(st.check.problems.begin(), st.check.problems.end(), [](const PlcProblem& p) {
+        return p.kind != PlcProblemKind::OpenEdge && p.kind != PlcProblemKind::SeedOutside &&
+               p.kind != PlcProblemKind::SeedOnSurface && p.kind != PlcProblemKind::TwoSeeds &&
+               p.kind != PlcProblemKind::NoSeed;
+      });
+  size_t suppressed = 0;
   for (const auto& p : st.check.problems) {
-    SourceLocation where{m.file, 0, 0};
-    for (int s : p.surfaces)
-      if (st.plc.surfaces[s].kind == SurfaceKind::Patch) {
-        where = m.patches[st.plc.surfaces[s].source].where;
-        break;
-      }
-    std::cerr << "error: " << Diagnostic{where, "PLC check (" + to_string(p.kind) + ")", p.message}.str()
-              << "\n";
+    if (geometric && (p.kind == PlcProblemKind::SeedOutside || p.kind == PlcProblemKind::SeedOnSurface ||
+                      p.kind == PlcProblemKind::TwoSeeds || p.kind == PlcProblemKind::NoSeed)) {
+      ++suppressed;
+      continue;
+    }
+    const auto [where, near] = plc_problem_location(m, st, p);
+    std::cerr << "error: "
+              << Diagnostic{where, "PLC check (" + to_string(p.kind) + ")", p.message + near}.str() << "\n";
   }
+  if (suppressed > 0)
+    std::cerr << fmt::format(
+        "note: {} more problem{} with the region seeds (closed cells without a seed, or with two) follow{} "
+        "from "
+        "the problems above and {} not listed: fix those first\n",
+        suppressed, suppressed == 1 ? "" : "s", suppressed == 1 ? "s" : "", suppressed == 1 ? "is" : "are");
   std::cerr << fmt::format("sbrm {}: the PLC of {} fails its check: {} problem{}{}\n", command, m.file,
                            st.check.num_problems_found + st.plc.problems.size(),
                            st.check.num_problems_found + st.plc.problems.size() == 1 ? "" : "s",

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
 
 #include "core/error.hpp"
 #include "core/io/tet_mesh_writers.hpp"
@@ -24,6 +25,8 @@ double seconds_since(Clock::time_point t0);
 int report_invalid(const InvalidInput& e, const std::string& path, const char* command,
                    const std::string& written = "nothing was written");
 std::string box_text(const BBox3& b);
+/// The model's warnings on stderr ("warning: file:line:col: object: message").
+void print_model_warnings(const Model& m);
 void print_model_line(const Model& m);
 /// The regions' permeabilities and porosities, per region, for the mesh writers.
 RegionProperties region_properties(const Model& m);
@@ -37,7 +40,12 @@ struct SurfaceStages {
 
 /// Sampling, surface mesh, PLC and its check, each timed into `timings`.
 SurfaceStages surface_stages(const Model& m, nlohmann::ordered_json& timings);
-/// PLC problems as errors located at the first patch involved; returns 1.
+/// Where a PLC problem is in the model file: a seed's problem at its region, else the first patch
+/// involved, else (box sides only) the curve that comes nearest to the problem's point, with a
+/// note naming that curve.
+std::pair<SourceLocation, std::string> plc_problem_location(const Model& m, const SurfaceStages& st,
+                                                            const PlcProblem& p);
+/// PLC problems as errors, located by plc_problem_location; returns 1.
 int report_plc_problems(const Model& m, const SurfaceStages& st, const char* command,
                         const std::string& written = "nothing was written");
 nlohmann::ordered_json plc_json(const SurfaceStages& st);

@@ -10,6 +10,7 @@ add_library(sbrm_core
   model_parser_patches.cpp
   model_parser_regions_wells.cpp
   model_parser_options.cpp
+  model_parser_bounds.cpp
   histogram.cpp
   tet_mesh.cpp
   quality.cpp

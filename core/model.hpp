@@ -47,6 +47,16 @@ struct RegionDef {
   double kv_kh = 0.1;     ///< vertical over horizontal permeability [-]
   double max_volume = 0;  ///< maximum tet volume in this region [m^3]; 0 = none
   SourceLocation where;
+  SourceLocation max_volume_where;  ///< where max_volume is given (else the region's entry)
+};
+
+/// Bounds on the work a model may ask for, checked on estimates from the options before any work
+/// (mesh.max_points, mesh.max_tets: data/README.md). The defaults suit a 2-core, 24 GiB machine;
+/// both may be raised up to kMaxCount (32-bit indices).
+struct WorkBounds {
+  static constexpr double kMaxCount = 2e9;
+  double max_points = 5e6;  ///< curve samples + patch grid points + side points + well nodes
+  double max_tets = 2e7;    ///< tets (TetGen needs about 0.5 to 1 KiB per tet)
 };
 
 enum class WellKind { Injector, Producer };
@@ -89,6 +99,9 @@ struct Model {
   std::vector<WellDef> wells;
   MeshOptions mesh;
   SimulationOptions simulation;
+  WorkBounds bounds;
+  /// What the reader accepts but a user should hear about (a curve no patch uses), located.
+  std::vector<Diagnostic> warnings;
 
   Index find_curve(const std::string& name) const;  ///< kNone if there is none
   /// Target edge length in effect [m].
@@ -96,6 +109,11 @@ struct Model {
   /// Well node spacing in effect [m].
   double well_spacing() const;
 };
+
+/// The tets the regions' own max_volume options imply, once the exact region volumes are known
+/// (the PLC): a problem located at the region's max_volume when the estimate exceeds
+/// bounds.max_tets, else std::nullopt. `volumes` holds one volume per region [m^3].
+std::optional<Diagnostic> region_tets_over_bound(const Model& m, const std::vector<double>& volumes);
 
 /// Reads and validates a model file (YAML, or JSON). Throws InvalidInput carrying every problem
 /// found, each with the file, line and column, the object and what was expected.

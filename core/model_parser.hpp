@@ -20,6 +20,11 @@
 
 namespace sbrm::detail {
 
+/// The largest ratio of a curve's weights (after its standard form, for one span) that is read.
+inline constexpr double kMaxWeightRatio = 1e6;
+/// Box coordinates beyond this many metres are refused (a reservoir spans kilometres).
+inline constexpr double kMaxCoordinate = 1e9;
+
 std::string fmt_point(const Vec3& p);  ///< "(x, y, z)"
 std::string fmt_box(const BBox3& b);   ///< "x [a, b], y [c, d], z [e, f]"
 
@@ -35,6 +40,7 @@ class ModelReader : public YamlReader {
   void read_box(const YAML::Node& n, Model& m);
   bool box_ok() const { return box_axes_ok_[0] && box_axes_ok_[1] && box_axes_ok_[2]; }
   void check_boundary_surfaces(const YAML::Node& root, const Model& m);
+  void warn_unused_curves(Model& m);
 
   // A list of named objects; calls f(node, name, obj) for each with a fresh, unique name.
   template <class F>
@@ -48,6 +54,9 @@ class ModelReader : public YamlReader {
   // when they are numbers but wrong.
   std::optional<std::vector<double>> read_weights(const YAML::Node& wn, const std::string& obj, int np,
                                                   bool& ok);
+  // Weights brought to their standard form where the curve has one span; false (reported) when
+  // their ratio exceeds kMaxWeightRatio.
+  bool standard_weights(const YAML::Node& wn, const std::string& obj, int p, int np, std::vector<double>& w);
   // A clamped, non-decreasing knot vector of np + p + 1 values.
   std::optional<std::vector<double>> read_knots(const YAML::Node& kn, const std::string& obj, int np, int p);
   std::optional<NurbsCurve> read_fit(const YAML::Node& n, const std::string& obj, std::string& source);
@@ -78,6 +87,12 @@ class ModelReader : public YamlReader {
   void read_cgal(const YAML::Node& c, CgalMeshOptions& o);
   void read_simulation(const YAML::Node& n, SimulationOptions& s);
   void read_boundaries(const YAML::Node& n, const std::string& obj, SimulationOptions& s);
+
+  // Root causes said before their consequences (model_parser_bounds.cpp): no curves or patches,
+  // a patch repeating another's curves, a tolerance as large as the curves.
+  void check_root_causes(const YAML::Node& root, const Model& m);
+  // The work the options imply, estimated before any (mesh.max_points, mesh.max_tets).
+  void check_work_bounds(const YAML::Node& root, Model& m);
 
   bool box_axes_ok_[3] = {false, false, false};
   std::map<std::string, Index> curve_index_;  // kNone: defined, but broken

@@ -3,6 +3,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "core/model_parser.hpp"
 #include "core/nurbs_fit.hpp"
 
@@ -70,6 +73,7 @@ std::optional<NurbsCurve> ModelReader::read_curve_body(const YAML::Node& n, cons
     knots = *k;
   }
   if (!ok) return std::nullopt;
+  if (!weights.empty() && !standard_weights(n["weights"], obj, p, np, weights)) return std::nullopt;
   return NurbsCurve(p, *ctrl, weights, knots);
 }
 
@@ -89,6 +93,31 @@ std::optional<std::vector<double>> ModelReader::read_weights(const YAML::Node& w
       ok = false;
     }
   return w;
+}
+
+bool ModelReader::standard_weights(const YAML::Node& wn, const std::string& obj, int p, int np,
+                                   std::vector<double>& w) {
+  // One span (a rational Bezier curve): the Moebius reparametrisation w_i -> w_i c^i, then a
+  // common factor, gives the same curve with end weights 1, its standard form. Computed in
+  // logarithms, so [1e-300, 2, 1e300] becomes [1, 2, 1] exactly where [1, 2, 1] is meant.
+  if (np == p + 1 && w.front() != w.back()) {
+    const double log_c = (std::log(w.front()) - std::log(w.back())) / p;
+    const double log_w0 = std::log(w.front());
+    for (int i = 0; i < np; ++i) w[i] = std::exp(std::log(w[i]) + i * log_c - log_w0);
+    w.front() = w.back() = 1.0;
+  }
+  const auto [lo, hi] = std::minmax_element(w.begin(), w.end());
+  if (*hi / *lo > kMaxWeightRatio || !std::isfinite(*hi / *lo)) {
+    error(wn, obj,
+          fmt::format("weights range from {:g} (weight {}) to {:g} (weight {}), a ratio above {:g}{}; such a "
+                      "curve crowds its parameter at one end, and its samples, arc length and region "
+                      "volumes would lose accuracy: rewrite the curve with weights of similar size (a "
+                      "single-span curve is brought to end weights 1 automatically) or split it",
+                      *lo, lo - w.begin() + 1, *hi, hi - w.begin() + 1, kMaxWeightRatio,
+                      np == p + 1 ? " even in standard form (end weights 1)" : ""));
+    return false;
+  }
+  return true;
 }
 
 std::optional<std::vector<double>> ModelReader::read_knots(const YAML::Node& kn, const std::string& obj,

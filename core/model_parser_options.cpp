@@ -10,7 +10,7 @@ void ModelReader::read_mesh(const YAML::Node& n, MeshOptions& o) {
   const std::string obj = "mesh options";
   if (!check_map(n, obj, "mesh options",
                  {"target_edge_length", "tolerance", "curve_sampling", "tetgen", "cgal", "well_spacing",
-                  "well_size", "well_growth"}))
+                  "well_size", "well_growth", "max_points", "max_tets"}))
     return;
   positive_number(n, "target_edge_length", obj, o.target_edge_length, "m");
   positive_number(n, "tolerance", obj, o.tolerance, "m");

@@ -31,6 +31,7 @@ void ModelReader::read_regions(const YAML::Node& n, Model& m) {
           error(e["kh"], obj, fmt::format("kh {:g} mD must be positive", *v));
         if (auto v = optional_number(e, "kv_kh", obj, r.kv_kh); v && !(*v > 0))
           error(e["kv_kh"], obj, fmt::format("kv_kh {:g} must be positive", *v));
+        r.max_volume_where = e["max_volume"].IsDefined() ? loc(e["max_volume"]) : r.where;
         if (auto v = optional_number(e, "max_volume", obj, r.max_volume); v && !(*v >= 0))
           error(e["max_volume"], obj, fmt::format("max_volume {:g} m^3 must be at least 0 (0: none)", *v));
         m.regions.push_back(r);

@@ -13,21 +13,32 @@
 namespace sbrm {
 namespace {
 
-// Optimal string alignment distance: insertions, deletions, substitutions and adjacent
-// transpositions ("contorl" -> "control" is one edit).
-size_t edit_distance(std::string_view a, std::string_view b) {
+// Optimal string alignment distance (insertions, deletions, substitutions and adjacent
+// transpositions: "contorl" -> "control" is one edit), or a value above `limit` when it exceeds
+// it: only the band |i - j| <= limit is computed (Ukkonen), in three rows, so the work is
+// O(min(n, m) * limit) and the memory O(m).
+size_t edit_distance(std::string_view a, std::string_view b, size_t limit) {
   const size_t n = a.size(), m = b.size();
-  std::vector<size_t> d((n + 1) * (m + 1));
-  auto at = [&](size_t i, size_t j) -> size_t& { return d[i * (m + 1) + j]; };
-  for (size_t i = 0; i <= n; ++i) at(i, 0) = i;
-  for (size_t j = 0; j <= m; ++j) at(0, j) = j;
-  for (size_t i = 1; i <= n; ++i)
-    for (size_t j = 1; j <= m; ++j) {
-      at(i, j) = std::min({at(i - 1, j) + 1, at(i, j - 1) + 1, at(i - 1, j - 1) + (a[i - 1] != b[j - 1])});
-      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
-        at(i, j) = std::min(at(i, j), at(i - 2, j - 2) + 1);
+  if ((n > m ? n - m : m - n) > limit) return limit + 1;
+  const size_t big = limit + 1;
+  std::vector<size_t> prev2(m + 1, big), prev(m + 1, big), cur(m + 1, big);
+  for (size_t j = 0; j <= std::min(m, limit); ++j) prev[j] = j;
+  for (size_t i = 1; i <= n; ++i) {
+    const size_t lo = i > limit ? i - limit : 1, hi = std::min(m, i + limit);
+    std::fill(cur.begin(), cur.end(), big);
+    if (i <= limit) cur[0] = i;
+    size_t row_min = cur[0];
+    for (size_t j = lo; j <= hi; ++j) {
+      size_t v = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] != b[j - 1])});
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) v = std::min(v, prev2[j - 2] + 1);
+      cur[j] = std::min(v, big);
+      row_min = std::min(row_min, cur[j]);
     }
-  return at(n, m);
+    if (row_min > limit) return big;
+    std::swap(prev2, prev);
+    std::swap(prev, cur);
+  }
+  return prev[m];
 }
 
 // All of t as a decimal (strtod); with `finite`, only a finite one.
@@ -95,17 +106,24 @@ std::string join(const std::vector<std::string>& v, const char* sep) {
 }
 
 std::string nearest_name(std::string_view word, const std::vector<std::string>& candidates) {
+  // A suggestion is a typo's repair: beyond kMaxSuggestedLength characters none is offered (a
+  // 20k-character name would cost a 20k x 20k table), and each comparison is banded by the
+  // distance that still counts as a typo, so the work is at most candidates x 64 x 43 cells.
+  // An exact match never depends on this: callers look names up first.
+  constexpr size_t kMaxSuggestedLength = 64;
+  if (word.size() > kMaxSuggestedLength) return {};
   std::string best;
   size_t best_d = std::string::npos;
   for (const auto& c : candidates) {
-    const size_t d = edit_distance(word, c);
-    if (d < best_d) {
+    if (c.size() > kMaxSuggestedLength) continue;
+    const size_t limit = std::max<size_t>(2, std::max(word.size(), c.size()) / 3);
+    const size_t d = edit_distance(word, c, std::min(limit, best_d == std::string::npos ? limit : best_d));
+    if (d <= limit && d < best_d) {
       best_d = d;
       best = c;
     }
   }
-  const size_t limit = std::max<size_t>(2, std::max(word.size(), best.size()) / 3);
-  return best_d <= limit ? best : std::string();
+  return best;
 }
 
 std::optional<double> parse_fraction(const std::string& text) { return parse_ratio(text, true); }
@@ -188,6 +206,15 @@ YAML::Node YamlReader::need(const YAML::Node& parent, const char* key, const std
 // ---- scalars ---------------------------------------------------------------------------------
 
 bool YamlReader::number_node(const YAML::Node& n, const std::string& name, const std::string& what) {
+  // A quoted scalar ("0", '1e3') is text in YAML: a model file's numbers are written plain, so
+  // that a number is never guessed from a string (yaml-cpp tags quoted scalars "!"). A fraction
+  // a/b may be quoted: JSON has no other way to write one.
+  if (n.IsScalar() && n.Tag() == "!" && n.Scalar().find('/') == std::string::npos) {
+    error(n, name,
+          fmt::format("{}expected a number, found the quoted text \"{}\"; write numbers without quotes",
+                      lead(what), n.Scalar()));
+    return false;
+  }
   if (n.IsScalar()) return true;
   error(n, name, fmt::format("{}expected a number, found {}", lead(what), yaml_kind(n)));
   return false;

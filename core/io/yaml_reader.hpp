@@ -28,7 +28,9 @@ std::string join(const std::vector<std::string>& items, const char* sep = ", ");
 
 /// The candidate nearest to `word` (optimal string alignment distance: insertions, deletions,
 /// substitutions and adjacent transpositions, so "contorl" is one edit from "control") when it is
-/// close enough to be a plausible typo, else "".
+/// close enough to be a plausible typo, else "". Bounded work: words and candidates longer than
+/// 64 characters get no suggestion, and each distance is computed only within the band of a
+/// plausible typo (O(64 x 43) per candidate).
 std::string nearest_name(std::string_view word, const std::vector<std::string>& candidates);
 
 /// The text as a number: all of it a finite decimal, or a fraction a/b of two finite decimals with

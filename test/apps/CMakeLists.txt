@@ -19,11 +19,32 @@ foreach(model IN LISTS broken_models)
     set(extra "-DEXPECT=not valid YAML or JSON")
   elseif(stem STREQUAL "zero_bytes")
     set(extra "-DEXPECT=the file is empty")
+  # Files whose encoding cannot hold readable "# expect:" lines.
+  elseif(stem STREQUAL "utf16_no_bom")
+    set(extra "-DEXPECT=looks like UTF-16 without a byte-order mark;iconv")
+  elseif(stem STREQUAL "utf32_bom")
+    set(extra "-DEXPECT=the file is UTF-32;iconv")
+  elseif(stem STREQUAL "utf16_bom_unknown_key")
+    set(extra "-DEXPECT=unknown key 'contorl_points'; did you mean 'control_points'")
   endif()
   add_test(NAME broken.${stem}
            COMMAND ${CMAKE_COMMAND} -DSBRM=$<TARGET_FILE:sbrm> -DMODEL=${model} ${extra}
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_error.cmake)
 endforeach()
+
+# The valid models of the hostile-input corpus (issue #12: unusual encodings, warnings, extreme but
+# valid numbers) mesh, with the region volumes their headers state (valid_model_test.py).
+file(GLOB hostile_models CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/data/hostile/*.yaml)
+foreach(model IN LISTS hostile_models)
+  get_filename_component(stem ${model} NAME_WE)
+  add_test(NAME hostile.${stem}
+           COMMAND ${SBRM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/valid_model_test.py $<TARGET_FILE:sbrm> ${model}
+                   ${CMAKE_CURRENT_BINARY_DIR}/hostile_${stem})
+endforeach()
+# A folder given as the model file is named as a folder (not "the file is empty").
+add_test(NAME hostile.directory_as_model
+         COMMAND ${CMAKE_COMMAND} -DEXIT=1 "-DMATCH=is a directory, not a model file" -P
+                 ${CMAKE_CURRENT_SOURCE_DIR}/expect_output.cmake -- $<TARGET_FILE:sbrm> check ${PROJECT_SOURCE_DIR}/data)
 
 # Every example model passes the check.
 file(GLOB_RECURSE example_models CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/data/paper/*.yaml

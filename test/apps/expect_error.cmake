@@ -1,6 +1,7 @@
-# Runs `SBRM check MODEL` and asserts: exit code 1 (invalid input; not 0, not a crash), and every
+# Runs `SBRM check MODEL` and asserts: exit code 1 (invalid input; not 0, not a crash), every
 # "# expect: TEXT" line of the model (or EXPECT, ';'-separated, when given) appears on stderr, and
-# so does the model's file name.
+# so does the model's file name; the root cause comes first: one of the first three "error:"
+# lines holds the first expected text and a location NAME:LINE:COLUMN with LINE, COLUMN >= 1.
 execute_process(COMMAND "${SBRM}" check "${MODEL}" RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err
                 TIMEOUT 60)
 message(STATUS "stderr:\n${err}")
@@ -23,6 +24,31 @@ if(n EQUAL 0)
   message(FATAL_ERROR "${MODEL} has no '# expect:' line and no EXPECT was given")
 endif()
 get_filename_component(name "${MODEL}" NAME)
+list(GET EXPECT 0 first_expect)
+string(REPLACE "\n" ";" err_lines "${err}")
+set(leading 0)
+set(first_found FALSE)
+foreach(l IN LISTS err_lines)
+  if(l MATCHES "^error: ")
+    math(EXPR leading "${leading} + 1")
+    if(leading LESS_EQUAL 3)
+      string(FIND "${l}" "${first_expect}" p)
+      string(FIND "${l}" "${name}:" q)
+      if(NOT p EQUAL -1 AND NOT q EQUAL -1)
+        string(SUBSTRING "${l}" ${q} -1 located)
+        string(LENGTH "${name}" name_len)
+        math(EXPR name_len "${name_len} + 1")
+        string(SUBSTRING "${located}" ${name_len} -1 located)
+        if(located MATCHES "^[1-9][0-9]*:[1-9][0-9]*: ")
+          set(first_found TRUE)
+        endif()
+      endif()
+    endif()
+  endif()
+endforeach()
+if(NOT first_found)
+  message(FATAL_ERROR "expected '${first_expect}' with ${name}:LINE:COLUMN among the first three error lines")
+endif()
 list(APPEND EXPECT "${name}")
 foreach(e IN LISTS EXPECT)
   string(FIND "${err}" "${e}" pos)
