@@ -7,6 +7,8 @@
 #include <limits>
 #include <utility>
 
+#include "meshing/wells.hpp"
+
 namespace sbrm::app {
 
 double seconds_since(Clock::time_point t0) {
@@ -79,6 +81,24 @@ SurfaceStages surface_stages(const Model& m, nlohmann::ordered_json& timings) {
   };
   std::stable_sort(st.check.problems.begin(), st.check.problems.end(),
                    [&](const PlcProblem& a, const PlcProblem& b) { return rank(a.kind) < rank(b.kind); });
+  // A well that runs in a surface is the model's problem, said by check, not a mesher crash later.
+  if (st.check.ok())
+    if (const auto w = find_well_on_surface(m, st.plc)) {
+      const SurfaceInfo& s = st.plc.surfaces[w->surface];
+      const bool side = s.kind != SurfaceKind::Patch;
+      throw InvalidInput(
+          {{m.wells[w->well].where, fmt::format("well '{}'", m.wells[w->well].name),
+            fmt::format("runs along {} '{}' for {:.4g} m, from {} to {}, within the tolerance "
+                        "({:g} m) of it: a well must cross surfaces, not run in them (TetGen "
+                        "cannot mesh a well inside a facet, and its nodes there would belong to "
+                        "no region); {}",
+                        side ? "box side" : "surface", s.name, w->length,
+                        fmt::format("({:g}, {:g}, {:g})", w->from.x, w->from.y, w->from.z),
+                        fmt::format("({:g}, {:g}, {:g})", w->to.x, w->to.y, w->to.z), m.mesh.tolerance,
+                        side ? "move it into the box"
+                             : "move it off the surface by more than the tolerance, e.g. half a "
+                               "metre into the layer it produces from")}});
+    }
   timings["plc_check_s"] = seconds_since(t0);
   return st;
 }

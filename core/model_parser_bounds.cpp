@@ -194,6 +194,17 @@ void ModelReader::check_work_bounds(const YAML::Node& root, Model& m) {
                       count_text(limit_t), raise_t));
     return;
   }
+  // CGAL Mesh_3's cell_size bounds the circumradius r; a regular tet of circumradius r has edges
+  // of 1.633 r.
+  if (const double r = m.mesh.cgal.cell_size; r > 0 && volume / regular_tet_volume(1.633 * r) > limit_t) {
+    const YAML::Node c = option("cgal");
+    error(c.IsDefined() && c["cell_size"].IsDefined() ? loc(c["cell_size"]) : h_where, "mesh.cgal options",
+          fmt::format("cell_size {:g} m in a box of {:.6g} m^3 implies about {} tets, above the bound "
+                      "mesh.max_tets = {}; raise cell_size, {}",
+                      r, volume, count_text(volume / regular_tet_volume(1.633 * r)), count_text(limit_t),
+                      raise_t));
+    return;
+  }
   const double size = m.mesh.well_size > 0 ? m.mesh.well_size : spacing;
   if (!m.wells.empty() && size < h) {
     const double g = m.mesh.well_growth;

@@ -93,7 +93,9 @@ void ModelReader::read_simulation(const YAML::Node& n, SimulationOptions& s) {
   if (n["outputs"].IsDefined())
     if (auto v = integer(n["outputs"], obj, "outputs")) {
       s.outputs = *v;
-      if (*v < 1) error(n["outputs"], obj, fmt::format("outputs {} must be at least 1", *v));
+      if (*v < 1 || *v > 10000)
+        error(n["outputs"], obj,
+              fmt::format("outputs {} must be from 1 to 10000 (each is a VTU file of the whole mesh)", *v));
     }
   positive_number(n, "end_time", obj, s.end_time_s, "s");
   positive_number(n, "viscosity_water", obj, s.viscosity_water_cp, "cP");

@@ -71,6 +71,15 @@ bool ModelReader::read_trajectory(const YAML::Node& traj, const std::string& obj
     auto pts = points(traj["polyline"], obj, "trajectory points", 2);
     if (!pts) return false;
     w.polyline = *pts;
+    double length = 0;
+    for (size_t i = 1; i < pts->size(); ++i) length += distance((*pts)[i - 1], (*pts)[i]);
+    if (!(length > tol)) {
+      error(traj["polyline"], obj,
+            fmt::format("the trajectory has zero length (its points coincide at {}, within the tolerance "
+                        "{:g} m); expected at least two distinct points",
+                        fmt_point(pts->front()), tol));
+      return false;
+    }
     if (box_ok())
       for (size_t i = 0; i < pts->size(); ++i)
         if (!m.box.contains((*pts)[i], tol)) {
@@ -88,6 +97,13 @@ bool ModelReader::read_trajectory(const YAML::Node& traj, const std::string& obj
   std::string source;
   auto c = read_curve_body(cn, obj, source);
   if (!c) return false;
+  if (!(c->length() > tol)) {
+    error(cn, obj,
+          fmt::format("the trajectory has zero length (the curve stays at {}, within the tolerance {:g} m); "
+                      "expected a curve between two distinct points",
+                      fmt_point(c->start()), tol));
+    return false;
+  }
   if (box_ok()) check_curve_in_box(*c, m.box, tol, cn, obj, "the trajectory");
   w.curve = *c;
   return true;

@@ -116,7 +116,76 @@ Index insert_point(Plc& plc, Index tri, const Vec3& p) {
   return id;
 }
 
+// Distance from p to triangle abc (closest point by regions, Ericson 5.1.5).
+double point_triangle_distance(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = dot(ab, ap), d2 = dot(ac, ap);
+  if (d1 <= 0 && d2 <= 0) return distance(p, a);
+  const Vec3 bp = p - b;
+  const double d3 = dot(ab, bp), d4 = dot(ac, bp);
+  if (d3 >= 0 && d4 <= d3) return distance(p, b);
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return distance(p, a + (d1 / (d1 - d3)) * ab);
+  const Vec3 cp = p - c;
+  const double d5 = dot(ab, cp), d6 = dot(ac, cp);
+  if (d6 >= 0 && d5 <= d6) return distance(p, c);
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return distance(p, a + (d2 / (d2 - d6)) * ac);
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
+    return distance(p, b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b));
+  const double denom = 1 / (va + vb + vc);
+  return distance(p, a + (vb * denom) * ab + (vc * denom) * ac);
+}
+
 }  // namespace
+
+std::optional<WellOnSurface> find_well_on_surface(const Model& m, const Plc& plc) {
+  const double tol = m.mesh.tolerance;
+  const double step = std::max(m.well_spacing() / 2, 4 * tol);
+  // The surface within the tolerance of p, or -1.
+  auto surface_at = [&](const Vec3& p) {
+    for (size_t t = 0; t < plc.triangles.size(); ++t) {
+      const auto& v = plc.triangles[t];
+      const Vec3 &a = plc.points[v[0]], &b = plc.points[v[1]], &c = plc.points[v[2]];
+      bool far = false;
+      for (int k = 0; k < 3 && !far; ++k)
+        far = std::min({a[k], b[k], c[k]}) > p[k] + tol || std::max({a[k], b[k], c[k]}) < p[k] - tol;
+      if (!far && point_triangle_distance(p, a, b, c) <= tol) return plc.triangle_surface[t];
+    }
+    return -1;
+  };
+  for (size_t w = 0; w < m.wells.size(); ++w) {
+    const WellDef& wd = m.wells[w];
+    std::vector<Vec3> pts = wd.polyline;
+    if (wd.curve) {
+      pts.clear();
+      for (double u : wd.curve->params_by_length(step)) pts.push_back(wd.curve->point(u));
+    }
+    std::vector<Vec3> samples;
+    for (size_t i = 0; i + 1 < pts.size(); ++i) {
+      const int n = std::max(1, static_cast<int>(std::ceil(distance(pts[i], pts[i + 1]) / step)));
+      for (int k = 0; k < n; ++k)
+        samples.push_back(pts[i] + (static_cast<double>(k) / n) * (pts[i + 1] - pts[i]));
+    }
+    if (!pts.empty()) samples.push_back(pts.back());
+    WellOnSurface run;
+    for (size_t i = 0; i < samples.size(); ++i) {
+      const int s = surface_at(samples[i]);
+      if (s >= 0 && run.surface < 0) {
+        run = {static_cast<Index>(w), s, samples[i], samples[i], 0};
+      } else if (s >= 0) {
+        run.length += distance(samples[i - 1], samples[i]);
+        run.to = samples[i];
+      }
+      if ((s < 0 || i + 1 == samples.size()) && run.surface >= 0) {
+        if (run.length > 2 * tol) return run;
+        run = WellOnSurface{};
+      }
+    }
+  }
+  return std::nullopt;
+}
 
 PlacedWells place_wells(const Model& m, Plc& plc) {
   PlacedWells out;

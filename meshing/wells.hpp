@@ -31,6 +31,7 @@
 /// segment parallel to the facet and 1e-12 of slack in the barycentric coordinates.) The margin of
 /// `tol` around a segment's bounding box only widens the set of facets that the exact test sees.
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -52,6 +53,21 @@ struct PlacedWells {
   std::vector<std::string> names;
   size_t crossings = 0;  ///< surface crossings inserted into the PLC
 };
+
+/// A stretch of a well that runs in a surface (a horizon, a fault, a box side) instead of
+/// crossing it: TetGen cannot take such a well, and its nodes there would belong to no region.
+struct WellOnSurface {
+  Index well = kNone;
+  int surface = -1;   ///< PLC surface id (Plc::surfaces)
+  Vec3 from, to;      ///< the stretch's ends
+  double length = 0;  ///< [m] along the trajectory
+};
+
+/// The first well (in model order) with a stretch longer than twice the tolerance whose samples
+/// (at half the well spacing) all lie within the tolerance of the PLC's surfaces, or
+/// std::nullopt. Every sample is tested against every triangle whose box is near it: O(samples x
+/// triangles) in the worst case, as place_wells.
+std::optional<WellOnSurface> find_well_on_surface(const Model& model, const Plc& plc);
 
 /// Places every well of the model. The PLC gains the crossing points (its triangles split there).
 /// Throws InvalidInput when a well lies entirely outside the model.
