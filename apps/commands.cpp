@@ -24,8 +24,12 @@ namespace sbrm::app {
 
 int check(const std::string& path, const std::string& out_dir) {
   // With -o, OUT/report.json is written whatever the verdict: a complete report of the check.
-  auto write_report = [&](const nlohmann::ordered_json& j) {
+  auto write_report = [&](nlohmann::ordered_json& j) {
     if (out_dir.empty()) return;
+    // A failed check leaves nothing of an earlier run that looks like the current model's.
+    if (j.value("ok", false) != true)
+      if (auto moved = move_earlier_results_aside(out_dir); !moved.empty())
+        j["previous_results"] = {{"folder", kPreviousResultsFolder}, {"files", moved}};
     OutputDir out(out_dir);
     write_text_file(out.file("report.json"), j.dump(2) + "\n");
     out.commit();

@@ -34,6 +34,14 @@ nlohmann::ordered_json failure_json(const Failure& f);
 /// details["model_problems"].
 Failure failure_of(const std::exception_ptr& e);
 
+/// The folder inside OUT that a failed run moves the earlier successful run's results to.
+inline constexpr const char* kPreviousResultsFolder = "previous";
+/// A failed run leaves no results that look like the current model's: when OUT/report.json is a
+/// successful report, its files (and every name sbrm writes, report.json last) move to
+/// OUT/previous/ (an older OUT/previous/ is replaced). Returns the names moved (empty: nothing
+/// to move). Files sbrm does not write stay where they are.
+nlohmann::ordered_json move_earlier_results_aside(const std::string& out_dir);
+
 /// Writes OUT/report.json = {sbrm_version, command, model: {file}, ok: false, error, details...}
 /// (nothing when out_dir is empty; a folder that cannot be written is reported on stderr only).
 void write_failure_report(const std::string& out_dir, const std::string& command, const std::string& input,

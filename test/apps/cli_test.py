@@ -58,11 +58,47 @@ elif case == "failed_build_leaves_nothing":
     assert r.returncode == 1, (r.returncode, r.stderr)
     rep = json.load(open(os.path.join(good, "report.json")))
     assert rep["ok"] is False and rep["error"]["kind"] == "invalid_input", rep
+    # ... and its results go to good/previous/ (issue #12: they stayed, byte for byte, beside the
+    # failure report): nothing in the folder looks like a result of the current model.
+    assert sorted(os.listdir(good)) == ["previous", "report.json"], os.listdir(good)
+    assert "moved to" in r.stderr and "previous" in r.stderr, r.stderr
+    assert json.load(open(os.path.join(good, "previous", "report.json")))["ok"] is True
+    assert rep["previous_results"]["files"][-1] == "report.json", rep["previous_results"]
     # An output folder that cannot be created is an error with a message, not a crash.
     blocker = os.path.join(work, "file")
     open(blocker, "w").write("x")
     r = run("build", os.path.join(src, "data/paper/model.yaml"), "-o", os.path.join(blocker, "sub"))
     assert r.returncode == 2 and "cannot create the output folder" in r.stderr, (r.returncode, r.stderr)
+elif case == "failed_rerun_moves_results_aside":
+    # Issue #12 item 6: a mesh run, then failed reruns into its folder (an invalid model, a mesher
+    # failure, a failing check -o). After each, the folder holds the failure report and previous/
+    # with the last successful run's files byte for byte; no result file remains beside the report.
+    out = os.path.join(work, "out")
+    model = os.path.join(src, "data/hostile/flat_layers.yaml")
+    assert run("mesh", model, "-o", out).returncode == 0
+    before = {f: open(os.path.join(out, f), "rb").read() for f in os.listdir(out)}
+    assert "mesh.vtu" in before and json.loads(before["report.json"])["ok"] is True
+    broken = os.path.join(src, "data/broken/second_document.yaml")
+    r = run("mesh", broken, "-o", out)
+    assert r.returncode == 1, r.stderr
+    assert sorted(os.listdir(out)) == ["previous", "report.json"], os.listdir(out)
+    assert json.load(open(os.path.join(out, "report.json")))["ok"] is False
+    moved = {f: open(os.path.join(out, "previous", f), "rb").read() for f in os.listdir(os.path.join(out, "previous"))}
+    assert moved == before, sorted(set(moved) ^ set(before))
+    # A second failure keeps the last successful run in previous/ (a failure report is not a result).
+    r = run("check", broken, "-o", out)
+    assert r.returncode == 1 and sorted(os.listdir(out)) == ["previous", "report.json"], os.listdir(out)
+    assert {f: open(os.path.join(out, "previous", f), "rb").read() for f in os.listdir(os.path.join(out, "previous"))} == before
+    # A mesher failure after a new success: that success moves aside, the older previous/ goes.
+    assert run("mesh", model, "-o", out).returncode == 0
+    slow = os.path.join(work, "slow.yaml")
+    open(slow, "w").write(open(model).read().replace("target_edge_length: 10", "target_edge_length: 10\n  tetgen: {time_limit: 1e-6}"))
+    r = run("mesh", slow, "-o", out)
+    assert r.returncode == 3, (r.returncode, r.stderr)
+    assert sorted(os.listdir(out)) == ["previous", "report.json"], os.listdir(out)
+    assert json.load(open(os.path.join(out, "report.json")))["error"]["kind"] == "mesher_time_limit"
+    assert json.load(open(os.path.join(out, "previous", "report.json")))["ok"] is True
+    assert os.path.isfile(os.path.join(out, "previous", "mesh.vtu"))
 elif case == "rebuild_replaces_outputs":
     out = os.path.join(work, "out")
     for model in ("data/examples/layered_box.yaml", "data/paper/model.yaml"):
