@@ -51,7 +51,7 @@ int check(const std::string& path, const std::string& out_dir) {
     r["ok"] = st.check.ok();
     if (!st.check.ok()) {
       report_plc_problems(m, st, "check");
-      r["error"] = failure_json(plc_check_failure(st));
+      r["error"] = failure_json(plc_check_failure(m, st));
       write_report(r);
       return 1;
     }

@@ -189,13 +189,13 @@ int fail_plc_check(const Model& m, const SurfaceStages& st, const std::string& c
                    const std::string& out_dir) {
   report_plc_problems(m, st, command.c_str(),
                       out_dir.empty() ? "nothing was written" : written_note(out_dir));
-  Failure f = plc_check_failure(st);
+  Failure f = plc_check_failure(m, st);
   f.details["valid_model"] = true;
   f.details["plc"] = plc_json(st);
   return fail(command, m.file, out_dir, f);
 }
 
-Failure plc_check_failure(const SurfaceStages& st) {
+Failure plc_check_failure(const Model& m, const SurfaceStages& st) {
   Failure f;
   f.kind = FailureKind::PlcCheck;
   f.exit_code = 1;
@@ -205,7 +205,14 @@ Failure plc_check_failure(const SurfaceStages& st) {
       kinds.push_back(std::string(to_string(p.kind)));
   std::sort(kinds.begin(), kinds.end());
   for (const auto& k : kinds) f.code += (f.code.empty() ? "" : "+") + k;
-  f.message = st.check.problems.empty() ? "the PLC fails its check" : st.check.problems.front().message;
+  // The first problem (the root cause: geometric problems come first), located in the model file.
+  if (st.check.problems.empty()) {
+    f.message = m.file + ": the PLC fails its check";
+  } else {
+    const PlcProblem& p = st.check.problems.front();
+    const auto [where, near] = plc_problem_location(m, st, p);
+    f.message = Diagnostic{where, "PLC check (" + to_string(p.kind) + ")", p.message + near}.str();
+  }
   return f;
 }
 

@@ -58,7 +58,7 @@ int run_command(const std::string& command, const std::string& input, const std:
 
 struct SurfaceStages;
 /// The failure of a PLC that fails its check (kind plc_check, code: the problem kinds joined by '+').
-Failure plc_check_failure(const SurfaceStages& st);
+Failure plc_check_failure(const Model& m, const SurfaceStages& st);
 /// A valid model whose PLC fails its exact check: prints the problems (located at their patches),
 /// writes the failure report (error.kind plc_check, error.code the problem kinds joined by '+',
 /// and the report's "plc") and returns 1.

@@ -124,7 +124,7 @@ set_tests_properties(simulate.buckley_leverett.coarse simulate.buckley_leverett.
 # invocation that runs nothing; kill -9 of the driver and a resume equal to an uninterrupted run;
 # manifest errors with file:line:column and key; memory limits end as out_of_memory, never a crash
 # (RLIMIT_AS is not applied under AddressSanitizer, so not in the asan preset).
-set(batch_cases mixed resume manifest_errors wrong_regions sweep_expansion)
+set(batch_cases mixed resume manifest_errors wrong_regions sweep_expansion corpus_verdicts)
 if(SBRM_WITH_CGAL_MESH3)
   list(APPEND batch_cases cgal_stages)
 endif()

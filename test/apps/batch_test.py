@@ -283,6 +283,30 @@ elif case == "memory_limit":
     assert got["m4096"]["status"] == "ok", got["m4096"]
     for label, x in got.items():
         assert x["status"] in ("ok", "out_of_memory"), (label, x["status"], x["code"], x["message"])
+elif case == "corpus_verdicts":
+    # Issue #12: every broken model of the corpus (data/broken/) is a failure found before meshing,
+    # invalid_model or plc_check_failed, never a mesher error, a timeout or a crash; the stage run
+    # is mesh alone, so sbrm mesh itself must refuse it before TetGen starts. Its message is located
+    # in the model's file (the run's copy, model.yaml: FILE:LINE:COLUMN).
+    broken = sorted(f for f in os.listdir(data("broken")) if not f.startswith("."))
+    assert len(broken) >= 60, len(broken)
+    entries = "".join(f"  - {{model: {data('broken/' + f)}, name: {os.path.splitext(f)[0]}}}\n" for f in broken)
+    man = write("corpus.yaml", "stages: [mesh]\nlimits: {time: 120, memory: 8192}\nmodels:\n" + entries)
+    out = os.path.join(work, "out")
+    r = batch(man, "-o", out, "-j", "2", timeout=900)
+    assert r.returncode == 0, (r.returncode, r.stderr)
+    got = {x["label"]: x for x in rows(out)}
+    assert sorted(got) == sorted(os.path.splitext(f)[0] for f in broken), sorted(got)
+    bad = {k: (x["status"], x["code"], x["message"][:200]) for k, x in got.items()
+           if x["status"] not in ("invalid_model", "plc_check_failed")}
+    assert not bad, bad
+    for f in broken:
+        x = got[os.path.splitext(f)[0]]
+        assert re.match(r"\S+\.(yaml|json):[1-9][0-9]*:[1-9][0-9]*: ", x["message"]), (f, x["message"][:300])
+    counts = {}
+    for x in got.values():
+        counts[x["status"]] = counts.get(x["status"], 0) + 1
+    print(counts)
 elif case == "wrong_regions":
     # A variant of the paper sweep that passes the PLC check and that TetGen meshes, but with tets
     # in the wrong region (data/sweeps/regressions/): the batch must not call it ok. The truth is
