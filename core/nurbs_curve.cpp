@@ -79,7 +79,11 @@ NurbsCurve::NurbsCurve(int degree, std::vector<Vec3> control_points, std::vector
   for (int i = p_; i < n; ++i)
     if (knots_[i + 1] > knots_[i]) span_start_.push_back(i);
   cum_length_.assign(span_start_.size() + 1, 0.0);
-  for (size_t s = 0; s < span_start_.size(); ++s) {
+  // A curve whose control points all coincide is that point (length 0 exactly): the placeholder
+  // curves the fits build for their basis functions cost nothing.
+  const bool constant =
+      std::all_of(ctrl_.begin(), ctrl_.end(), [&](const Vec3& q) { return q == ctrl_.front(); });
+  for (size_t s = 0; s < span_start_.size() && !constant; ++s) {
     const int i = span_start_[s];
     cum_length_[s + 1] = cum_length_[s] + span_length(static_cast<int>(s), knots_[i], knots_[i + 1]);
   }
@@ -203,6 +207,26 @@ std::array<Vec3, 3> NurbsCurve::derivatives(double u) const {
   const Vec3 C1 = (A[1] - w[1] * C0) / w[0];
   const Vec3 C2 = (A[2] - 2 * w[1] * C1 - w[2] * C0) / w[0];
   return {C0, C1, C2};
+}
+
+// |C'(u)| from the first derivatives alone (the arc length integrates it: less work than
+// derivatives(), bit for bit the same value).
+double NurbsCurve::speed(double u) const {
+  u = std::clamp(u, u_min(), u_max());
+  const int span = find_span(u);
+  std::array<std::array<double, kMaxDegree + 1>, 3> ders;
+  basis_derivatives(span, u, 1, ders);
+  Vec3 A0, A1;
+  double w0 = 0, w1 = 0;
+  for (int j = 0; j <= p_; ++j) {
+    const auto& P = hw_[span - p_ + j];
+    A0 += ders[0][j] * Vec3{P[0], P[1], P[2]};
+    A1 += ders[1][j] * Vec3{P[0], P[1], P[2]};
+    w0 += ders[0][j] * P[3];
+    w1 += ders[1][j] * P[3];
+  }
+  const Vec3 C0 = A0 / w0;  // the same operations as derivatives(), so the same bits
+  return norm((A1 - w1 * C0) / w0);
 }
 
 // Adaptive Gauss-Legendre on [u0, u1] inside one span: accept when one 10-point rule and the sum

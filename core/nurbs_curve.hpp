@@ -80,7 +80,7 @@ class NurbsCurve {
 
  private:
   double span_length(int s, double u0, double u1) const;
-  double speed(double u) const { return norm(derivatives(u)[1]); }
+  double speed(double u) const;
 
   int p_ = 0;
   std::vector<Vec3> ctrl_;

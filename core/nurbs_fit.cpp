@@ -1,6 +1,10 @@
 #include "core/nurbs_fit.hpp"
 
 #include <Eigen/Dense>
+#include <Eigen/OrderingMethods>
+#include <Eigen/SparseCore>
+#include <Eigen/SparseLU>
+#include <Eigen/SparseQR>
 #include <cmath>
 
 #include "core/error.hpp"
@@ -56,14 +60,19 @@ std::vector<double> averaged_knots(const std::vector<double>& t, int p) {
   return U;
 }
 
-// Row of basis function values of a knot vector at u (size n+1).
-void basis_row(const NurbsCurve& shape, double u, Eigen::RowVectorXd& row) {
-  row.resize(shape.num_control_points());
-  row.setZero();
+// The degree+1 non-zero basis function values of a knot vector at u, as (column, value) triplets
+// of row `r` (columns shifted by `shift`, those outside [0, ncols) dropped).
+void basis_triplets(const NurbsCurve& shape, double u, int r, int shift, int ncols,
+                    std::vector<Eigen::Triplet<double>>& out, double* N_all = nullptr) {
   const int span = shape.find_span(u);
   double N[NurbsCurve::kMaxDegree + 1];
   shape.basis_functions(span, u, N);
-  for (int j = 0; j <= shape.degree(); ++j) row(span - shape.degree() + j) = N[j];
+  for (int j = 0; j <= shape.degree(); ++j) {
+    const int col = span - shape.degree() + j;
+    if (N_all) N_all[j] = N[j];
+    const int c = col - shift;
+    if (c >= 0 && c < ncols && N[j] != 0) out.emplace_back(r, c, N[j]);
+  }
 }
 
 }  // namespace
@@ -78,15 +87,23 @@ NurbsCurve interpolate_curve(const std::vector<Vec3>& q, int p, Parametrisation 
   std::vector<double> U = averaged_knots(t, p);
   // A curve with the right knots (control points are placeholders) gives the basis functions.
   const NurbsCurve shape(p, std::vector<Vec3>(m), {}, U);
-  Eigen::MatrixXd A(m, m);
+  // The collocation matrix is banded (degree + 1 non-zeros a row): a sparse LU solves it in
+  // linear time and memory, so a fit through 100k picks costs what its size says (a dense m x m
+  // matrix of 100k points would be 80 GB).
+  std::vector<Eigen::Triplet<double>> trip;
+  trip.reserve(static_cast<size_t>(m) * (p + 1));
   Eigen::MatrixXd B(m, 3);
-  Eigen::RowVectorXd row;
   for (int k = 0; k < m; ++k) {
-    basis_row(shape, t[k], row);
-    A.row(k) = row;
+    basis_triplets(shape, t[k], k, 0, m, trip);
     B.row(k) << q[k].x, q[k].y, q[k].z;
   }
-  const Eigen::MatrixXd P = A.partialPivLu().solve(B);
+  Eigen::SparseMatrix<double> A(m, m);
+  A.setFromTriplets(trip.begin(), trip.end());
+  A.makeCompressed();
+  Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> lu;
+  lu.compute(A);
+  SBRM_CHECK(lu.info() == Eigen::Success, "interpolation: the collocation matrix is singular");
+  const Eigen::MatrixXd P = lu.solve(B);
   std::vector<Vec3> ctrl(m);
   for (int i = 0; i < m; ++i) ctrl[i] = {P(i, 0), P(i, 1), P(i, 2)};
   ctrl.front() = q.front();  // exactly, not up to the solver's rounding
@@ -117,21 +134,30 @@ NurbsCurve approximate_curve(const std::vector<Vec3>& q, int p, int num_ctrl, Pa
   }
   const NurbsCurve shape(p, std::vector<Vec3>(num_ctrl), {}, U);
   // Unknowns: interior control points P1..P(n-1); P0 = Q0, Pn = Qm.
-  Eigen::MatrixXd A(m - 1, n - 1);
+  std::vector<Eigen::Triplet<double>> trip;
+  trip.reserve(static_cast<size_t>(m) * (p + 1));
   Eigen::MatrixXd R(m - 1, 3);
-  Eigen::RowVectorXd row(n + 1);
   const Eigen::RowVector3d q0(q.front().x, q.front().y, q.front().z);
   const Eigen::RowVector3d qm(q.back().x, q.back().y, q.back().z);
   for (int k = 1; k < m; ++k) {
-    basis_row(shape, t[k], row);
-    A.row(k - 1) = row.segment(1, n - 1);
-    R.row(k - 1) = Eigen::RowVector3d(q[k].x, q[k].y, q[k].z) - row(0) * q0 - row(n) * qm;
+    double N[NurbsCurve::kMaxDegree + 1];
+    basis_triplets(shape, t[k], k - 1, 1, n - 1, trip, N);
+    const int first = shape.find_span(t[k]) - p;  // the column of N[0]
+    const double n0 = first == 0 ? N[0] : 0.0, nn = first + p == n ? N[p] : 0.0;
+    R.row(k - 1) = Eigen::RowVector3d(q[k].x, q[k].y, q[k].z) - n0 * q0 - nn * qm;
   }
   std::vector<Vec3> ctrl(num_ctrl);
   ctrl.front() = q.front();
   ctrl.back() = q.back();
   if (n - 1 > 0) {
-    const Eigen::MatrixXd P = A.colPivHouseholderQr().solve(R);
+    // Banded too: a sparse QR (least squares) in time and memory linear in the points.
+    Eigen::SparseMatrix<double> A(m - 1, n - 1);
+    A.setFromTriplets(trip.begin(), trip.end());
+    A.makeCompressed();
+    Eigen::SparseQR<Eigen::SparseMatrix<double>, Eigen::COLAMDOrdering<int>> qr;
+    qr.compute(A);
+    SBRM_CHECK(qr.info() == Eigen::Success, "least-squares fit: the basis matrix has no full rank");
+    const Eigen::MatrixXd P = qr.solve(R);
     for (int i = 1; i < n; ++i) ctrl[i] = {P(i - 1, 0), P(i - 1, 1), P(i - 1, 2)};
   }
   return NurbsCurve(p, std::move(ctrl), {}, std::move(U));
