@@ -24,8 +24,12 @@ namespace sbrm::app {
 
 int check(const std::string& path, const std::string& out_dir) {
   // With -o, OUT/report.json is written whatever the verdict: a complete report of the check.
-  auto write_report = [&](const nlohmann::ordered_json& j) {
+  auto write_report = [&](nlohmann::ordered_json& j) {
     if (out_dir.empty()) return;
+    // A failed check leaves nothing of an earlier run that looks like the current model's.
+    if (j.value("ok", false) != true)
+      if (auto moved = move_earlier_results_aside(out_dir); !moved.empty())
+        j["previous_results"] = {{"folder", kPreviousResultsFolder}, {"files", moved}};
     OutputDir out(out_dir);
     write_text_file(out.file("report.json"), j.dump(2) + "\n");
     out.commit();
@@ -36,7 +40,9 @@ int check(const std::string& path, const std::string& out_dir) {
   r["model"] = {{"file", path}};
   try {
     const Model m = read_model(path);
+    print_model_warnings(m);
     r["model"]["name"] = m.name;
+    if (!m.warnings.empty()) r["model_warnings"] = problems_json(m.warnings);
     nlohmann::ordered_json timings;
     const SurfaceStages st = surface_stages(m, timings);
     r["valid_model"] = true;
@@ -46,7 +52,7 @@ int check(const std::string& path, const std::string& out_dir) {
     r["ok"] = st.check.ok();
     if (!st.check.ok()) {
       report_plc_problems(m, st, "check");
-      r["error"] = failure_json(plc_check_failure(st));
+      r["error"] = failure_json(plc_check_failure(m, st));
       write_report(r);
       return 1;
     }
@@ -193,6 +199,7 @@ int build(const std::string& path, const std::string& out_dir) {
     nlohmann::ordered_json timings;
     const auto t_parse = Clock::now();
     const Model m = read_model(path);
+    print_model_warnings(m);
     timings["parse_s"] = seconds_since(t_parse);
     const SurfaceStages st = surface_stages(m, timings);
     if (!st.check.ok()) return fail_plc_check(m, st, "build", out_dir);
@@ -271,6 +278,7 @@ int surface(const std::string& path, const std::string& patch_name, const std::s
   return run_command("surface", path, out_dir, [&] {
     const auto t_start = Clock::now();
     const Model m = read_model(path);
+    print_model_warnings(m);
     const PatchDef& pd = find_patch(m, path, patch_name);
     CurvedSurfaceOptions o;
     if (gu > 0) {

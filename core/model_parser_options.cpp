@@ -13,7 +13,7 @@ void ModelReader::read_mesh(const YAML::Node& n, MeshOptions& o) {
   const std::string obj = "mesh options";
   if (!check_map(n, obj, "mesh options",
                  {"target_edge_length", "tolerance", "curve_sampling", "tetgen", "cgal", "well_spacing",
-                  "well_size", "well_growth", "improve"}))
+                  "well_size", "well_growth", "improve", "max_points", "max_tets"}))
     return;
   positive_number(n, "target_edge_length", obj, o.target_edge_length, "m");
   positive_number(n, "tolerance", obj, o.tolerance, "m");
@@ -138,7 +138,9 @@ void ModelReader::read_simulation(const YAML::Node& n, SimulationOptions& s) {
   if (n["outputs"].IsDefined())
     if (auto v = integer(n["outputs"], obj, "outputs")) {
       s.outputs = *v;
-      if (*v < 1) error(n["outputs"], obj, fmt::format("outputs {} must be at least 1", *v));
+      if (*v < 1 || *v > 10000)
+        error(n["outputs"], obj,
+              fmt::format("outputs {} must be from 1 to 10000 (each is a VTU file of the whole mesh)", *v));
     }
   positive_number(n, "end_time", obj, s.end_time_s, "s");
   positive_number(n, "viscosity_water", obj, s.viscosity_water_cp, "cP");
