@@ -16,6 +16,7 @@ quality figures are also recomputed here from mesh.vtu with meshio + numpy as a 
 import argparse
 import json
 import os
+import re
 import subprocess
 import sys
 import tempfile
@@ -40,8 +41,17 @@ CONFIGS = [
 ]
 
 
+class Loader(yaml.SafeLoader):
+    """YAML 1.2 floats: PyYAML's 1.1 resolver reads 2.99808e7 (no exponent sign) as a string, which
+    it would then write quoted, and sbrm refuses quoted numbers."""
+
+
+Loader.add_implicit_resolver("tag:yaml.org,2002:float", re.compile(r"^[-+]?(\d+(\.\d*)?|\.\d+)[eE][-+]?\d+$"),
+                             list("-+0123456789."))
+
+
 def variant(src, dst, mesh_over, tetgen_over, extra=None):
-    m = yaml.safe_load(open(src))
+    m = yaml.load(open(src), Loader=Loader)
     mesh = m.setdefault("mesh", {})
     mesh.update(mesh_over)
     mesh.setdefault("tetgen", {}).update(tetgen_over)

@@ -11,8 +11,12 @@ here=$(cd "$(dirname "$0")/../.." && pwd)
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 /usr/bin/python3 - "$here/data/paper/model.yaml" "$work/model.yaml" "$vmax" "$csize" <<'PY'
-import sys, yaml
-m = yaml.safe_load(open(sys.argv[1]))
+import re, sys, yaml
+class Loader(yaml.SafeLoader):  # YAML 1.2 floats (2.99808e7): PyYAML's 1.1 resolver reads a string
+    pass
+Loader.add_implicit_resolver("tag:yaml.org,2002:float", re.compile(r"^[-+]?(\d+(\.\d*)?|\.\d+)[eE][-+]?\d+$"),
+                             list("-+0123456789."))
+m = yaml.load(open(sys.argv[1]), Loader=Loader)
 m["mesh"].setdefault("tetgen", {})["max_volume"] = float(sys.argv[3])
 h = float(sys.argv[4])
 m["mesh"]["cgal"] = {"facet_size": h, "cell_size": h, "edge_size": h, "facet_distance": 2.5, "time_limit": 3600}
