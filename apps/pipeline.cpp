@@ -49,6 +49,34 @@ RegionProperties region_properties(const Model& m) {
   return props;
 }
 
+// Junction wedges below mesh.min_wedge_angle are PLC problems (thin_wedge), the smallest first.
+static void add_thin_wedges(const Model& m, SurfaceStages& st) {
+  const double limit = m.mesh.min_wedge_angle;
+  size_t listed = 0;
+  for (const JunctionWedge& j : st.geometry.junctions) {  // smallest first
+    if (!(j.angle_deg < limit)) break;
+    ++st.check.num_problems_found;
+    if (++listed > 3) continue;  // three listed, the rest counted
+    st.check.problems.push_back(
+        {PlcProblemKind::ThinWedge,
+         fmt::format(
+             "surfaces '{}' and '{}' meet along {} near ({:.6g}, {:.6g}, {:.6g}) at a wedge of {:.3g} "
+             "degrees (region {}), below mesh.min_wedge_angle {:g} degrees: no mesh there has a "
+             "dihedral angle above the wedge's, and TetGen puts tets in the wrong region at such "
+             "wedges; expected the surfaces to meet at a wider angle there (or set "
+             "mesh.min_wedge_angle lower; 0 accepts any wedge)",
+             st.plc.surface_name(j.surface_a), st.plc.surface_name(j.surface_b),
+             j.curve_id >= 0 ? fmt::format("curve '{}'", j.curve) : j.curve, j.where.x, j.where.y, j.where.z,
+             j.angle_deg,
+             j.region >= 0 && static_cast<size_t>(j.region) < st.plc.region_names.size()
+                 ? st.plc.region_names[j.region]
+                 : "?",
+             limit),
+         j.where,
+         {j.surface_a, j.surface_b}});
+  }
+}
+
 SurfaceStages surface_stages(const Model& m, nlohmann::ordered_json& timings) {
   SurfaceStages st;
   auto t0 = Clock::now();
@@ -105,6 +133,7 @@ SurfaceStages surface_stages(const Model& m, nlohmann::ordered_json& timings) {
   for (const auto& c : m.curves) curve_names.push_back(c.name);
   st.geometry = measure_plc_geometry(st.plc, st.surface.curve_points, curve_names);
   timings["plc_geometry_s"] = seconds_since(t0);
+  add_thin_wedges(m, st);
   return st;
 }
 

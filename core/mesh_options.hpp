@@ -50,6 +50,10 @@ struct ImproveOptions {
 struct MeshOptions {
   double target_edge_length = 0;  ///< [m]; 0 = automatic (1/20 of the longest box side)
   double tolerance = 1e-3;        ///< points closer than this are the same point [m]
+  /// [degrees] two surfaces meeting at a junction at a smaller wedge angle are a PLC problem
+  /// (thin_wedge): no mesh there has a dihedral angle above it, and TetGen put tets in the wrong
+  /// region at a 0.032-degree wedge (data/sweeps/regressions/); 0 accepts any wedge
+  double min_wedge_angle = 0.1;
   CurveSamplingRule sampling = CurveSamplingRule::ArcLength;  ///< where curve samples go
   TetgenMeshOptions tetgen;
   CgalMeshOptions cgal;

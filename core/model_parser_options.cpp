@@ -13,10 +13,13 @@ void ModelReader::read_mesh(const YAML::Node& n, MeshOptions& o) {
   const std::string obj = "mesh options";
   if (!check_map(n, obj, "mesh options",
                  {"target_edge_length", "tolerance", "curve_sampling", "tetgen", "cgal", "well_spacing",
-                  "well_size", "well_growth", "improve", "max_points", "max_tets"}))
+                  "well_size", "well_growth", "improve", "max_points", "max_tets", "min_wedge_angle"}))
     return;
   positive_number(n, "target_edge_length", obj, o.target_edge_length, "m");
   positive_number(n, "tolerance", obj, o.tolerance, "m");
+  if (auto v = optional_number(n, "min_wedge_angle", obj, o.min_wedge_angle); v && !(*v >= 0 && *v < 90))
+    error(n["min_wedge_angle"], obj,
+          fmt::format("min_wedge_angle {:g} degrees must be in [0, 90) (0: any)", *v));
   positive_number(n, "well_spacing", obj, o.well_spacing, "m");
   positive_number(n, "well_size", obj, o.well_size, "m");
   if (auto v = optional_number(n, "well_growth", obj, o.well_growth); v && !(*v >= 0))

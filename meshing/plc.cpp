@@ -124,6 +124,8 @@ std::string to_string(PlcProblemKind kind) {
       return "intersection";
     case PlcProblemKind::NearContact:
       return "near_contact";
+    case PlcProblemKind::ThinWedge:
+      return "thin_wedge";
   }
   return "unknown";  // not reached: every kind is listed above (-Wswitch)
 }

@@ -80,11 +80,26 @@ foreach(case wedge_5 wedge_2 wedge_0_5 parallel mesh_below_bound)
 endforeach()
 # The bound on the paper's model and on the sweep variant of data/sweeps/regressions/, against an
 # independent computation from surface.vtu (meshio + numpy).
+# The regression variant fails the check (its c12 wedge, 0.032 degrees, is below mesh.min_wedge_angle);
+# with the limit off (generated here: mesh.min_wedge_angle: 0) it shows what TetGen makes of it.
+file(READ ${PROJECT_SOURCE_DIR}/data/sweeps/regressions/paper_a20_v8_wrong_regions.yaml wrong_regions_yaml)
+string(REPLACE "\nmesh:\n" "\nmesh:\n  min_wedge_angle: 0\n" wrong_regions_yaml "${wrong_regions_yaml}")
+set(WRONG_REGIONS_NO_LIMIT ${CMAKE_CURRENT_BINARY_DIR}/paper_a20_v8_wrong_regions_no_wedge_limit.yaml)
+file(WRITE ${WRONG_REGIONS_NO_LIMIT} "${wrong_regions_yaml}")
+add_test(NAME check.thin_wedge_regression
+         COMMAND ${CMAKE_COMMAND} -DSBRM=$<TARGET_FILE:sbrm>
+                 -DMODEL=${PROJECT_SOURCE_DIR}/data/sweeps/regressions/paper_a20_v8_wrong_regions.yaml
+                 "-DEXPECT=PLC check (thin_wedge);meet along curve 'c12';below mesh.min_wedge_angle 0.1 degrees"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_error.cmake)
 foreach(model paper/model sweeps/regressions/paper_a20_v8_wrong_regions)
   string(REPLACE "/" "." name ${model})
+  set(bound_model ${PROJECT_SOURCE_DIR}/data/${model}.yaml)
+  if(model MATCHES "wrong_regions")
+    set(bound_model ${WRONG_REGIONS_NO_LIMIT})
+  endif()
   add_test(NAME geometry.bound.${name}
            COMMAND ${SBRM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/geometry_test.py $<TARGET_FILE:sbrm>
-                   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/geometry_bound_${name} bound:data/${model}.yaml)
+                   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/geometry_bound_${name} bound:${bound_model})
 endforeach()
 
 # Appendix A: distance coordinates against parametric coordinates on a stretched patch.
@@ -175,8 +190,7 @@ endif()
 add_test(NAME mesh.warns_when_tetgen_misses_the_volumes
          COMMAND ${CMAKE_COMMAND} -DEXIT=0 "-DMATCH=the TetGen mesh does not reproduce the model exactly"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_output.cmake -- $<TARGET_FILE:sbrm> mesh
-                 ${PROJECT_SOURCE_DIR}/data/sweeps/regressions/paper_a20_v8_wrong_regions.yaml
-                 -o ${CMAKE_CURRENT_BINARY_DIR}/warn_wrong_regions)
+                 ${WRONG_REGIONS_NO_LIMIT} -o ${CMAKE_CURRENT_BINARY_DIR}/warn_wrong_regions)
 add_test(NAME mesh.no_warning_on_the_paper_model
          COMMAND ${CMAKE_COMMAND} -DEXIT=0 "-DMATCH=conformity ok" "-DNOMATCH=does not reproduce"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_output.cmake -- $<TARGET_FILE:sbrm> mesh

@@ -315,12 +315,18 @@ elif case == "wrong_regions":
     man = write("regions.yaml", f"""
 models:
   - {{model: {data('paper/model.yaml')}, name: paper}}
-  - {{model: {data('sweeps/regressions/paper_a20_v8_wrong_regions.yaml')}, name: a20_v8}}
+  - {{model: {data('sweeps/regressions/paper_a20_v8_wrong_regions.yaml')}, name: a20_v8,
+     set: {{mesh.min_wedge_angle: 0}}}}
+  - {{model: {data('sweeps/regressions/paper_a20_v8_wrong_regions.yaml')}, name: a20_v8_checked}}
 """)
     out = os.path.join(work, "out")
     r = batch(man, "-o", out, "-j", "2")
     assert r.returncode == 0, r.stderr
     got = {x["label"]: x for x in rows(out)}
+    # With the wedge limit (mesh.min_wedge_angle, 0.1 degrees by default) the variant fails before
+    # meshing; without it TetGen meshes it and the batch sees the wrong regions.
+    checked = got.pop("a20_v8_checked")
+    assert checked["status"] == "plc_check_failed" and checked["code"] == "thin_wedge", checked
     for label in got:
         mesh_label, rays, vol = paper_regions_by_rays(os.path.join(out, "runs", got[label]["run_id"], "mesh.tetgen"))
         wrong = mesh_label != rays
