@@ -7,3 +7,12 @@ target_link_libraries(sbrm_pressure_bench PRIVATE sbrm::core sbrm::meshing sbrm:
                       benchmark::benchmark benchmark::benchmark_main)
 target_compile_definitions(sbrm_pressure_bench PRIVATE SBRM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_options(sbrm_pressure_bench PRIVATE -Wno-shadow)
+
+# CGAL's Tetrahedral_remeshing on a TetGen mesh (issue 13's evaluation of it beside the improvement
+# stage): a heavy CGAL translation unit, so only on demand.
+option(SBRM_BUILD_CGAL_REMESH_BENCH "Build test/bench/cgal_remesh_bench.cpp (CGAL Tetrahedral_remeshing)" OFF)
+if(SBRM_BUILD_CGAL_REMESH_BENCH)
+  find_package(CGAL REQUIRED)
+  add_executable(sbrm_cgal_remesh_bench cgal_remesh_bench.cpp)
+  target_link_libraries(sbrm_cgal_remesh_bench PRIVATE sbrm::core sbrm::solver CGAL::CGAL)
+endif()
