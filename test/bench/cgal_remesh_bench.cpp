@@ -36,16 +36,18 @@ void print(const char* label, const sbrm::TetMesh& m, double seconds) {
   size_t slivers = 0;
   for (const auto& t : q.tets) slivers += t.min_dihedral_deg() < 5.0;
   const sbrm::DualMesh dual = sbrm::build_dual_mesh(m);
-  const sbrm::Permeability unit{std::vector<double>(m.tets.size(), 1.0), std::vector<double>(m.tets.size(), 1.0)};
+  const sbrm::Permeability unit{std::vector<double>(m.tets.size(), 1.0),
+                                std::vector<double>(m.tets.size(), 1.0)};
   const sbrm::WrongSignEdges ws =
       sbrm::count_wrong_sign_edges(m, dual, sbrm::edge_transmissibility(m, dual, unit));
   std::vector<double> cv(dual.cv_volume.begin(), dual.cv_volume.end());
   std::erase_if(cv, [](double v) { return !(v > 0); });
   std::nth_element(cv.begin(), cv.begin() + static_cast<std::ptrdiff_t>(cv.size() / 2), cv.end());
   const double median = cv[cv.size() / 2], smallest = *std::min_element(cv.begin(), cv.end());
-  fmt::print("| {} | {} | {:.2f}% | {:.3g} | {:.2f} | {} | {:.1f}% | 1/{:.0f} | {:.2f} |\n", label, m.tets.size(),
-             100 * q.fraction_aspect_above_6, q.aspect_max, q.dihedral_min, slivers,
-             100.0 * static_cast<double>(ws.total) / static_cast<double>(ws.edges), median / smallest, seconds);
+  fmt::print("| {} | {} | {:.2f}% | {:.3g} | {:.2f} | {} | {:.1f}% | 1/{:.0f} | {:.2f} |\n", label,
+             m.tets.size(), 100 * q.fraction_aspect_above_6, q.aspect_max, q.dihedral_min, slivers,
+             100.0 * static_cast<double>(ws.total) / static_cast<double>(ws.edges), median / smallest,
+             seconds);
   for (const auto& r : q.regions) fmt::print("  region {}: {:.12g} m^3\n", r.name, r.volume);
 }
 
@@ -59,8 +61,10 @@ int main(int argc, char** argv) {
   const sbrm::TetMesh in = sbrm::read_tet_mesh(argv[1]);
   std::vector<double> lengths;
   for (const auto& t : in.tets)
-    for (const auto& e : sbrm::kTetEdges) lengths.push_back(sbrm::distance(in.points[t[e[0]]], in.points[t[e[1]]]));
-  std::nth_element(lengths.begin(), lengths.begin() + static_cast<std::ptrdiff_t>(lengths.size() / 2), lengths.end());
+    for (const auto& e : sbrm::kTetEdges)
+      lengths.push_back(sbrm::distance(in.points[t[e[0]]], in.points[t[e[1]]]));
+  std::nth_element(lengths.begin(), lengths.begin() + static_cast<std::ptrdiff_t>(lengths.size() / 2),
+                   lengths.end());
   const double target = argc > 2 ? std::stod(argv[2]) : lengths[lengths.size() / 2];
   const int iterations = argc > 3 ? std::stoi(argv[3]) : 1;
 
@@ -75,7 +79,8 @@ int main(int argc, char** argv) {
   for (size_t f = 0; f < in.faces.size(); ++f) {
     // Keyed as build_triangulation looks them up: smallest index first, in either orientation.
     const auto& g = in.faces[f];
-    for (const std::array<int, 3>& o : {std::array<int, 3>{g[0], g[1], g[2]}, std::array<int, 3>{g[0], g[2], g[1]}}) {
+    for (const std::array<int, 3>& o :
+         {std::array<int, 3>{g[0], g[1], g[2]}, std::array<int, 3>{g[0], g[2], g[1]}}) {
       std::array<int, 3> key = o;
       while (key[0] != std::min({o[0], o[1], o[2]})) std::rotate(key.begin(), key.begin() + 1, key.end());
       border[key] = in.face_surface[f] + 1;
@@ -87,15 +92,19 @@ int main(int argc, char** argv) {
     fmt::print(stderr, "build_triangulation failed\n");
     return 1;
   }
-  fmt::print("CGAL tetrahedral_isotropic_remeshing, target edge {:.4g} m, {} iteration(s), remesh_boundaries(false)\n\n",
-             target, iterations);
   fmt::print(
-      "| mesh | tets | aspect > 6 | aspect max | min dihedral [deg] | tets < 5 deg | wrong-sign (isotropic) | "
+      "CGAL tetrahedral_isotropic_remeshing, target edge {:.4g} m, {} iteration(s), "
+      "remesh_boundaries(false)\n\n",
+      target, iterations);
+  fmt::print(
+      "| mesh | tets | aspect > 6 | aspect max | min dihedral [deg] | tets < 5 deg | wrong-sign (isotropic) "
+      "| "
       "smallest CV / median | seconds |\n|---|---|---|---|---|---|---|---|---|\n");
   print("input", in, 0);
   const auto t0 = std::chrono::steady_clock::now();
   CGAL::tetrahedral_isotropic_remeshing(
-      tr, target, CGAL::parameters::remesh_boundaries(false).number_of_iterations(static_cast<std::size_t>(iterations)));
+      tr, target,
+      CGAL::parameters::remesh_boundaries(false).number_of_iterations(static_cast<std::size_t>(iterations)));
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   sbrm::TetMesh out;
