@@ -104,6 +104,7 @@ class Improver {
         stamp_(mesh.tets.size(), 0) {
     for (Index t = 0; t < static_cast<Index>(m_.tets.size()); ++t)
       for (Index v : m_.tets[t]) inc_[v].push_back(t);
+    init_control_volumes();
     constrain_faces();
     classify_points(fixed);
   }
@@ -266,6 +267,42 @@ class Improver {
   }
   std::vector<unsigned> stamp_;    // per tet
   const double q_bad_ = 1.0 / 36;  // squared quality of aspect ratio 6
+
+  // The median-dual control volumes (a quarter of each tet's volume per corner): no operation makes
+  // one smaller where it is, or becomes, below 1/100 of the mesher's median (the explicit time step
+  // scales with the smallest). Measured without it: 1/2935 -> 1/3340 and 75,149 -> 91,006 steps.
+  std::vector<double> cv_;
+  double cv_floor_ = 0;
+  void init_control_volumes() {
+    cv_.assign(m_.points.size(), 0.0);
+    for (const Tet& t : m_.tets)
+      for (Index v : t) cv_[v] += quarter(t);
+    std::vector<double> live;
+    for (double c : cv_)
+      if (c > 0) live.push_back(c);
+    if (live.empty()) return;
+    std::nth_element(live.begin(), live.begin() + static_cast<std::ptrdiff_t>(live.size() / 2), live.end());
+    cv_floor_ = live[live.size() / 2] / 100;
+  }
+  double quarter(const Tet& t) const {
+    return tet_volume(m_.points[t[0]], m_.points[t[1]], m_.points[t[2]], m_.points[t[3]]) / 4;
+  }
+  using CvChange = Small<std::pair<Index, double>, 64>;
+  static bool accumulate(CvChange& d, Index v, double dv) {
+    for (size_t i = 0; i < d.size(); ++i)
+      if (d[i].first == v) return d[i].second += dv, true;
+    return d.push({v, dv});
+  }
+  bool cv_allowed(const CvChange& d) const {
+    for (const auto& [v, dv] : d) {
+      const double now = cv_[v], next = now + dv;
+      if (next < now - 1e-12 * now && next < cv_floor_) return false;
+    }
+    return true;
+  }
+  void apply(const CvChange& d) {
+    for (const auto& [v, dv] : d) cv_[v] += dv;
+  }
   unsigned stamp_now_ = 0;
 
   void kill(Index t) {
@@ -303,8 +340,16 @@ class Improver {
     for (Index t : old) old_cos = std::max(old_cos, angle_cos(m_.tets[t]));
     for (const Tet& t : fresh)
       if (angle_cos(t) > old_cos + 1e-12) return false;
+    CvChange d;
+    bool fits = true;
+    for (Index t : old)
+      for (Index v : m_.tets[t]) fits = fits && accumulate(d, v, -quarter(m_.tets[t]));
+    for (const Tet& t : fresh)
+      for (Index v : t) fits = fits && accumulate(d, v, quarter(t));
+    if (!fits || !cv_allowed(d)) return false;
     for (const Tet& t : fresh)
       if (!positive(t)) return false;
+    apply(d);
     const RegionId r = m_.tet_region[old[0]];
     for (Index t : old) kill(t);
     for (const Tet& t : fresh) add(t, r);
@@ -494,8 +539,15 @@ class Improver {
     star_min(v, x, &bad1);
     if (bad1 > bad0) return false;
     const double cos0 = std::max(kCos5, star_angle_cos(v));
+    CvChange d;
+    bool fits = true;
+    for (Index t : inc_[v])
+      for (Index w : m_.tets[t]) fits = fits && accumulate(d, w, -quarter(m_.tets[t]));
     m_.points[v] = x;
-    if (star_angle_cos(v) <= cos0 + 1e-12 && star_positive(v)) {
+    for (Index t : inc_[v])
+      for (Index w : m_.tets[t]) fits = fits && accumulate(d, w, quarter(m_.tets[t]));
+    if (fits && cv_allowed(d) && star_angle_cos(v) <= cos0 + 1e-12 && star_positive(v)) {
+      apply(d);
       for (Index t : inc_[v]) {
         tried_[t] = 0;
         for (Index w : m_.tets[t]) dirty_[w] = 1;

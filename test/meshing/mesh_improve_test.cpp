@@ -156,6 +156,21 @@ TEST_P(ImproveOnModels, ExactVolumesConformityAndBetterTets) {
   EXPECT_GE(worst_quality(after), worst_quality(before));
   EXPECT_GE(q.dihedral_min, measure_quality(before).dihedral_min);
   EXPECT_LE(above(after, 6), above(before, 6));
+  // No control volume (a quarter of each tet per corner) ends below both its own size before and
+  // 1/100 of the median before: the smallest one never shrinks.
+  auto control_volumes = [](const TetMesh& mesh) {
+    std::vector<double> cv(mesh.points.size(), 0.0);
+    for (const auto& t : mesh.tets)
+      for (Index v : t)
+        cv[v] += tet_volume(mesh.points[t[0]], mesh.points[t[1]], mesh.points[t[2]], mesh.points[t[3]]) / 4;
+    return cv;
+  };
+  const std::vector<double> cv0 = control_volumes(before), cv1 = control_volumes(after);
+  std::vector<double> sorted = cv0;
+  std::sort(sorted.begin(), sorted.end());
+  const double floor = sorted[sorted.size() / 2] / 100;
+  for (size_t v = 0; v < cv0.size(); ++v)
+    ASSERT_GE(cv1[v], std::min(cv0[v], floor) * (1 - 1e-9)) << "node " << v;
 }
 
 INSTANTIATE_TEST_SUITE_P(Examples, ImproveOnModels,
