@@ -15,20 +15,6 @@
 
 namespace sbrm {
 
-double improve_quality(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
-  const Vec3 ab = b - a, ac = c - a, ad = d - a;
-  const double six_v = dot(cross(ab, ac), ad);
-  if (!(six_v > 0)) return six_v < 0 ? -1.0 : 0.0;
-  const Vec3 bc = c - b, bd = d - b, cd = d - c;
-  const double lmax2 =
-      std::max({dot(ab, ab), dot(ac, ac), dot(ad, ad), dot(bc, bc), dot(bd, bd), dot(cd, cd)});
-  // Twice the face areas; the smallest height is 3 V / (largest face area) = six_v / (2 A)max.
-  const double a0 = norm(cross(bc, bd)), a1 = norm(cross(ac, ad)), a2 = norm(cross(ab, ad)),
-               a3 = norm(cross(ab, ac));
-  const double hmin = six_v / std::max({a0, a1, a2, a3});
-  return hmin / std::sqrt(lmax2);
-}
-
 namespace {
 
 // improve_quality squared, with its sign: the same order, without the square roots.
@@ -43,6 +29,17 @@ double quality2(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
   const double a2max = std::max({dot(n0, n0), dot(n1, n1), dot(n2, n2), dot(n3, n3)});
   return six_v * six_v / (a2max * lmax2);
 }
+
+}  // namespace
+
+// Twice the face areas; the smallest height is 3 V / (largest face area) = six_v / (2 A)max, so
+// quality2 = (hmin / lmax)^2 with the sign of the volume.
+double improve_quality(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+  const double q2 = quality2(a, b, c, d);
+  return q2 > 0 ? std::sqrt(q2) : q2;
+}
+
+namespace {
 
 // The cosine of the tet's smallest dihedral angle (the largest of the six cosines).
 double smallest_angle_cos(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {

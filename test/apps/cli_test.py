@@ -15,6 +15,17 @@ sbrm, src, work, case = sys.argv[1:5]
 shutil.rmtree(work, ignore_errors=True)
 os.makedirs(work)
 
+# PyYAML resolves YAML 1.1, where 2.99808e7 (no '.' before the exponent's digits, no sign) is a
+# string; sbrm reads YAML 1.2, where it is a number, and refuses quoted numbers. A YAML 1.2 float
+# resolver makes the JSON hold the numbers the YAML file holds.
+class Loader12(yaml.SafeLoader):
+    pass
+
+
+Loader12.add_implicit_resolver("tag:yaml.org,2002:float",
+                               re.compile(r"^[-+]?(\.[0-9]+|[0-9]+(\.[0-9]*)?)([eE][-+]?[0-9]+)?$"),
+                               list("-+0123456789."))
+
 
 def run(*args):
     return subprocess.run([sbrm, *args], capture_output=True, text=True, timeout=120)
@@ -22,14 +33,6 @@ def run(*args):
 
 if case == "json":
     # The paper's model converted to JSON by PyYAML + json: the same model, read from JSON.
-    # PyYAML resolves YAML 1.1, where 2.99808e7 (no '.' before the exponent's digits, no sign) is
-    # a string; sbrm reads YAML 1.2, where it is a number, and refuses quoted numbers. A YAML 1.2
-    # float resolver makes the JSON hold the numbers the YAML file holds.
-    class Loader12(yaml.SafeLoader):
-        pass
-    Loader12.add_implicit_resolver("tag:yaml.org,2002:float",
-                                   re.compile(r"^[-+]?(\.[0-9]+|[0-9]+(\.[0-9]*)?)([eE][-+]?[0-9]+)?$"),
-                                   list("-+0123456789."))
     model = yaml.load(open(os.path.join(src, "data/paper/model.yaml")), Loader=Loader12)
     path = os.path.join(work, "paper.json")
     json.dump(model, open(path, "w"), indent=1)
@@ -154,14 +157,6 @@ elif case == "quality_roundtrip":
     assert r.returncode == 1 and "bad.ele" in r.stderr and "point 7 is not in bad.node" in r.stderr, r.stderr
 elif case == "mesher_failure_is_reported":
     # A TetGen time limit far too short for the model: a clear error, exit 3, nothing written.
-    # PyYAML resolves YAML 1.1, where 2.99808e7 (no '.' before the exponent's digits, no sign) is
-    # a string; sbrm reads YAML 1.2, where it is a number, and refuses quoted numbers. A YAML 1.2
-    # float resolver makes the JSON hold the numbers the YAML file holds.
-    class Loader12(yaml.SafeLoader):
-        pass
-    Loader12.add_implicit_resolver("tag:yaml.org,2002:float",
-                                   re.compile(r"^[-+]?(\.[0-9]+|[0-9]+(\.[0-9]*)?)([eE][-+]?[0-9]+)?$"),
-                                   list("-+0123456789."))
     model = yaml.load(open(os.path.join(src, "data/paper/model.yaml")), Loader=Loader12)
     model["mesh"]["tetgen"] = {"time_limit": 0.001}
     path = os.path.join(work, "short.yaml")
