@@ -51,7 +51,7 @@ const StageDef kStages[] = {
      }},
     {"simulate", false, nullptr,
      [](const std::string&) {
-       return std::vector<std::string>{"simulate", "model.yaml", "-o", "simulate"};
+       return std::vector<std::string>{"simulate", "model.yaml", "-o", "simulate", "--quiet"};
      }},
 };
 #ifdef SBRM_WITH_CGAL_MESH3

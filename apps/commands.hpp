@@ -25,7 +25,9 @@ const char* to_string(MeshCommand c);  ///< "mesh", "simulate", "run"
 /// sbrm mesh MODEL -o OUT [--mesher tetgen|cgal]: the volume mesh, its quality and every export;
 /// sbrm simulate: then the waterflood; sbrm run: the waterflood when the model sets
 /// simulation.end_time. Exit 3 when the mesher fails; a failure leaves OUT/report.json with its error.
-int mesh(const std::string& model_path, const std::string& out_dir, Mesher mesher, MeshCommand command);
+/// `quiet`: no progress lines during the simulation (simulate_stage.hpp).
+int mesh(const std::string& model_path, const std::string& out_dir, Mesher mesher, MeshCommand command,
+         bool quiet = false);
 
 /// sbrm compare MODEL -o OUT: TetGen and CGAL Mesh_3 on the same PLC at matched tet counts;
 /// OUT/compare.md, compare.json, compare.svg, tetgen.vtu, cgal.vtu.

@@ -26,6 +26,7 @@ struct Cli {
   CLI::App app{"sbrm " SBRM_VERSION
                ": surface-based reservoir models from NURBS curves, Coons patches and tetrahedral meshes"};
   std::string model, out, patch, mesher = "tetgen", mesh_file, bound_model;
+  bool quiet = false;
   std::vector<int> grid;
   CLI::App *check = nullptr, *build = nullptr, *surface = nullptr, *mesh = nullptr, *compare = nullptr,
            *simulate = nullptr, *run = nullptr, *quality = nullptr;
@@ -79,11 +80,13 @@ Cli::Cli() {
   simulate->add_option("-o,--output", out, "output folder (created if missing)")->required();
   simulate->add_option("--mesher", mesher, "tetgen (default) or cgal")
       ->check(CLI::IsMember({"tetgen", "cgal"}));
+  simulate->add_flag("--quiet", quiet, "no progress lines on stderr during the simulation");
   run = app.add_subcommand("run",
                            "Run every stage: mesh, and simulate when the model sets simulation.end_time");
   run->add_option("MODEL", model, "model file")->required();
   run->add_option("-o,--output", out, "output folder (created if missing)")->required();
   run->add_option("--mesher", mesher, "tetgen (default) or cgal")->check(CLI::IsMember({"tetgen", "cgal"}));
+  run->add_flag("--quiet", quiet, "no progress lines on stderr during the simulation");
 
   quality = app.add_subcommand("quality",
                                "Measure a tet mesh written by sbrm (mesh.vtu, mesh.msh or TetGen "
@@ -113,9 +116,10 @@ int main(int argc, char** argv) {
     using sbrm::app::MeshCommand;
     if (*c.mesh) return sbrm::app::mesh(c.model, c.out, sbrm::app::parse_mesher(c.mesher), MeshCommand::Mesh);
     if (*c.compare) return sbrm::app::compare(c.model, c.out);
-    if (*c.run) return sbrm::app::mesh(c.model, c.out, sbrm::app::parse_mesher(c.mesher), MeshCommand::Run);
+    if (*c.run)
+      return sbrm::app::mesh(c.model, c.out, sbrm::app::parse_mesher(c.mesher), MeshCommand::Run, c.quiet);
     if (*c.simulate)
-      return sbrm::app::mesh(c.model, c.out, sbrm::app::parse_mesher(c.mesher), MeshCommand::Simulate);
+      return sbrm::app::mesh(c.model, c.out, sbrm::app::parse_mesher(c.mesher), MeshCommand::Simulate, c.quiet);
     if (c.batch->chosen()) return c.batch->run();
     if (*c.surface)
       return sbrm::app::surface(c.model, c.patch, c.out, c.grid.empty() ? 0 : c.grid[0],

@@ -285,18 +285,18 @@ bool simulates(MeshCommand command, const Model& m) {
 }
 
 nlohmann::ordered_json simulate(const Model& m, const MeshStage& ms, OutputDir& out,
-                                nlohmann::ordered_json& timings) {
+                                nlohmann::ordered_json& timings, bool quiet) {
   std::vector<std::vector<Index>> well_nodes = ms.run.well_nodes;
   for (auto& nodes : well_nodes) {  // snapped CGAL nodes can repeat
     std::sort(nodes.begin(), nodes.end());
     nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
   }
-  return simulate_stage(m, ms.run.mesh, well_nodes, out, timings);
+  return simulate_stage(m, ms.run.mesh, well_nodes, out, timings, quiet);
 }
 
 }  // namespace
 
-int mesh(const std::string& path, const std::string& out_dir, Mesher mesher, MeshCommand command) {
+int mesh(const std::string& path, const std::string& out_dir, Mesher mesher, MeshCommand command, bool quiet) {
   return run_command(to_string(command), path, out_dir, [&] {
     const auto t_start = Clock::now();
     nlohmann::ordered_json timings;
@@ -327,7 +327,7 @@ int mesh(const std::string& path, const std::string& out_dir, Mesher mesher, Mes
     timings["write_s"] = seconds_since(t_write);
     const double mesh_stages_s = seconds_since(t_start);  // everything up to here: the meshing path
     nlohmann::ordered_json sim;
-    if (simulates(command, m)) sim = simulate(m, ms, out, timings);
+    if (simulates(command, m)) sim = simulate(m, ms, out, timings, quiet);
     timings["total_s"] = seconds_since(t_start);
     // Our own meshing stages (parse, sampling, PLC, checks, wells, quality, writers) beside the mesher's
     // call.

@@ -6,8 +6,12 @@
 #include <fmt/format.h>
 #include <fmt/os.h>
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <limits>
 
@@ -79,6 +83,10 @@ FlowProblem flow_problem(const Model& m, const TetMesh& tm, const std::vector<st
   pb.fixed_pressure = so.fixed_pressure;
   pb.linear_solver = parse_linear_solver(so.linear_solver);  // the model keeps the name (core has no solver)
   pb.cfl = so.cfl;
+  pb.transport.scheme = parse_transport_scheme(so.transport);
+  pb.transport.stepping = parse_time_stepping(so.time_stepping);
+  pb.transport.implicit_below = so.implicit_below;
+  pb.transport.max_saturation_change = so.max_saturation_change;
   pb.outputs = so.outputs;
 
   return pb;
@@ -139,6 +147,12 @@ nlohmann::ordered_json flow_json(const FlowResult& fr, const TetMesh& tm,
   j["linear_solver_reason"] = fr.linear_solver_reason;
   j["pressure_residual_max"] = fr.max_pressure_residual;
   j["pressure_iterations_max"] = fr.max_solver_iterations;
+  j["transport"] = to_string(fr.transport);
+  j["time_stepping"] = to_string(fr.time_stepping);
+  j["implicit_nodes"] = fr.implicit_nodes;
+  j["implicit_cyclic_blocks"] = fr.cyclic_blocks;
+  j["implicit_sweeps"] = fr.implicit_sweeps;
+  j["median_throughput_time_s"] = fr.median_throughput_s;
   j["dirichlet_nodes"] = {{"wells",
                            [&] {
                              size_t n = 0;
@@ -158,6 +172,52 @@ nlohmann::ordered_json flow_json(const FlowResult& fr, const TetMesh& tm,
 
   return j;
 }
+
+// Progress of a simulation on stderr, from kProgressAfter seconds on: on a terminal one line
+// refreshed in place at most every 0.2 s, otherwise a line at every tenth of the simulated time.
+class ProgressLine {
+ public:
+  explicit ProgressLine(bool quiet) : quiet_(quiet), tty_(::isatty(STDERR_FILENO) != 0) {}
+  void operator()(const FlowProgress& p) {
+    if (quiet_) return;
+    const auto now = Clock::now();
+    const double elapsed = std::chrono::duration<double>(now - start_).count();
+    if (elapsed < kProgressAfter) return;
+    const double frac = p.end_time > 0 ? p.time / p.end_time : 1.0;
+    if (tty_) {
+      if (shown_ && std::chrono::duration<double>(now - last_).count() < 0.2 && frac < 1) return;
+    } else {
+      const int tenth = static_cast<int>(std::floor(frac * 10 + 1e-9));
+      if (shown_ && tenth <= last_tenth_) return;
+      last_tenth_ = tenth;
+    }
+    last_ = now;
+    shown_ = true;
+    const double left = frac > 0 ? elapsed * (1 - frac) / frac : 0;
+    std::fprintf(stderr, "%ssimulate: t = %s of %s (%3.0f%%), %zu steps, %s elapsed, about %s left%s",
+                 tty_ ? "\r" : "", days(p.time).c_str(), days(p.end_time).c_str(), 100 * frac, p.steps,
+                 clock(elapsed).c_str(), clock(left).c_str(), tty_ ? "   " : "\n");
+    std::fflush(stderr);
+  }
+  void finish() {
+    if (shown_ && tty_) std::fputc('\n', stderr);
+  }
+
+ private:
+  static constexpr double kProgressAfter = 2.0;  // s of wall time before the first line
+  static std::string days(double s) {
+    return s >= 86400 ? fmt::format("{:.1f} d", s / 86400) : fmt::format("{:.4g} s", s);
+  }
+  static std::string clock(double s) {
+    const long t = std::lround(s);
+    return t >= 3600 ? fmt::format("{}:{:02}:{:02}", t / 3600, t / 60 % 60, t % 60)
+                     : fmt::format("{}:{:02}", t / 60, t % 60);
+  }
+  bool quiet_, tty_;
+  bool shown_ = false;
+  int last_tenth_ = -1;
+  Clock::time_point start_ = Clock::now(), last_{};
+};
 
 // profile.svg: the numerical saturation at every node against the analytical profile.
 void write_profile_svg(OutputDir& out, const Model& m, const TetMesh& tm, const FlowResult& fr,
@@ -238,7 +298,7 @@ void buckley_leverett(OutputDir& out, const Model& m, const TetMesh& tm, const D
 
 nlohmann::ordered_json simulate_stage(const Model& m, const TetMesh& tm,
                                       const std::vector<std::vector<Index>>& well_nodes, OutputDir& out,
-                                      nlohmann::ordered_json& timings) {
+                                      nlohmann::ordered_json& timings, bool quiet) {
   const SimulationOptions& so = m.simulation;
   if (!(so.end_time_s > 0))
     throw InvalidInput(
@@ -248,10 +308,13 @@ nlohmann::ordered_json simulate_stage(const Model& m, const TetMesh& tm,
   const DualMesh dual = build_dual_mesh(tm);
   timings["dual_mesh_s"] = seconds_since(t0);
   BoundaryCounts counts;
-  const FlowProblem pb = flow_problem(m, tm, well_nodes, dual, counts);
+  FlowProblem pb = flow_problem(m, tm, well_nodes, dual, counts);
+  ProgressLine progress(quiet);
+  pb.progress = std::ref(progress);
   SnapshotWriter snapshots(out, tm, pb);
   t0 = Clock::now();
   const FlowResult fr = run_impes(tm, dual, pb, std::ref(snapshots));
+  progress.finish();
   timings["simulation_s"] = seconds_since(t0);
   timings["pressure_solves_s"] = fr.pressure_s;
   timings["transport_s"] = fr.transport_s;

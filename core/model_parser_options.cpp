@@ -132,7 +132,8 @@ void ModelReader::read_simulation(const YAML::Node& n, SimulationOptions& s) {
   const std::string obj = "simulation options";
   if (!check_map(n, obj, "simulation options",
                  {"end_time", "viscosity_water", "viscosity_oil", "swi", "brooks_corey_lambda", "initial_sw",
-                  "pressure", "inflow", "outlet", "cfl", "outputs", "linear_solver"}))
+                  "pressure", "inflow", "outlet", "cfl", "outputs", "linear_solver", "transport",
+                  "time_stepping", "implicit_below", "max_saturation_change"}))
     return;
   s.where = loc(n);
   read_boundaries(n, obj, s);
@@ -160,6 +161,16 @@ void ModelReader::read_simulation(const YAML::Node& n, SimulationOptions& s) {
   if (n["linear_solver"].IsDefined())
     if (auto p = choice(n["linear_solver"], obj, "linear_solver", {"auto", "amg", "cg", "ldlt"}))
       s.linear_solver = *p;
+  if (n["transport"].IsDefined())
+    if (auto p = choice(n["transport"], obj, "transport", {"first_order", "second_order"})) s.transport = *p;
+  if (n["time_stepping"].IsDefined())
+    if (auto p = choice(n["time_stepping"], obj, "time_stepping", {"explicit", "adaptive", "implicit"}))
+      s.time_stepping = *p;
+  if (auto v = optional_number(n, "implicit_below", obj, s.implicit_below); v && !(*v >= 0 && *v <= 1))
+    error(n["implicit_below"], obj, fmt::format("implicit_below {:g} must be in [0, 1]", *v));
+  if (auto v = optional_number(n, "max_saturation_change", obj, s.max_saturation_change);
+      v && !(*v > 0 && *v <= 1))
+    error(n["max_saturation_change"], obj, fmt::format("max_saturation_change {:g} must be in (0, 1]", *v));
 }
 
 // The inflow {surface, velocity} and outlet {surface, pressure} boundaries.

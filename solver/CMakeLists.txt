@@ -5,6 +5,7 @@ add_library(sbrm_solver
   cvfem.cpp
   fractional_flow.cpp
   pressure_solver.cpp
+  transport.cpp
   impes.cpp
 )
 add_library(sbrm::solver ALIAS sbrm_solver)

@@ -6,11 +6,16 @@
 
 namespace sbrm {
 
-FractionalFlowTable::FractionalFlowTable(const Mobility& mob, int bins)
-    : bins_(bins), s_lo_(mob.relperm.swi), width_((1 - mob.relperm.swi) / bins) {
+FractionalFlowCurve::FractionalFlowCurve(const FractionalFlow& flow, int bins)
+    : bins_(bins), s_lo_(flow.s_lo), inv_width_(bins / (1 - flow.s_lo)), f_(bins + 1) {
+  for (int k = 0; k <= bins_; ++k) f_[k] = flow.fw(k == bins_ ? 1.0 : s_lo_ + k / inv_width_);
+}
+
+FractionalFlowTable::FractionalFlowTable(const FractionalFlow& flow, int bins)
+    : bins_(bins), s_lo_(flow.s_lo), width_((1 - flow.s_lo) / bins) {
   std::vector<double> slope(bins_);
   for (int k = 0; k < bins_; ++k)
-    slope[k] = 1.02 * std::abs(mob.fw(s_lo_ + width_ * (k + 1)) - mob.fw(s_lo_ + width_ * k)) / width_;
+    slope[k] = 1.02 * std::abs(flow.fw(s_lo_ + width_ * (k + 1)) - flow.fw(s_lo_ + width_ * k)) / width_;
   table_ = {slope};
   for (int l = 1; (1 << l) <= bins_; ++l) {
     const auto& prev = table_.back();

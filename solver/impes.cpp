@@ -7,6 +7,7 @@
 #include "core/error.hpp"
 #include "solver/fractional_flow.hpp"
 #include "solver/pressure_solver.hpp"
+#include "solver/transport.hpp"
 
 namespace sbrm {
 namespace {
@@ -22,7 +23,7 @@ struct Fields {
   std::vector<double> c, flux;  // per edge: coefficient of the last pressure system, total flux i -> j
   std::vector<double> ext;      // per node: total flow out of the model at fixed-pressure nodes
   std::vector<double> fw, lam;  // per node: f_w and the total mobility at the current S_w
-  std::vector<double> out, leave, lo, hi, dS;  // per node: work arrays
+  std::vector<double> out;       // per node: work array
 
   Fields(const TetMesh& m, const DualMesh& d, const FlowProblem& pb)
       : trans(edge_transmissibility(m, d, pb.k)) {
@@ -34,7 +35,7 @@ struct Fields {
       for (Index k : v) pore[k] += 0.25 * vol * pb.porosity[t];
     }
     for (auto* v : {&c, &flux}) v->assign(ne, 0.0);
-    for (auto* v : {&ext, &fw, &lam, &out, &leave, &lo, &hi, &dS}) v->assign(np, 0.0);
+    for (auto* v : {&ext, &fw, &lam, &out}) v->assign(np, 0.0);
   }
 };
 
@@ -68,70 +69,6 @@ void pressure_step(const DualMesh& d, const FlowProblem& pb, bool first, Pressur
     f.ext[i] = std::isnan(pb.dirichlet[i]) ? 0.0 : f.out[i] - pb.inflow[i];
 }
 
-// Stable step, at most dt_max: dt <= cfl * pore / (outflow * L), with outflow every flux leaving
-// the control volume (to neighbours and, produced, to the outside) and L the largest slope of f_w
-// between the saturations the update mixes (its own, its upstream neighbours', 1 where water enters).
-double stable_dt(const DualMesh& d, const FlowProblem& pb, const FractionalFlowTable& slopes,
-                 const std::vector<double>& sw, Fields& f, double dt_max) {
-  std::fill(f.leave.begin(), f.leave.end(), 0.0);
-  for (size_t i = 0; i < sw.size(); ++i) {
-    f.lo[i] = f.hi[i] = sw[i];
-    if (pb.inflow[i] > 0 || f.ext[i] > 0) f.hi[i] = 1.0;
-  }
-  for (size_t e = 0; e < d.edges.size(); ++e) {
-    const Index i = d.edges[e][0], j = d.edges[e][1];
-    const Index up = f.flux[e] >= 0 ? i : j, down = f.flux[e] >= 0 ? j : i;
-    f.leave[up] += std::abs(f.flux[e]);
-    f.lo[down] = std::min(f.lo[down], sw[up]);
-    f.hi[down] = std::max(f.hi[down], sw[up]);
-  }
-  double dt = dt_max;
-  for (size_t i = 0; i < sw.size(); ++i) {
-    const double o = std::max(f.leave[i] + std::max(0.0, -f.ext[i]), pb.inflow[i] + std::max(0.0, f.ext[i]));
-    const double L = slopes.max_slope(f.lo[i], f.hi[i]);
-    if (o > 0 && L > 0) dt = std::min(dt, pb.cfl * f.pore[i] / (o * L));
-  }
-  return dt;
-}
-
-// Explicit single-point upstream update of the water saturation over dt, and the water balance:
-// injected, produced, the change in place since in_place0, the worst relative imbalance.
-void transport_step(const DualMesh& d, const FlowProblem& pb, double dt, double in_place0, Fields& f,
-                    std::vector<double>& sw, FlowResult& r) {
-  std::fill(f.dS.begin(), f.dS.end(), 0.0);
-  double inj = 0, prod = 0;
-  for (size_t e = 0; e < d.edges.size(); ++e) {
-    const Index i = d.edges[e][0], j = d.edges[e][1];
-    const double w = f.flux[e] * f.fw[f.flux[e] >= 0 ? i : j];
-    f.dS[i] -= w;
-    f.dS[j] += w;
-  }
-  for (size_t i = 0; i < sw.size(); ++i) {
-    double q = pb.inflow[i];          // water through the inflow boundary
-    if (f.ext[i] > 0) q += f.ext[i];  // injected at a fixed-pressure node (water)
-    inj += q;
-    if (f.ext[i] < 0) {
-      const double pw = -f.ext[i] * f.fw[i];  // produced by fractional flow
-      q -= pw;
-      prod += pw;
-    }
-    f.dS[i] += q;
-  }
-  double in_place = 0;
-  for (size_t i = 0; i < sw.size(); ++i) {
-    if (f.pore[i] > 0) sw[i] += dt * f.dS[i] / f.pore[i];
-    r.sw_min = std::min(r.sw_min, sw[i]);
-    r.sw_max = std::max(r.sw_max, sw[i]);
-    in_place += f.pore[i] * sw[i];
-  }
-  r.injected += dt * inj;
-  r.produced += dt * prod;
-  r.in_place_change = in_place - in_place0;
-  if (r.injected > 0)
-    r.mass_balance_rel =
-        std::max(r.mass_balance_rel, std::abs(r.injected - r.produced - r.in_place_change) / r.injected);
-}
-
 }  // namespace
 
 FlowResult run_impes(const TetMesh& m, const DualMesh& d, const FlowProblem& pb,
@@ -163,7 +100,11 @@ FlowResult run_impes(const TetMesh& m, const DualMesh& d, const FlowProblem& pb,
   r.pressure_s += since(t_choice);  // the structure analysis of auto
   double in_place0 = 0;
   for (size_t i = 0; i < np; ++i) in_place0 += f.pore[i] * sw[i];
-  const FractionalFlowTable slopes(mob);
+  TransportOptions to = pb.transport;
+  to.cfl = pb.cfl;
+  SaturationTransport transport(m, d, f.pore, pb.inflow, FractionalFlow::of(mob), to);
+  r.transport = to.scheme;
+  r.time_stepping = to.stepping;
   if (snapshot) snapshot({0.0, &p, &sw});
   int next_output = 1;
   double t = 0;
@@ -176,20 +117,43 @@ FlowResult run_impes(const TetMesh& m, const DualMesh& d, const FlowProblem& pb,
     // With a fixed pressure the fluxes of the first solve are kept.
     if (first || !pb.fixed_pressure) {
       pressure_step(d, pb, first, ps, f, p, r);
+      transport.set_flow(f.flux, f.ext);
+      r.implicit_nodes = std::max(r.implicit_nodes, transport.implicit_nodes());
+      r.cyclic_blocks = std::max(r.cyclic_blocks, transport.cyclic_blocks());
+      if (first) r.median_throughput_s = transport.median_throughput_time();
       first = false;
     }
     const auto t1 = Clock::now();
-    double dt = stable_dt(d, pb, slopes, sw, f, pb.end_time - t);
     const double t_out = pb.end_time * next_output / pb.outputs;
-    if (t + dt > t_out) dt = t_out - t;
-    transport_step(d, pb, dt, in_place0, f, sw, r);
-    t += dt;
+    double cap = pb.end_time - t;
+    if (t + cap > t_out) cap = t_out - t;
+    const TransportStep st = transport.advance(sw, cap);
+    t += st.dt;
     ++r.steps;
+    r.implicit_sweeps += st.implicit_sweeps;
+    r.injected += st.injected;
+    r.produced += st.produced;
+    double in_place = 0;
+    for (size_t i = 0; i < np; ++i) {
+      r.sw_min = std::min(r.sw_min, sw[i]);
+      r.sw_max = std::max(r.sw_max, sw[i]);
+      in_place += f.pore[i] * sw[i];
+    }
+    r.in_place_change = in_place - in_place0;
+    if (r.injected > 0)
+      r.mass_balance_rel = std::max(r.mass_balance_rel,
+                                    std::abs(r.injected - r.produced - r.in_place_change) / r.injected);
+#ifndef NDEBUG
+    // Debug builds assert the balance and the bounds at every step.
+    SBRM_REQUIRE(r.mass_balance_rel <= 1e-11, "the water balance is off by more than 1e-11");
+    SBRM_REQUIRE(r.sw_min >= pb.relperm.swi - 1e-9 && r.sw_max <= 1 + 1e-9, "S_w left [S_iw, 1]");
+#endif
     r.transport_s += since(t1);
     if (t >= t_out * (1 - 1e-14)) {
       if (snapshot) snapshot({t, &p, &sw});
       ++next_output;
     }
+    if (pb.progress) pb.progress({t, pb.end_time, r.steps});
     if (r.steps > 10000000)
       throw NotConverged("more than 10 million time steps; the explicit step has collapsed");
   }

@@ -1,8 +1,9 @@
 #pragma once
 /// \file impes.hpp
 /// Two-phase incompressible immiscible flow (water, oil), IMPES: pressure by CVFEM with the total
-/// mobility upwinded per edge, then an explicit single-point upstream update of the water
-/// saturation with a CFL-limited step (which keeps S_w in [S_iw, 1] without clamping).
+/// mobility upwinded per edge, then the water saturation transported with those fluxes fixed
+/// (transport.hpp: first- or second-order, explicit, adaptive implicit or implicit steps, all of
+/// which keep S_w in [S_iw, 1] without clamping and conserve water).
 /// Gravity and capillary pressure are not included (off in the paper's cases).
 
 #include <functional>
@@ -15,8 +16,15 @@
 #include "solver/dual_mesh.hpp"
 #include "solver/pressure_solver.hpp"
 #include "solver/relperm.hpp"
+#include "solver/transport.hpp"
 
 namespace sbrm {
+
+/// Where a run is: called after every step (the caller decides what to show and how often).
+struct FlowProgress {
+  double time = 0, end_time = 0;  ///< [s]
+  size_t steps = 0;
+};
 
 struct FlowProblem {
   Permeability k;                   ///< per tet [m^2]
@@ -38,6 +46,9 @@ struct FlowProblem {
   /// flops per matrix nonzero (slab-like meshes), else CG+IC; above 60k BoomerAMG-CG where hypre
   /// is built in, else CG+IC.
   LinearSolver linear_solver = LinearSolver::Auto;
+  /// The saturation transport: scheme and time stepping (transport.hpp); its cfl is `cfl` above.
+  TransportOptions transport;
+  std::function<void(const FlowProgress&)> progress;  ///< optional
 };
 
 struct FlowSnapshot {
@@ -60,6 +71,12 @@ struct FlowResult {
   std::string solver;                               ///< the linear solver used, in words
   LinearSolver linear_solver = LinearSolver::Auto;  ///< the method used (Ldlt, Cg or Amg)
   std::string linear_solver_reason;                 ///< why: auto's figures, or the model's choice
+  TransportScheme transport = TransportScheme::SecondOrder;
+  TimeStepping time_stepping = TimeStepping::Adaptive;
+  size_t implicit_nodes = 0;   ///< nodes updated implicitly (the most of any flow field)
+  size_t cyclic_blocks = 0;    ///< strongly connected blocks among them (wrong-sign edges)
+  size_t implicit_sweeps = 0;  ///< Gauss-Seidel sweeps those blocks took, in all
+  double median_throughput_s = 0;  ///< median pore volume / outflow of the control volumes (first flow)
 };
 
 /// Runs the flow to end_time; calls `snapshot` at each output time (and at t = 0).
