@@ -23,7 +23,7 @@ struct Fields {
   std::vector<double> c, flux;  // per edge: coefficient of the last pressure system, total flux i -> j
   std::vector<double> ext;      // per node: total flow out of the model at fixed-pressure nodes
   std::vector<double> fw, lam;  // per node: f_w and the total mobility at the current S_w
-  std::vector<double> out;       // per node: work array
+  std::vector<double> out;      // per node: work array
 
   Fields(const TetMesh& m, const DualMesh& d, const FlowProblem& pb)
       : trans(edge_transmissibility(m, d, pb.k)) {
@@ -141,8 +141,8 @@ FlowResult run_impes(const TetMesh& m, const DualMesh& d, const FlowProblem& pb,
     }
     r.in_place_change = in_place - in_place0;
     if (r.injected > 0)
-      r.mass_balance_rel = std::max(r.mass_balance_rel,
-                                    std::abs(r.injected - r.produced - r.in_place_change) / r.injected);
+      r.mass_balance_rel =
+          std::max(r.mass_balance_rel, std::abs(r.injected - r.produced - r.in_place_change) / r.injected);
 #ifndef NDEBUG
     // Debug builds assert the balance and the bounds at every step.
     SBRM_REQUIRE(r.mass_balance_rel <= 1e-11, "the water balance is off by more than 1e-11");

@@ -73,9 +73,9 @@ struct FlowResult {
   std::string linear_solver_reason;                 ///< why: auto's figures, or the model's choice
   TransportScheme transport = TransportScheme::SecondOrder;
   TimeStepping time_stepping = TimeStepping::Adaptive;
-  size_t implicit_nodes = 0;   ///< nodes updated implicitly (the most of any flow field)
-  size_t cyclic_blocks = 0;    ///< strongly connected blocks among them (wrong-sign edges)
-  size_t implicit_sweeps = 0;  ///< Gauss-Seidel sweeps those blocks took, in all
+  size_t implicit_nodes = 0;       ///< nodes updated implicitly (the most of any flow field)
+  size_t cyclic_blocks = 0;        ///< strongly connected blocks among them (wrong-sign edges)
+  size_t implicit_sweeps = 0;      ///< Gauss-Seidel sweeps those blocks took, in all
   double median_throughput_s = 0;  ///< median pore volume / outflow of the control volumes (first flow)
 };
 

@@ -30,7 +30,8 @@
 ///     others explicit, and the step is the CFL step of the explicit ones. A handful of tiny
 ///     control volumes (the slivers of a mesh) no longer sets the step of the whole model.
 ///   - implicit: every node backward Euler, first order in space; the step is controlled by the
-///     largest saturation change (max_saturation_change).
+///     largest saturation change (max_saturation_change) of the nodes whose throughput time is at
+///     least implicit_below of the median (the few tiny ones next to a well fill in any step).
 /// The implicit equations are solved in the order of the flow (Natvig and Lie 2008; Kwok and
 /// Tchelepi 2007): with the fluxes fixed, a node's equation involves only its upstream neighbours,
 /// so the nodes are taken in a topological order of the upstream graph, each a scalar monotone
@@ -61,17 +62,18 @@ TimeStepping parse_time_stepping(std::string_view name);
 struct TransportOptions {
   TransportScheme scheme = TransportScheme::SecondOrder;
   TimeStepping stepping = TimeStepping::Adaptive;
-  double cfl = 0.9;                    ///< fraction of the stable explicit step taken, (0, 1]
-  double implicit_below = 0.05;        ///< adaptive: implicit below this fraction of the median throughput time
-  double max_saturation_change = 0.2;  ///< implicit: the largest change of S_w in a step
+  double cfl = 0.9;             ///< fraction of the stable explicit step taken, (0, 1]
+  double implicit_below = 0.1;  ///< adaptive: implicit below this fraction of the median throughput time
+  double max_saturation_change = 0.2;  ///< implicit: the largest change of S_w in a step (see above)
 };
 
 /// What one step moved: water injected and produced [m^3], the saturation change.
 struct TransportStep {
   double dt = 0;  ///< the step taken [s]
   double injected = 0, produced = 0;
-  double max_change = 0;    ///< largest |S_w change| of a node
-  size_t implicit_sweeps = 0;  ///< Gauss-Seidel sweeps of the cyclic implicit blocks (0 when none)
+  double max_change = 0;       ///< largest |S_w change| of a node
+  size_t implicit_sweeps = 0;  ///< Newton iterations and Gauss-Seidel sweeps of the cyclic implicit blocks
+  size_t restarts = 0;         ///< halvings of the step where implicit blocks did not converge
 };
 
 class SaturationTransport {
@@ -96,13 +98,14 @@ class SaturationTransport {
   double explicit_step(const std::vector<double>& sw) const;
 
   size_t implicit_nodes() const { return implicit_count_; }
-  size_t cyclic_blocks() const { return cyclic_blocks_; }  ///< strongly connected implicit blocks
+  size_t cyclic_blocks() const { return cyclic_blocks_; }        ///< strongly connected implicit blocks
   double median_throughput_time() const { return tau_median_; }  ///< [s]
   const TransportOptions& options() const { return options_; }
 
  private:
   bool stage(const std::vector<double>& s, std::vector<double>& out, double dt, TransportStep& st);
   bool solve_implicit(const std::vector<double>& s, double dt, size_t& sweeps);
+  bool newton_block(const std::vector<double>& s, double dt, Index begin, Index end, size_t& iterations);
   void antidiffuse(const std::vector<double>& s, double dt, std::vector<double>& out);
 
   const TetMesh& mesh_;
@@ -116,22 +119,46 @@ class SaturationTransport {
   const std::vector<double>* flux_ = nullptr;
   const std::vector<double>* ext_ = nullptr;
 
-  std::vector<std::array<Vec3, 4>> grad_;  // per tet: P1 shape-function gradients
-  std::vector<double> tet_volume_;         // per tet
-  std::vector<double> inv_node_volume_;    // per node: 1 / sum of the volumes of its tets
+  // Per dual edge (first, second): the nodal gradient's weights, grad S_first = sum over its edges
+  // of w_first (S_second - S_first): w_first = sum over the edge's tets of V_T grad N_second / V,
+  // V the volume of the tets around the node (the volume-weighted mean of the P1 gradients).
+  std::vector<std::array<Vec3, 2>> gradient_weight_;
   std::vector<double> outflow_, water_in_;  // per node: O_i (to neighbours and produced), W_i
-  std::vector<char> implicit_;             // per node
+  std::vector<char> implicit_;              // per node
+  std::vector<char> controlled_;            // per node: watched by the implicit step's change control
+  std::vector<Index> local_;                // per node: its index in the block being solved, or kNone
   size_t implicit_count_ = 0, cyclic_blocks_ = 0;
   double tau_median_ = 0;
   // Implicit nodes in the order of the flow: blocks of block_nodes_[block_offsets_[b] ..
   // block_offsets_[b + 1]), a block of more than one node a strongly connected component.
   std::vector<Index> block_nodes_, block_offsets_;
   Csr in_edges_;  // per node: the edges whose flux enters it (index into dual.edges)
+  // Every edge, oriented upstream -> downstream (as stored where the flux is 0), with |F|; for
+  // the second order beside it what the reconstruction needs: x_d - x_u, the gradient weights of
+  // u and d, and whether both ends are explicit nodes with pore volume and the edge carries flow.
+  struct FlowEdge {
+    Index u, d;
+    double F;
+  };
+  // In single precision, streamed by the edge loops (they are bound by memory traffic): the
+  // reconstruction only proposes the correction that the limiter then bounds, and the water
+  // balance does not depend on it (each correction is a flux between two nodes).
+  struct GradientWeights {
+    float wu[3], wd[3];
+  };
+  struct EdgeVector {
+    float dx[3];
+  };
+  std::vector<FlowEdge> flow_;
+  std::vector<GradientWeights> recon_w_;
+  std::vector<EdgeVector> recon_dx_;
+  std::vector<char> explicit_pair_;
   // Work arrays.
   std::vector<double> fw_, ds_, sl_, snew_, s1_, s2_, lo_, hi_, pplus_, pminus_, anti_;
   std::vector<Vec3> node_grad_;
-  mutable std::vector<double> step_lo_, step_hi_, step_leave_;  // explicit_step's work arrays
-  double dt_implicit_ = 0;  // implicit time stepping: the next step to try
+  mutable std::vector<double> step_lo_, step_hi_, step_lo1_, step_hi1_;  // explicit_step's work arrays
+  std::vector<double> step_factor_;  // per node: cfl * pore / throughput flow (0: no flow)
+  double dt_implicit_ = 0;           // implicit time stepping: the next step to try
 };
 
 }  // namespace sbrm

@@ -7,6 +7,10 @@ target_link_libraries(sbrm_pressure_bench PRIVATE sbrm::core sbrm::meshing sbrm:
                       benchmark::benchmark benchmark::benchmark_main)
 target_compile_definitions(sbrm_pressure_bench PRIVATE SBRM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_options(sbrm_pressure_bench PRIVATE -Wno-shadow)
+# One explicit transport step per scheme against its memory-traffic bound (issue 14).
+add_executable(sbrm_transport_bench transport_bench.cpp)
+target_link_libraries(sbrm_transport_bench PRIVATE sbrm::core sbrm::solver benchmark::benchmark
+                      benchmark::benchmark_main)
 
 # CGAL's Tetrahedral_remeshing on a TetGen mesh (issue 13's evaluation of it beside the improvement
 # stage): a heavy CGAL translation unit, so only on demand.

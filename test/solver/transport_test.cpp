@@ -28,7 +28,9 @@ using test::box_mesh;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // f_w = S: a linear fractional flow, saturation advected at the pore velocity.
-FractionalFlow linear_flow() { return {[](double s) { return s; }, 0.0}; }
+FractionalFlow linear_flow() {
+  return {[](double s) { return s; }, 0.0};
+}
 
 // The fluxes of the pressure p = -g . x with unit mobility: F_ij = T_ij (p_i - p_j). P1 CVFEM
 // reproduces a linear pressure, so every interior control volume is balanced.
@@ -176,8 +178,7 @@ TEST(Transport, ImplicitStepsSolveTheirEquationsAlsoAroundCycles) {
   for (double f : flux) typical = std::max(typical, std::abs(f));
   const auto edge_of = [&](Index a, Index b) {
     for (size_t e = 0; e < ne; ++e)
-      if ((d.edges[e][0] == a && d.edges[e][1] == b) || (d.edges[e][0] == b && d.edges[e][1] == a))
-        return e;
+      if ((d.edges[e][0] == a && d.edges[e][1] == b) || (d.edges[e][0] == b && d.edges[e][1] == a)) return e;
     return ne;
   };
   for (size_t t = 0; t < m.tets.size(); t += 5) {
@@ -239,7 +240,8 @@ TEST(Transport, AdaptiveMakesTheSmallControlVolumesImplicit) {
   }
   // Throughput times recomputed here: pore / max(flow leaving, water entering from outside).
   std::vector<double> leave(np, 0.0);
-  for (size_t e = 0; e < d.edges.size(); ++e) leave[flux[e] >= 0 ? d.edges[e][0] : d.edges[e][1]] += std::abs(flux[e]);
+  for (size_t e = 0; e < d.edges.size(); ++e)
+    leave[flux[e] >= 0 ? d.edges[e][0] : d.edges[e][1]] += std::abs(flux[e]);
   std::vector<double> tau(np, std::numeric_limits<double>::infinity()), finite;
   for (size_t i = 0; i < np; ++i) {
     const double o = std::max(leave[i] + std::max(0.0, -ext[i]), std::max(0.0, ext[i]));
@@ -286,7 +288,7 @@ SlabRun buckley_leverett_slab(TransportScheme scheme, TimeStepping stepping) {
   pb.porosity.assign(m.tets.size(), 0.2);
   pb.dirichlet.assign(np, kNaN);
   pb.inflow.assign(np, 0.0);
-  const double u = 1e-5;  // m/s
+  const double u = 1e-5;            // m/s
   for (const auto& b : d.boundary)  // the face x = 0 (an area's x part lies on the planes x = const)
     if (m.points[b.node].x < 1e-9) pb.inflow[b.node] += u * std::max(0.0, -b.area.x);
   for (size_t i = 0; i < np; ++i)
