@@ -119,7 +119,8 @@ int main(int argc, char** argv) {
     if (*c.run)
       return sbrm::app::mesh(c.model, c.out, sbrm::app::parse_mesher(c.mesher), MeshCommand::Run, c.quiet);
     if (*c.simulate)
-      return sbrm::app::mesh(c.model, c.out, sbrm::app::parse_mesher(c.mesher), MeshCommand::Simulate, c.quiet);
+      return sbrm::app::mesh(c.model, c.out, sbrm::app::parse_mesher(c.mesher), MeshCommand::Simulate,
+                             c.quiet);
     if (c.batch->chosen()) return c.batch->run();
     if (*c.surface)
       return sbrm::app::surface(c.model, c.patch, c.out, c.grid.empty() ? 0 : c.grid[0],

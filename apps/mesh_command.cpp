@@ -296,7 +296,8 @@ nlohmann::ordered_json simulate(const Model& m, const MeshStage& ms, OutputDir& 
 
 }  // namespace
 
-int mesh(const std::string& path, const std::string& out_dir, Mesher mesher, MeshCommand command, bool quiet) {
+int mesh(const std::string& path, const std::string& out_dir, Mesher mesher, MeshCommand command,
+         bool quiet) {
   return run_command(to_string(command), path, out_dir, [&] {
     const auto t_start = Clock::now();
     nlohmann::ordered_json timings;

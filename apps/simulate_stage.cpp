@@ -5,7 +5,6 @@
 
 #include <fmt/format.h>
 #include <fmt/os.h>
-
 #include <unistd.h>
 
 #include <algorithm>

@@ -85,9 +85,10 @@ struct SimulationOptions {
   double cfl = 0.9;                    ///< fraction of the stable explicit step taken, (0, 1]
   int outputs = 10;                    ///< solution snapshots written (solution.pvd), >= 1
   std::string linear_solver = "auto";  ///< pressure solver: auto | amg | cg | ldlt (see solver/impes.hpp)
-  std::string transport = "second_order";  ///< saturation scheme: first_order | second_order (solver/transport.hpp)
+  std::string transport =
+      "second_order";  ///< saturation scheme: first_order | second_order (solver/transport.hpp)
   std::string time_stepping = "adaptive";  ///< explicit | adaptive | implicit (solver/transport.hpp)
-  double implicit_below = 0.05;  ///< adaptive: implicit below this fraction of the median throughput time
+  double implicit_below = 0.1;  ///< adaptive: implicit below this fraction of the median throughput time
   double max_saturation_change = 0.2;  ///< implicit: the largest S_w change of a step
   SourceLocation where;                ///< the simulation block in the file
 };
