@@ -4,8 +4,11 @@
 /// human summary to stdout and its problems to stderr.
 
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include "apps/meshers.hpp"
+#include "core/io/tet_mesh_writers.hpp"
 
 namespace sbrm::app {
 
@@ -22,10 +25,24 @@ int surface(const std::string& model_path, const std::string& patch, const std::
 enum class MeshCommand { Mesh, Simulate, Run };
 const char* to_string(MeshCommand c);  ///< "mesh", "simulate", "run"
 
-/// sbrm mesh MODEL -o OUT [--mesher tetgen|cgal]: the volume mesh, its quality and every export;
-/// sbrm simulate: then the waterflood; sbrm run: the waterflood when the model sets
+/// The mesh files `sbrm mesh` writes (`--formats`, a comma-separated list): `vtu` (mesh.vtu, appended
+/// raw binary) or `vtu-ascii`, `msh` (mesh.msh, Gmsh 4.1 binary) or `msh-ascii`, `tetgen`
+/// (mesh.node/.ele/.face, text). The default: vtu,msh.
+struct MeshFormats {
+  bool vtu = true, msh = true, tetgen = false;
+  VtuEncoding vtu_encoding = VtuEncoding::Appended;
+  MshEncoding msh_encoding = MshEncoding::Binary;
+  std::vector<std::string> files() const;  ///< the mesh files, in the order report.json lists them
+};
+constexpr const char* kDefaultMeshFormats = "vtu,msh";
+/// Throws InvalidInput naming the choices for an unknown or repeated name, or an empty list.
+MeshFormats parse_mesh_formats(std::string_view list);
+
+/// sbrm mesh MODEL -o OUT [--mesher tetgen|cgal] [--formats LIST]: the volume mesh, its quality and
+/// its files; sbrm simulate: then the waterflood; sbrm run: the waterflood when the model sets
 /// simulation.end_time. Exit 3 when the mesher fails; a failure leaves OUT/report.json with its error.
-int mesh(const std::string& model_path, const std::string& out_dir, Mesher mesher, MeshCommand command);
+int mesh(const std::string& model_path, const std::string& out_dir, Mesher mesher, MeshCommand command,
+         const MeshFormats& formats = {});
 
 /// sbrm compare MODEL -o OUT: TetGen and CGAL Mesh_3 on the same PLC at matched tet counts;
 /// OUT/compare.md, compare.json, compare.svg, tetgen.vtu, cgal.vtu.

@@ -25,7 +25,8 @@ namespace {
 struct Cli {
   CLI::App app{"sbrm " SBRM_VERSION
                ": surface-based reservoir models from NURBS curves, Coons patches and tetrahedral meshes"};
-  std::string model, out, patch, mesher = "tetgen", mesh_file, bound_model;
+  std::string model, out, patch, mesher = "tetgen", mesh_file, bound_model,
+                                 formats = sbrm::app::kDefaultMeshFormats;
   std::vector<int> grid;
   CLI::App *check = nullptr, *build = nullptr, *surface = nullptr, *mesh = nullptr, *compare = nullptr,
            *simulate = nullptr, *run = nullptr, *quality = nullptr;
@@ -58,10 +59,9 @@ Cli::Cli() {
       ->expected(2);
   surface->add_option("-o,--output", out, "output folder (created if missing)")->required();
 
-  mesh = app.add_subcommand(
-      "mesh",
-      "Validate, build and check the PLC, place the wells, mesh with TetGen; write "
-      "mesh.vtu, mesh.msh, mesh.node/.ele/.face, quality.csv/.svg, wells.csv, report.json");
+  mesh = app.add_subcommand("mesh",
+                            "Validate, build and check the PLC, place the wells, mesh with TetGen; write "
+                            "mesh.vtu, mesh.msh (--formats), quality.csv/.svg, wells.csv, report.json");
   mesh->add_option("MODEL", model, "model file")->required();
   mesh->add_option("-o,--output", out, "output folder (created if missing)")->required();
   mesh->add_option("--mesher", mesher,
@@ -84,6 +84,22 @@ Cli::Cli() {
   run->add_option("MODEL", model, "model file")->required();
   run->add_option("-o,--output", out, "output folder (created if missing)")->required();
   run->add_option("--mesher", mesher, "tetgen (default) or cgal")->check(CLI::IsMember({"tetgen", "cgal"}));
+
+  for (CLI::App* a : {mesh, simulate, run})
+    a->add_option("--formats", formats,
+                  "mesh files, comma-separated: vtu (mesh.vtu, appended raw binary) or vtu-ascii, msh "
+                  "(mesh.msh, Gmsh 4.1 binary) or msh-ascii, tetgen (mesh.node/.ele/.face)")
+        ->capture_default_str()
+        ->check(CLI::Validator(
+            [](std::string& v) -> std::string {
+              try {
+                sbrm::app::parse_mesh_formats(v);
+              } catch (const sbrm::InvalidInput& e) {
+                return e.diagnostics().empty() ? std::string(e.what()) : e.diagnostics().front().message;
+              }
+              return {};
+            },
+            "LIST"));
 
   quality = app.add_subcommand("quality",
                                "Measure a tet mesh written by sbrm (mesh.vtu, mesh.msh or TetGen "
@@ -111,11 +127,14 @@ int main(int argc, char** argv) {
     if (*c.build) return sbrm::app::build(c.model, c.out);
     if (*c.quality) return sbrm::app::quality(c.mesh_file, c.out, c.bound_model);
     using sbrm::app::MeshCommand;
-    if (*c.mesh) return sbrm::app::mesh(c.model, c.out, sbrm::app::parse_mesher(c.mesher), MeshCommand::Mesh);
+    if (*c.mesh || *c.run || *c.simulate) {
+      const MeshCommand command = *c.mesh  ? MeshCommand::Mesh
+                                  : *c.run ? MeshCommand::Run
+                                           : MeshCommand::Simulate;
+      return sbrm::app::mesh(c.model, c.out, sbrm::app::parse_mesher(c.mesher), command,
+                             sbrm::app::parse_mesh_formats(c.formats));
+    }
     if (*c.compare) return sbrm::app::compare(c.model, c.out);
-    if (*c.run) return sbrm::app::mesh(c.model, c.out, sbrm::app::parse_mesher(c.mesher), MeshCommand::Run);
-    if (*c.simulate)
-      return sbrm::app::mesh(c.model, c.out, sbrm::app::parse_mesher(c.mesher), MeshCommand::Simulate);
     if (c.batch->chosen()) return c.batch->run();
     if (*c.surface)
       return sbrm::app::surface(c.model, c.patch, c.out, c.grid.empty() ? 0 : c.grid[0],

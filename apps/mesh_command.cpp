@@ -75,24 +75,84 @@ std::string wells_csv(const Model& m, const MeshStage& ms) {
   return wcsv;
 }
 
+}  // namespace
+
+std::vector<std::string> MeshFormats::files() const {
+  std::vector<std::string> f;
+  if (vtu) f.push_back("mesh.vtu");
+  if (msh) f.push_back("mesh.msh");
+  if (tetgen) f.insert(f.end(), {"mesh.node", "mesh.ele", "mesh.face"});
+  return f;
+}
+
+MeshFormats parse_mesh_formats(std::string_view list) {
+  MeshFormats f;
+  f.vtu = f.msh = f.tetgen = false;
+  auto fail = [&](const std::string& why) {
+    throw InvalidInput({{{"--formats", 0, 0},
+                         "--formats",
+                         fmt::format("'{}': {}; expected a comma-separated list of vtu, vtu-ascii, msh, "
+                                     "msh-ascii, tetgen (default {})",
+                                     list, why, kDefaultMeshFormats)}});
+  };
+  size_t n = 0;
+  for (size_t pos = 0; pos <= list.size();) {
+    const size_t end = std::min(list.find(',', pos), list.size());
+    const std::string_view name = list.substr(pos, end - pos);
+    pos = end + 1;
+    ++n;
+    auto take = [&](bool& on) {
+      if (on) fail(fmt::format("'{}' repeats a file", name));
+      on = true;
+    };
+    if (name == "vtu" || name == "vtu-ascii") {
+      take(f.vtu);
+      f.vtu_encoding = name == "vtu" ? VtuEncoding::Appended : VtuEncoding::Ascii;
+    } else if (name == "msh" || name == "msh-ascii") {
+      take(f.msh);
+      f.msh_encoding = name == "msh" ? MshEncoding::Binary : MshEncoding::Ascii;
+    } else if (name == "tetgen") {
+      take(f.tetgen);
+    } else {
+      fail(name.empty() ? std::string("an empty name") : fmt::format("unknown format '{}'", name));
+    }
+  }
+  if (n == 0) fail("no format");
+  return f;
+}
+
+namespace {
+
 // The mesh files need only the mesh: they are written while the mesh is measured. The names are
 // registered first, in their order; wait() rethrows a writer's error.
 class MeshWriters {
  public:
-  MeshWriters(OutputDir& out, const Model& m, const SurfaceStages& st, const MeshStage& ms) {
+  MeshWriters(OutputDir& out, const Model& m, const SurfaceStages& st, const MeshStage& ms,
+              const MeshFormats& formats) {
     const TetMesh& tm = ms.run.mesh;
-    const auto f_vtu = out.file("mesh.vtu"), f_msh = out.file("mesh.msh"), base = out.file("mesh");
-    out.file("mesh.node");
-    out.file("mesh.ele");
-    out.file("mesh.face");
+    std::filesystem::path f_vtu, f_msh, base;
+    if (formats.vtu) f_vtu = out.file("mesh.vtu");
+    if (formats.msh) f_msh = out.file("mesh.msh");
+    if (formats.tetgen) {
+      base = out.file("mesh");
+      out.file("mesh.node");
+      out.file("mesh.ele");
+      out.file("mesh.face");
+    }
     quality_csv_ = out.file("quality.csv");
     quality_svg_ = out.file("quality.svg");
     const auto f_wells = out.file("wells.csv"), f_surface = out.file("surface.vtu"),
                f_poly = out.file("model.poly");
     props_ = region_properties(m);
-    jobs_.push_back(std::async(std::launch::async, [&, f_vtu] { write_mesh_vtu(f_vtu, tm, props_); }));
-    jobs_.push_back(std::async(std::launch::async, [&, f_msh] { write_msh41(f_msh, tm); }));
-    jobs_.push_back(std::async(std::launch::async, [&, base] { write_tetgen_files(base, tm); }));
+    if (formats.vtu)
+      jobs_.push_back(std::async(std::launch::async, [&, f_vtu, e = formats.vtu_encoding] {
+        write_mesh_vtu(f_vtu, tm, props_, e);
+      }));
+    if (formats.msh)
+      jobs_.push_back(std::async(std::launch::async,
+                                 [&, f_msh, e = formats.msh_encoding] { write_msh41(f_msh, tm, e); }));
+    if (formats.tetgen)
+      jobs_.push_back(std::async(std::launch::async, [&, base] { write_tetgen_files(base, tm); }));
     jobs_.push_back(std::async(std::launch::async, [&, f_wells, f_surface, f_poly] {
       write_text_file(f_wells, wells_csv(m, ms));
       write_surface_vtu(f_surface, st.surface, st.plc);
@@ -159,7 +219,7 @@ nlohmann::ordered_json improvement_json(const Model& m, const MeshStage& ms, con
 nlohmann::ordered_json mesh_report(const std::string& path, MeshCommand command, const Model& m,
                                    const SurfaceStages& st, const MeshStage& ms, const Assessment& a,
                                    const Assessment* before, nlohmann::ordered_json sim,
-                                   const nlohmann::ordered_json& timings) {
+                                   const nlohmann::ordered_json& timings, const MeshFormats& formats) {
   nlohmann::ordered_json r;
   r["sbrm_version"] = SBRM_VERSION;
   r["command"] = to_string(command);
@@ -182,8 +242,10 @@ nlohmann::ordered_json mesh_report(const std::string& path, MeshCommand command,
   r["conformity"] = conformity_json(a, true);
   r["exactness"] = exactness_json(a);
   r["timings"] = timings;
-  r["files"] = {"mesh.vtu",    "mesh.msh",  "mesh.node",   "mesh.ele",   "mesh.face",  "quality.csv",
-                "quality.svg", "wells.csv", "surface.vtu", "model.poly", "report.json"};
+  std::vector<std::string> files = formats.files();
+  files.insert(files.end(),
+               {"quality.csv", "quality.svg", "wells.csv", "surface.vtu", "model.poly", "report.json"});
+  r["files"] = files;
   return r;
 }
 
@@ -200,8 +262,8 @@ void print_dual_line(const char* label, const DualFigures& d) {
 
 void print_mesh_summary(const std::string& path, const std::string& out_dir, MeshCommand command,
                         const Model& m, const SurfaceStages& st, const MeshStage& ms, const Assessment& a,
-                        const Assessment* before, const nlohmann::ordered_json& report,
-                        double mesh_stages_s) {
+                        const Assessment* before, const nlohmann::ordered_json& report, double mesh_stages_s,
+                        const MeshFormats& formats) {
   const MesherRun& run = ms.run;
   const TetMesh& tm = run.mesh;
   const MeshQuality& q = a.quality;
@@ -274,9 +336,9 @@ void print_mesh_summary(const std::string& path, const std::string& out_dir, Mes
       "  time      {:.2f} s in all; meshing {:.2f} s, of which {:.2f} s outside {} ({:.0f}% of its time)\n",
       timings["total_s"].get<double>(), mesh_stages_s, timings["outside_" + mesher + "_s"].get<double>(),
       label(run.mesher), 100 * timings["outside_over_" + mesher].get<double>());
-  std::cout << fmt::format(
-      "  wrote     {}/mesh.vtu, mesh.msh, mesh.node/.ele/.face, quality.csv/.svg, wells.csv, report.json\n",
-      out_dir);
+  std::string files;
+  for (const std::string& f : formats.files()) files += f + ", ";
+  std::cout << fmt::format("  wrote     {}/{}quality.csv/.svg, wells.csv, report.json\n", out_dir, files);
 }
 
 // sbrm simulate, and sbrm run on a model with a simulated time: the flow on the mesh.
@@ -296,7 +358,8 @@ nlohmann::ordered_json simulate(const Model& m, const MeshStage& ms, OutputDir& 
 
 }  // namespace
 
-int mesh(const std::string& path, const std::string& out_dir, Mesher mesher, MeshCommand command) {
+int mesh(const std::string& path, const std::string& out_dir, Mesher mesher, MeshCommand command,
+         const MeshFormats& formats) {
   return run_command(to_string(command), path, out_dir, [&] {
     const auto t_start = Clock::now();
     nlohmann::ordered_json timings;
@@ -317,7 +380,7 @@ int mesh(const std::string& path, const std::string& out_dir, Mesher mesher, Mes
     // `a` is declared before the writers that read it: when an exception (std::bad_alloc under a
     // memory limit) leaves this scope, the writers are joined before `a` is freed.
     Assessment a;
-    MeshWriters writers(out, m, st, ms);
+    MeshWriters writers(out, m, st, ms, formats);
     a = assess(ms.run, ms.plc, m, {.fidelity = mesher == Mesher::Cgal, .wrong_sign_edges = true}, &timings);
     std::optional<Assessment> before;
     if (ms.mesher_mesh) before = assess_mesher_mesh(ms, m);
@@ -336,12 +399,12 @@ int mesh(const std::string& path, const std::string& out_dir, Mesher mesher, Mes
     timings["outside_" + key + "_s"] = outside;
     timings["outside_over_" + key] = ms.run.seconds > 0 ? outside / ms.run.seconds : 0.0;
 
-    const nlohmann::ordered_json report =
-        mesh_report(path, command, m, st, ms, a, before ? &*before : nullptr, std::move(sim), timings);
+    const nlohmann::ordered_json report = mesh_report(
+        path, command, m, st, ms, a, before ? &*before : nullptr, std::move(sim), timings, formats);
     write_text_file(out.file("report.json"), report.dump(2) + "\n");
     out.commit();
     print_mesh_summary(path, out_dir, command, m, st, ms, a, before ? &*before : nullptr, report,
-                       mesh_stages_s);
+                       mesh_stages_s, formats);
     return 0;
   });
 }

@@ -16,6 +16,7 @@ add_executable(sbrm_unit_tests
   meshing/well_snapping_test.cpp
   meshing/mesh_improve_test.cpp
   core/quality_test.cpp
+  core/mesh_io_test.cpp
   solver/buckley_leverett_test.cpp
   solver/dual_mesh_test.cpp
   solver/pressure_solver_test.cpp

@@ -1,8 +1,8 @@
 #pragma once
 /// \file tet_mesh_readers.hpp
-/// Readers of the tet-mesh files sbrm writes: TetGen .node/.ele(/.face), Gmsh MSH 4.1 (ASCII) and
-/// our VTU (binary base64 or ASCII data arrays). Malformed input throws InvalidInput naming the
-/// file and the line.
+/// Readers of the tet-mesh files sbrm writes: TetGen .node/.ele(/.face), Gmsh MSH 4.1 (binary or
+/// ASCII) and our VTU (appended raw, inline base64 or ASCII data arrays). Malformed input throws InvalidInput
+/// naming the file and the line.
 
 #include <filesystem>
 

@@ -4,13 +4,15 @@
 #include <fmt/os.h>
 
 #include <algorithm>
+#include <cstdio>
 
 #include "core/error.hpp"
 #include "core/io/vtu_writer.hpp"
 
 namespace sbrm {
 
-void write_mesh_vtu(const std::filesystem::path& path, const TetMesh& m, const RegionProperties& props) {
+void write_mesh_vtu(const std::filesystem::path& path, const TetMesh& m, const RegionProperties& props,
+                    VtuEncoding encoding) {
   VtuMesh v;
   v.points = m.points;
   v.connectivity.reserve(4 * m.tets.size());
@@ -30,10 +32,54 @@ void write_mesh_vtu(const std::filesystem::path& path, const TetMesh& m, const R
   for (size_t i = 0; i < m.point_well.size(); ++i)
     well[i] = m.point_well[i] == kNone ? 0 : m.point_well[i] + 1;
   v.point_fields.push_back(int_field("well_id", std::move(well)));
-  write_vtu(path, v);
+  write_vtu(path, v, encoding);
 }
 
-void write_msh41(const std::filesystem::path& path, const TetMesh& m) {
+namespace {
+
+// A file written through a large buffer, as text or raw bytes; close() reports a failed write.
+class OutFile {
+ public:
+  explicit OutFile(const std::filesystem::path& path) : path_(path), f_(std::fopen(path.c_str(), "wb")) {
+    if (!f_) throw Error("cannot write '" + path.string() + "'");
+    std::setvbuf(f_, nullptr, _IOFBF, 1 << 20);
+  }
+  OutFile(const OutFile&) = delete;
+  OutFile& operator=(const OutFile&) = delete;
+  ~OutFile() {
+    if (f_) std::fclose(f_);
+  }
+  template <class... A>
+  void print(fmt::format_string<A...> f, A&&... a) {
+    buf_.clear();
+    fmt::format_to(std::back_inserter(buf_), f, std::forward<A>(a)...);
+    bytes(buf_.data(), buf_.size());
+  }
+  void bytes(const void* p, size_t n) {
+    if (n && std::fwrite(p, 1, n, f_) != n) fail();
+  }
+  template <class T>
+  void value(const T& v) {
+    bytes(&v, sizeof v);
+  }
+  void close() {
+    std::FILE* f = f_;
+    f_ = nullptr;
+    const bool err = std::ferror(f) != 0;
+    if (std::fclose(f) != 0 || err) fail();
+  }
+
+ private:
+  [[noreturn]] void fail() const { throw Error("writing '" + path_.string() + "' failed (disk full?)"); }
+  std::filesystem::path path_;
+  std::FILE* f_;
+  fmt::memory_buffer buf_;
+};
+
+}  // namespace
+
+void write_msh41(const std::filesystem::path& path, const TetMesh& m, MshEncoding encoding) {
+  const bool bin = encoding == MshEncoding::Binary;
   const size_t nr = m.region_names.size(), ns = m.surface_names.size();
   std::vector<std::vector<size_t>> tets_of(nr), faces_of(ns);
   for (size_t t = 0; t < m.tets.size(); ++t) tets_of[m.tet_region[t]].push_back(t);
@@ -48,12 +94,19 @@ void write_msh41(const std::filesystem::path& path, const TetMesh& m) {
     });
     return std::pair{lo, hi};
   };
-  auto out = fmt::output_file(path.string());
-  out.print("$MeshFormat\n4.1 0 8\n$EndMeshFormat\n");
+  OutFile out(path);
+  // Binary: sizes are size_t (8 bytes, "data-size 8"), tags int, coordinates double, as Gmsh writes.
+  static_assert(sizeof(size_t) == 8 && sizeof(int) == 4);
+  out.print("$MeshFormat\n4.1 {} 8\n", bin ? 1 : 0);
+  if (bin) {
+    out.value(int{1});  // the reader's check of the byte order
+    out.print("\n");
+  }
+  out.print("$EndMeshFormat\n");
   size_t nphys = 0;
   for (size_t r = 0; r < nr; ++r) nphys += !tets_of[r].empty();
   for (size_t s = 0; s < ns; ++s) nphys += !faces_of[s].empty();
-  out.print("$PhysicalNames\n{}\n", nphys);
+  out.print("$PhysicalNames\n{}\n", nphys);  // always text
   for (size_t s = 0; s < ns; ++s)
     if (!faces_of[s].empty()) out.print("2 {} \"{}\"\n", s + 1, m.surface_names[s]);
   for (size_t r = 0; r < nr; ++r)
@@ -62,14 +115,30 @@ void write_msh41(const std::filesystem::path& path, const TetMesh& m) {
   size_t nsurf = 0, nvol = 0;
   for (size_t s = 0; s < ns; ++s) nsurf += !faces_of[s].empty();
   for (size_t r = 0; r < nr; ++r) nvol += !tets_of[r].empty();
-  out.print("$Entities\n0 0 {} {}\n", nsurf, nvol);
+  out.print("$Entities\n");
+  if (bin)
+    for (size_t n : {size_t{0}, size_t{0}, nsurf, nvol}) out.value(n);
+  else
+    out.print("0 0 {} {}\n", nsurf, nvol);
+  // An entity: tag, bounding box, one physical tag (= its tag), no bounding entities.
+  auto entity = [&](size_t tag, const Vec3& lo, const Vec3& hi) {
+    if (!bin) {
+      out.print("{} {} {} {} {} {} {} 1 {} 0\n", tag, lo.x, lo.y, lo.z, hi.x, hi.y, hi.z, tag);
+      return;
+    }
+    out.value(static_cast<int>(tag));
+    for (double x : {lo.x, lo.y, lo.z, hi.x, hi.y, hi.z}) out.value(x);
+    out.value(size_t{1});
+    out.value(static_cast<int>(tag));
+    out.value(size_t{0});
+  };
   for (size_t s = 0; s < ns; ++s) {
     if (faces_of[s].empty()) continue;
     const auto [lo, hi] = bbox([&](auto f) {
       for (size_t i : faces_of[s])
         for (Index v : m.faces[i]) f(v);
     });
-    out.print("{} {} {} {} {} {} {} 1 {} 0\n", s + 1, lo.x, lo.y, lo.z, hi.x, hi.y, hi.z, s + 1);
+    entity(s + 1, lo, hi);
   }
   for (size_t r = 0; r < nr; ++r) {
     if (tets_of[r].empty()) continue;
@@ -77,37 +146,74 @@ void write_msh41(const std::filesystem::path& path, const TetMesh& m) {
       for (size_t i : tets_of[r])
         for (Index v : m.tets[i]) f(v);
     });
-    out.print("{} {} {} {} {} {} {} 1 {} 0\n", r + 1, lo.x, lo.y, lo.z, hi.x, hi.y, hi.z, r + 1);
+    entity(r + 1, lo, hi);
   }
+  if (bin) out.print("\n");
   out.print("$EndEntities\n");
   // All nodes in one block, classified on the first volume entity.
   const size_t np = m.points.size();
-  const size_t first_vol =
+  const int first_vol = static_cast<int>(
       std::find_if(tets_of.begin(), tets_of.end(), [](const auto& v) { return !v.empty(); }) -
-      tets_of.begin();
-  out.print("$Nodes\n1 {} 1 {}\n3 {} 0 {}\n", np, np, first_vol + 1, np);
-  for (size_t i = 0; i < np; ++i) out.print("{}\n", i + 1);
-  for (const Vec3& p : m.points) out.print("{} {} {}\n", p.x, p.y, p.z);
+      tets_of.begin() + 1);
+  out.print("$Nodes\n");
+  if (bin) {
+    for (size_t n : {size_t{1}, np, size_t{1}, np}) out.value(n);
+    for (int n : {3, first_vol, 0}) out.value(n);
+    out.value(np);
+    std::vector<size_t> tags(np);
+    for (size_t i = 0; i < np; ++i) tags[i] = i + 1;
+    out.bytes(tags.data(), tags.size() * sizeof(size_t));
+    static_assert(sizeof(Vec3) == 3 * sizeof(double));
+    out.bytes(m.points.data(), np * sizeof(Vec3));
+    out.print("\n");
+  } else {
+    out.print("1 {} 1 {}\n3 {} 0 {}\n", np, np, first_vol, np);
+    for (size_t i = 0; i < np; ++i) out.print("{}\n", i + 1);
+    for (const Vec3& p : m.points) out.print("{} {} {}\n", p.x, p.y, p.z);
+  }
   out.print("$EndNodes\n");
   const size_t ne = m.faces.size() + m.tets.size();
-  out.print("$Elements\n{} {} 1 {}\n", nsurf + nvol, ne, ne);
+  out.print("$Elements\n");
+  if (bin)
+    for (size_t n : {nsurf + nvol, ne, size_t{1}, ne}) out.value(n);
+  else
+    out.print("{} {} 1 {}\n", nsurf + nvol, ne, ne);
   size_t tag = 1;
-  for (size_t s = 0; s < ns; ++s) {
-    if (faces_of[s].empty()) continue;
-    out.print("2 {} 2 {}\n", s + 1, faces_of[s].size());
-    for (size_t i : faces_of[s]) {
-      const auto& f = m.faces[i];
-      out.print("{} {} {} {}\n", tag++, f[0] + 1, f[1] + 1, f[2] + 1);
+  // One block of elements (type 2: triangles, 4: tets) of one entity; binary: tag and nodes as size_t.
+  std::vector<size_t> row;
+  auto block = [&](int dim, size_t entity_tag, int type, const std::vector<size_t>& which, auto&& nodes_of) {
+    const int nn = type == 4 ? 4 : 3;
+    if (!bin) {
+      out.print("{} {} {} {}\n", dim, entity_tag, type, which.size());
+      for (size_t i : which) {
+        const auto& v = nodes_of(i);
+        if (nn == 4)
+          out.print("{} {} {} {} {}\n", tag++, v[0] + 1, v[1] + 1, v[2] + 1, v[3] + 1);
+        else
+          out.print("{} {} {} {}\n", tag++, v[0] + 1, v[1] + 1, v[2] + 1);
+      }
+      return;
     }
-  }
-  for (size_t r = 0; r < nr; ++r) {
-    if (tets_of[r].empty()) continue;
-    out.print("3 {} 4 {}\n", r + 1, tets_of[r].size());
-    for (size_t i : tets_of[r]) {
-      const auto& t = m.tets[i];
-      out.print("{} {} {} {} {}\n", tag++, t[0] + 1, t[1] + 1, t[2] + 1, t[3] + 1);
+    for (int n : {dim, static_cast<int>(entity_tag), type}) out.value(n);
+    out.value(which.size());
+    row.clear();
+    row.reserve(which.size() * (nn + 1));
+    for (size_t i : which) {
+      const auto& v = nodes_of(i);
+      row.push_back(tag++);
+      for (int k = 0; k < nn; ++k) row.push_back(static_cast<size_t>(v[k]) + 1);
     }
-  }
+    out.bytes(row.data(), row.size() * sizeof(size_t));
+  };
+  for (size_t s = 0; s < ns; ++s)
+    if (!faces_of[s].empty())
+      block(
+          2, s + 1, 2, faces_of[s], [&](size_t i) -> const auto& { return m.faces[i]; });
+  for (size_t r = 0; r < nr; ++r)
+    if (!tets_of[r].empty())
+      block(
+          3, r + 1, 4, tets_of[r], [&](size_t i) -> const auto& { return m.tets[i]; });
+  if (bin) out.print("\n");
   out.print("$EndElements\n");
   out.close();
 }

@@ -1,7 +1,8 @@
 #pragma once
 /// \file vtu_writer.hpp
-/// VTK XML unstructured grid (.vtu) writer: binary (base64, UInt64 headers) data arrays, read by
-/// ParaView, VTK and meshio.
+/// VTK XML unstructured grid (.vtu) writer, read by ParaView, VTK and meshio: by default the data
+/// arrays appended raw after the XML (`<AppendedData encoding="raw">`, UInt64 length headers, little
+/// endian), or as ASCII text on request.
 
 #include <cstdint>
 #include <filesystem>
@@ -37,6 +38,13 @@ struct VtuMesh {
 VtuField int_field(std::string name, std::vector<std::int32_t> values);
 VtuField real_field(std::string name, std::vector<double> values, int components = 1);
 
-void write_vtu(const std::filesystem::path& path, const VtuMesh& mesh);
+enum class VtuEncoding {
+  Appended,  ///< raw binary appended data (the default: no encoding cost, the smallest uncompressed file)
+  Ascii,     ///< every value as text (format="ascii")
+};
+const char* to_string(VtuEncoding e);
+
+void write_vtu(const std::filesystem::path& path, const VtuMesh& mesh,
+               VtuEncoding encoding = VtuEncoding::Appended);
 
 }  // namespace sbrm

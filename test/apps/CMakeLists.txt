@@ -116,6 +116,16 @@ foreach(model paper/model buckley_leverett/model buckley_leverett/model_fine exa
                    ${PROJECT_SOURCE_DIR}/data/${model}.yaml ${CMAKE_CURRENT_BINARY_DIR}/mesh_${name})
 endforeach()
 set_tests_properties(mesh.buckley_leverett.model_fine.readback PROPERTIES LABELS slow)
+# The files on request (sbrm mesh --formats): ASCII VTU and MSH, TetGen's; and the binary ones with
+# TetGen's beside them on the paper's model.
+add_test(NAME mesh.examples.layered_box.readback_ascii_tetgen
+         COMMAND ${SBRM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/mesh_readback_test.py $<TARGET_FILE:sbrm>
+                 ${PROJECT_SOURCE_DIR}/data/examples/layered_box.yaml ${CMAKE_CURRENT_BINARY_DIR}/mesh_layered_ascii
+                 vtu-ascii,msh-ascii,tetgen)
+add_test(NAME mesh.paper.model.readback_tetgen
+         COMMAND ${SBRM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/mesh_readback_test.py $<TARGET_FILE:sbrm>
+                 ${PROJECT_SOURCE_DIR}/data/paper/model.yaml ${CMAKE_CURRENT_BINARY_DIR}/mesh_paper_tetgen
+                 vtu,msh,tetgen)
 
 # CGAL Mesh_3 (the cross-validation mesher) and sbrm compare: exact volumes on the box, within 0.5%
 # on the paper's model (its curved patches are approximated within the facet distance).

@@ -52,7 +52,7 @@ def volumes(points, tets, region, nregions):
 
 if mode == "mesh":
     out = os.path.join(work, "cgal")
-    run("mesh", model, "--mesher", "cgal", "-o", out)
+    run("mesh", model, "--mesher", "cgal", "-o", out, "--formats", "vtu,msh,tetgen")
     rep = json.load(open(os.path.join(out, "report.json")))
     assert rep["mesh"]["mesher"] == "cgal" and "cgal_s" in rep["timings"], rep["mesh"]
     v = meshio.read(os.path.join(out, "mesh.vtu"))

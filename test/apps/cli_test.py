@@ -133,12 +133,18 @@ elif case == "check_report":
     assert rep["plc"]["check"]["ok"] is True and rep["plc"]["check"]["problems"] == []
 elif case == "quality_roundtrip":
     # `sbrm quality` on each file `sbrm mesh` writes measures the same mesh as `sbrm mesh` did.
+    # The binary defaults with TetGen's files, and the ASCII files (sbrm mesh --formats).
     out = os.path.join(work, "mesh")
-    r = run("mesh", os.path.join(src, "data/examples/layered_box.yaml"), "-o", out)
+    r = run("mesh", os.path.join(src, "data/examples/layered_box.yaml"), "-o", out, "--formats", "vtu,msh,tetgen")
+    assert r.returncode == 0, r.stderr
+    ascii_out = os.path.join(work, "mesh_ascii")
+    r = run("mesh", os.path.join(src, "data/examples/layered_box.yaml"), "-o", ascii_out, "--formats",
+            "vtu-ascii,msh-ascii")
     assert r.returncode == 0, r.stderr
     ref = json.load(open(os.path.join(out, "report.json")))
-    for f in ("mesh.vtu", "mesh.msh", "mesh.node", "mesh"):
-        qo = os.path.join(work, "q_" + f.replace(".", "_"))
+    for f in ("mesh.vtu", "mesh.msh", "mesh.node", "mesh", os.path.join(ascii_out, "mesh.vtu"),
+              os.path.join(ascii_out, "mesh.msh")):
+        qo = os.path.join(work, "q_" + f.replace(".", "_").replace("/", "_"))
         r = run("quality", os.path.join(out, f), "-o", qo)
         assert r.returncode == 0, (f, r.stderr)
         rep = json.load(open(os.path.join(qo, "report.json")))
@@ -149,6 +155,12 @@ elif case == "quality_roundtrip":
         for ra, rb in zip(rep["mesh"]["regions"], ref["mesh"]["regions"]):
             assert abs(ra["volume"] - rb["volume"]) <= 1e-12 * rb["volume"], (f, ra, rb)
         assert os.path.isfile(os.path.join(qo, "quality.csv")) and os.path.isfile(os.path.join(qo, "quality.svg"))
+    # An unknown or repeated format: refused before any work, naming the choices.
+    for bad_formats in ("vtk", "vtu,vtu-ascii", ""):
+        r = run("mesh", os.path.join(src, "data/examples/layered_box.yaml"), "-o", os.path.join(work, "bad_formats"),
+                "--formats", bad_formats)
+        assert r.returncode == 2 and "vtu, vtu-ascii, msh, msh-ascii, tetgen" in r.stderr, (bad_formats, r.stderr)
+        assert not os.path.exists(os.path.join(work, "bad_formats")), bad_formats
     # A file that is not a mesh: a clear error naming it.
     bad = os.path.join(work, "bad.ele")
     open(os.path.join(work, "bad.node"), "w").write("3 3 0 0\n0 0 0 0\n1 1 0 0\n2 0 1 0\n")

@@ -2,7 +2,9 @@
 """End-to-end test of `sbrm mesh`, judged by outside readers: meshio reads mesh.vtu and mesh.msh,
 gmsh opens mesh.msh and writes it back with its physical groups, TetGen reads mesh.node/.ele/.face;
 region volumes and dihedral angles are recomputed here from the points with numpy.
-Usage: mesh_readback_test.py SBRM MODEL WORKDIR
+Usage: mesh_readback_test.py SBRM MODEL WORKDIR [FORMATS]
+Without FORMATS, sbrm's default files (binary mesh.vtu with appended raw data, binary mesh.msh, no
+TetGen files); with FORMATS (sbrm mesh --formats), those files.
 """
 import csv
 import json
@@ -16,16 +18,35 @@ import numpy as np
 import yaml
 
 sbrm, model_path, work = sys.argv[1:4]
+formats = sys.argv[4].split(",") if len(sys.argv) > 4 else None
 out = os.path.join(work, "out")
 shutil.rmtree(work, ignore_errors=True)
 os.makedirs(work)
-r = subprocess.run([sbrm, "mesh", model_path, "-o", out], capture_output=True, text=True, timeout=900)
+r = subprocess.run([sbrm, "mesh", model_path, "-o", out] + (["--formats", sys.argv[4]] if formats else []),
+                   capture_output=True, text=True, timeout=900)
 assert r.returncode == 0, f"sbrm mesh failed ({r.returncode}):\n{r.stderr}"
 print(r.stdout)
 model = yaml.safe_load(open(model_path))
 rep = json.load(open(os.path.join(out, "report.json")))
-for f in ("mesh.vtu", "mesh.msh", "mesh.node", "mesh.ele", "mesh.face", "quality.csv", "quality.svg", "wells.csv"):
+fmts = formats or ["vtu", "msh"]
+vtu = next((f for f in fmts if f.startswith("vtu")), None)
+msh = next((f for f in fmts if f.startswith("msh")), None)
+tetgen_files = "tetgen" in fmts
+expected = (["mesh.vtu"] if vtu else []) + (["mesh.msh"] if msh else []) + \
+    (["mesh.node", "mesh.ele", "mesh.face"] if tetgen_files else [])
+for f in expected + ["quality.csv", "quality.svg", "wells.csv"]:
     assert os.path.isfile(os.path.join(out, f)), f
+for f in {"mesh.vtu", "mesh.msh", "mesh.node", "mesh.ele", "mesh.face"} - set(expected):
+    assert not os.path.exists(os.path.join(out, f)), f"{f} written without being asked for"
+assert [f for f in rep["files"] if f.startswith("mesh.")] == expected, rep["files"]
+# The encodings: appended raw VTU and binary Gmsh by default, text on request.
+head = open(os.path.join(out, "mesh.vtu"), "rb").read(4000) if vtu else b""
+if vtu == "vtu":
+    assert b'format="appended"' in head and b'<AppendedData encoding="raw">' in open(os.path.join(out, "mesh.vtu"), "rb").read()
+elif vtu == "vtu-ascii":
+    assert b'format="ascii"' in head and b"appended" not in head
+if msh:
+    assert open(os.path.join(out, "mesh.msh"), "rb").read(30).startswith(b"$MeshFormat\n4.1 1 8\n" if msh == "msh" else b"$MeshFormat\n4.1 0 8\n")
 
 # report.json keys the issue names
 mesh, q = rep["mesh"], rep["quality"]
@@ -38,7 +59,8 @@ assert "max" in q["aspect_ratio"] and "min" in q["dihedral_deg"] and "max" in q[
 assert sum(q["aspect_ratio"]["histogram"]["counts"]) + q["aspect_ratio"]["histogram"]["below"] == mesh["tets"]
 assert "tetgen_s" in rep["timings"] and "total_s" in rep["timings"]
 
-# meshio: mesh.vtu
+# meshio: mesh.vtu (every FORMATS this test is run with includes a VTU)
+assert vtu, "this test reads mesh.vtu"
 v = meshio.read(os.path.join(out, "mesh.vtu"))
 tets = v.cells_dict["tetra"]
 P = v.points
@@ -97,6 +119,7 @@ if model.get("mesh", {}).get("improve", True) is not False:
           f"{100 * np.mean(aspect > 6):.2f}%, {imp['tets_before']} -> {imp['tets_after']} tets")
 
 # meshio: mesh.msh (Gmsh 4.1), the same mesh and named physical groups
+assert msh, "this test reads mesh.msh"
 g = meshio.read(os.path.join(out, "mesh.msh"))
 assert len(g.points) == len(P) and sum(len(cb.data) for cb in g.cells if cb.type == "tetra") == len(tets)
 surfaces = [p["name"] for p in model["patches"]] + ["side_xmin", "side_xmax", "side_ymin", "side_ymax"]
@@ -118,13 +141,14 @@ assert set(names + surfaces) <= set(gg.field_data), gg.field_data.keys()
 assert sum(len(cb.data) for cb in gg.cells if cb.type == "tetra") == len(tets)
 
 # TetGen reads mesh.node/.ele/.face back
-tg = os.path.join(work, "tetgen")
-os.makedirs(tg)
-for ext in ("node", "ele", "face"):
-    shutil.copy(os.path.join(out, f"mesh.{ext}"), tg)
-r = subprocess.run(["tetgen", "-rNEFV", "mesh"], cwd=tg, capture_output=True, text=True, timeout=300)
-assert r.returncode == 0, r.stdout + r.stderr
-assert f"Input tetrahedra: {len(tets)}" in r.stdout and f"Input points: {len(P)}" in r.stdout, r.stdout[-2000:]
+if tetgen_files:
+    tg = os.path.join(work, "tetgen")
+    os.makedirs(tg)
+    for ext in ("node", "ele", "face"):
+        shutil.copy(os.path.join(out, f"mesh.{ext}"), tg)
+    r = subprocess.run(["tetgen", "-rNEFV", "mesh"], cwd=tg, capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert f"Input tetrahedra: {len(tets)}" in r.stdout and f"Input points: {len(P)}" in r.stdout, r.stdout[-2000:]
 
 # wells: nodes at most the spacing apart, marked in the mesh
 spacing = rep["mesh"]["wells"][0]["spacing_m"] if rep["mesh"]["wells"] else None
@@ -141,4 +165,4 @@ for w in rep["mesh"]["wells"]:
         assert np.allclose(P[node], [float(r["x_m"]), float(r["y_m"]), float(r["z_m"])], atol=1e-6)
         if r["surface"] == "":
             assert well_id[node] == w["id"] + 1, (w["name"], node, well_id[node])
-print(f"ok: {len(P)} nodes, {len(tets)} tets; meshio, gmsh and tetgen read the files back")
+print(f"ok: {len(P)} nodes, {len(tets)} tets; meshio, gmsh{' and tetgen' if tetgen_files else ''} read {', '.join(expected)} back")
