@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <charconv>
 #include <cmath>
 #include <future>
 #include <iostream>
@@ -40,16 +41,31 @@ namespace {
 void write_quality_files(const std::filesystem::path& csv_path, const std::filesystem::path& svg_path,
                          const TetMesh& mesh, const MeshQuality& q, const MeshQuality* before,
                          const std::string& title) {
-  fmt::memory_buffer csv;
-  fmt::format_to(std::back_inserter(csv),
-                 "tet,region,volume_m3,aspect_ratio,radius_edge,min_dihedral_deg,max_dihedral_deg\n");
+  // std::to_chars: the text of printf's %.10g and %.6g (the columns' precision), at a fraction of
+  // fmt's cost per number (a million-tet mesh has seven million of them).
+  std::string csv = "tet,region,volume_m3,aspect_ratio,radius_edge,min_dihedral_deg,max_dihedral_deg\n";
+  csv.reserve(csv.size() + 72 * q.tets.size());
+  auto put = [&](auto v, int precision, char sep) {
+    char b[64];
+    std::to_chars_result r;
+    if constexpr (std::is_floating_point_v<decltype(v)>)
+      r = std::to_chars(b, b + sizeof b, v, std::chars_format::general, precision);
+    else
+      r = std::to_chars(b, b + sizeof b, v);
+    csv.append(b, r.ptr);
+    csv.push_back(sep);
+  };
   for (size_t t = 0; t < q.tets.size(); ++t) {
     const TetQuality& tq = q.tets[t];
-    fmt::format_to(std::back_inserter(csv), "{},{},{:.10g},{:.6g},{:.6g},{:.6g},{:.6g}\n", t,
-                   mesh.tet_region[t], tq.volume, tq.aspect_ratio, tq.radius_edge, tq.min_dihedral_deg(),
-                   tq.max_dihedral_deg());
+    put(t, 0, ',');
+    put(mesh.tet_region[t], 0, ',');
+    put(tq.volume, 10, ',');
+    put(tq.aspect_ratio, 6, ',');
+    put(tq.radius_edge, 6, ',');
+    put(tq.min_dihedral_deg(), 6, ',');
+    put(tq.max_dihedral_deg(), 6, '\n');
   }
-  write_text_file(csv_path, fmt::to_string(csv));
+  write_text_file(csv_path, csv);
   std::vector<HistogramSeries> aspect{{before ? "improved (written)" : "tets", q.aspect_hist}},
       dihedral{{before ? "improved (written)" : "dihedral angles", q.dihedral_hist}};
   if (before) {
@@ -179,9 +195,13 @@ class MeshWriters {
 };
 
 // The mesher's own mesh, measured as the written one is, when the improvement stage ran.
+// Runs while the improvement stage changes ms.run.mesh: reads only the mesher's mesh and the
+// run's other fields.
 Assessment assess_mesher_mesh(const MeshStage& ms, const Model& m) {
-  MesherRun before = ms.run;
+  MesherRun before;
   before.mesh = *ms.mesher_mesh;
+  before.mesher = ms.run.mesher;
+  before.facet_distance = ms.run.facet_distance;
   return assess(before, ms.plc, m, {.wrong_sign_edges = true});
 }
 
@@ -333,9 +353,12 @@ void print_mesh_summary(const std::string& path, const std::string& out_dir, Mes
       a.exactness.worst_volume_rel_error, conformity_ok ? "ok" : "FAILED");
   const std::string mesher = to_string(run.mesher);
   std::cout << fmt::format(
-      "  time      {:.2f} s in all; meshing {:.2f} s, of which {:.2f} s outside {} ({:.0f}% of its time)\n",
+      "  time      {:.2f} s in all; meshing {:.2f} s, of which {:.2f} s outside {} ({:.0f}% of its time){}\n",
       timings["total_s"].get<double>(), mesh_stages_s, timings["outside_" + mesher + "_s"].get<double>(),
-      label(run.mesher), 100 * timings["outside_over_" + mesher].get<double>());
+      label(run.mesher), 100 * timings["outside_over_" + mesher].get<double>(),
+      before ? fmt::format(" and the improvement's {:.2f} s",
+                           timings.value("improve_s", 0.0) + timings.value("improve_check_s", 0.0))
+             : "");
   std::string files;
   for (const std::string& f : formats.files()) files += f + ", ";
   std::cout << fmt::format("  wrote     {}/{}quality.csv/.svg, wells.csv, report.json\n", out_dir, files);
@@ -373,7 +396,10 @@ int mesh(const std::string& path, const std::string& out_dir, Mesher mesher, Mes
     timings["parse_s"] = seconds_since(t0);
     const SurfaceStages st = surface_stages(m, timings);
     if (!st.check.ok()) return fail_plc_check(m, st, to_string(command), out_dir);
-    const MeshStage ms = mesh_stage(m, st, mesher, timings);
+    // The mesher's own mesh is measured while the improvement stage runs (on the other core).
+    std::optional<Assessment> before;
+    const MeshStage ms =
+        mesh_stage(m, st, mesher, timings, [&](const MeshStage& s) { before = assess_mesher_mesh(s, m); });
 
     const auto t_write = Clock::now();
     OutputDir out(out_dir);
@@ -382,8 +408,6 @@ int mesh(const std::string& path, const std::string& out_dir, Mesher mesher, Mes
     Assessment a;
     MeshWriters writers(out, m, st, ms, formats);
     a = assess(ms.run, ms.plc, m, {.fidelity = mesher == Mesher::Cgal, .wrong_sign_edges = true}, &timings);
-    std::optional<Assessment> before;
-    if (ms.mesher_mesh) before = assess_mesher_mesh(ms, m);
     writers.add_quality(ms.run.mesh, a.quality, before ? &before->quality : nullptr,
                         m.name.empty() ? "mesh" : m.name);
     writers.wait();
@@ -393,9 +417,11 @@ int mesh(const std::string& path, const std::string& out_dir, Mesher mesher, Mes
     if (simulates(command, m)) sim = simulate(m, ms, out, timings);
     timings["total_s"] = seconds_since(t_start);
     // Our own meshing stages (parse, sampling, PLC, checks, wells, quality, writers) beside the mesher's
-    // call.
+    // call; the improvement stage (its operations and its check) is work on the mesh of its own,
+    // counted apart (improve_s, improve_check_s).
     const std::string key = to_string(mesher);
-    const double outside = mesh_stages_s - ms.run.seconds;
+    const double improvement = timings.value("improve_s", 0.0) + timings.value("improve_check_s", 0.0);
+    const double outside = mesh_stages_s - ms.run.seconds - improvement;
     timings["outside_" + key + "_s"] = outside;
     timings["outside_over_" + key] = ms.run.seconds > 0 ? outside / ms.run.seconds : 0.0;
 

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <future>
 #include <limits>
 
 #include "meshing/tetgen_backend.hpp"
@@ -94,11 +95,22 @@ MesherRun run_cgal(const Model&, const Plc&, const PlacedWells&, const CgalMeshO
 }
 #endif
 
-static void improve_stage(MeshStage& ms, const Model& m, nlohmann::ordered_json& timings) {
+static void improve_stage(MeshStage& ms, const Model& m, nlohmann::ordered_json& timings,
+                          const std::function<void(const MeshStage&)>& while_improving) {
   // TetGen returns the PLC's points, then the well nodes, in their input order, then its own.
   const size_t num_fixed = ms.plc.points.size() + ms.wells.extra_points.size();
   ms.mesher_mesh = ms.run.mesh;
-  ms.improve = improve_mesh(ms.run.mesh, std::vector<char>(num_fixed, 1), m.mesh.improve);
+  // The improvement is one thread's work: the other core measures the mesher's own mesh meanwhile
+  // (it reads ms.mesher_mesh, ms.plc and ms.wells, which nothing writes until both are done).
+  std::future<void> side;
+  if (while_improving) side = std::async(std::launch::async, [&] { while_improving(ms); });
+  try {
+    ms.improve = improve_mesh(ms.run.mesh, std::vector<char>(num_fixed, 1), m.mesh.improve);
+  } catch (...) {
+    if (side.valid()) side.wait();
+    throw;
+  }
+  if (side.valid()) side.get();
   timings["improve_s"] = ms.improve.seconds;
   const auto t0 = Clock::now();
   const std::vector<std::string> broken = improvement_kept(*ms.mesher_mesh, ms.run.mesh, num_fixed);
@@ -113,8 +125,8 @@ static void improve_stage(MeshStage& ms, const Model& m, nlohmann::ordered_json&
   check_invariants(ms.run.mesh);
 }
 
-MeshStage mesh_stage(const Model& m, const SurfaceStages& st, Mesher mesher,
-                     nlohmann::ordered_json& timings) {
+MeshStage mesh_stage(const Model& m, const SurfaceStages& st, Mesher mesher, nlohmann::ordered_json& timings,
+                     const std::function<void(const MeshStage&)>& while_improving) {
   MeshStage ms;
   auto t0 = Clock::now();
   // TetGen takes the wells as input: their crossings split the PLC's facets. CGAL meshes the PLC
@@ -127,7 +139,7 @@ MeshStage mesh_stage(const Model& m, const SurfaceStages& st, Mesher mesher,
   timings["mesher_s"] = ms.run.seconds;
   timings[std::string(to_string(mesher)) + "_s"] = ms.run.seconds;
   check_invariants(ms.run.mesh);
-  if (mesher == Mesher::TetGen && m.mesh.improve.enabled) improve_stage(ms, m, timings);
+  if (mesher == Mesher::TetGen && m.mesh.improve.enabled) improve_stage(ms, m, timings, while_improving);
   return ms;
 }
 
@@ -169,6 +181,22 @@ Assessment assess(const MesherRun& run, const Plc& plc, const Model& m, const As
   };
   Assessment a;
   const TetMesh& tm = run.mesh;
+  // The dual figures (one thread's work) on the other core while the quality (both cores) and the
+  // conformity are measured here.
+  std::future<void> dual;
+  double dual_s = 0;
+  if (what.wrong_sign_edges)
+    dual = std::async(std::launch::async, [&] {
+      const auto t0 = Clock::now();
+      a.dual = dual_figures(tm);
+      dual_s = seconds_since(t0);
+    });
+  struct Join {  // an exception below leaves only after the dual figures' thread is done with `a`
+    std::future<void>& f;
+    ~Join() {
+      if (f.valid()) f.wait();
+    }
+  } join{dual};
   timed("quality_s", [&] { a.quality = measure_quality(tm); });
   for (const auto& t : a.quality.tets) a.slivers += t.min_dihedral_deg() < 5.0;
   if (what.fidelity) timed("fidelity_s", [&] { a.fidelity = surface_fidelity(plc, tm); });
@@ -181,7 +209,10 @@ Assessment assess(const MesherRun& run, const Plc& plc, const Model& m, const As
   for (const auto& rv : a.quality.regions) mesh_volume.push_back(rv.volume);
   a.exactness = mesh_exactness(mesh_volume, a.exact_volume, a.conformity, a.tolerance);
   a.exact_mesher = run.facet_distance == 0;  // CGAL approximates curved surfaces within its facet distance
-  if (what.wrong_sign_edges) timed("dual_s", [&] { a.dual = dual_figures(tm); });
+  if (dual.valid()) {
+    dual.get();
+    if (timings) (*timings)["dual_s"] = dual_s;
+  }
   return a;
 }
 

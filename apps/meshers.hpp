@@ -3,6 +3,7 @@
 /// The two volume meshers behind one stage, and one assessment of their meshes: what every command
 /// that meshes (sbrm mesh/simulate/run, sbrm compare) does between the PLC and the writers.
 
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -53,7 +54,7 @@ MesherRun run_cgal(const Model& m, const Plc& plc, const PlacedWells& wells,
                    const CgalMeshOptions* options = nullptr);
 
 /// The volume mesh of a model: the wells placed (TetGen: their crossings inserted into the PLC),
-/// the mesher run, the mesh's invariants checked.
+/// the mesher run, the mesh's invariants checked, the improvement stage (TetGen, mesh.improve).
 struct MeshStage {
   Plc plc;  ///< the PLC the mesh conforms to (TetGen's: with the well crossings)
   PlacedWells wells;
@@ -61,7 +62,10 @@ struct MeshStage {
   std::optional<TetMesh> mesher_mesh;  ///< the mesher's own mesh, when the improvement stage ran
   ImproveStats improve;
 };
-MeshStage mesh_stage(const Model& m, const SurfaceStages& st, Mesher mesher, nlohmann::ordered_json& timings);
+/// `while_improving`, when the improvement stage runs: called on another thread while it runs, with
+/// the stage's mesher_mesh, plc and wells set (and run.mesh being improved: not to be read).
+MeshStage mesh_stage(const Model& m, const SurfaceStages& st, Mesher mesher, nlohmann::ordered_json& timings,
+                     const std::function<void(const MeshStage&)>& while_improving = {});
 
 /// The mesh's median-dual figures that CVFEM feels: the wrong-sign edges for an isotropic unit
 /// permeability (no M-matrix there) and the control volumes (the explicit time step scales with
