@@ -239,6 +239,7 @@ nlohmann::ordered_json plc_json(const SurfaceStages& st) {
   }
   j["check"] = {{"ok", st.check.ok()},
                 {"pairs_tested", st.check.pairs_tested},
+                {"pairs_tested_fully", st.check.pairs_tested_fully},
                 {"phase_s",
                  {{"points", st.check.points_s},
                   {"broad", st.check.broad_s},

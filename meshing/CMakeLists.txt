@@ -9,7 +9,8 @@ add_library(sbrm_meshing
   surface_assembly.cpp
   plc.cpp
   exact_predicates.cpp  # CGAL: exact predicates (Epick) and rationals for plc.cpp and wells.cpp
-  plc_check.cpp       # CGAL: box_intersection_d + exact predicates
+  box_pairs.cpp       # the broad phase: pairs of intersecting boxes, a uniform grid on every core
+  plc_check.cpp       # CGAL: exact predicates (box_intersection_d as the fallback broad phase)
   plc_geometry.cpp    # CGAL: box_intersection_d + exact rational distances (junction wedges, near contacts)
   plc_writers.cpp
   curved_surface.cpp

@@ -18,6 +18,7 @@
 #include <thread>
 #include <unordered_map>
 
+#include "meshing/box_pairs.hpp"
 #include "meshing/plc_geometry.hpp"
 
 namespace sbrm {
@@ -32,6 +33,110 @@ using Box = CGAL::Box_intersection_d::Box_with_info_d<double, 3, Index>;
 
 P3 cg(const Vec3& p) { return {p.x, p.y, p.z}; }
 std::string fmt_point(const Vec3& p) { return fmt::format("({:.6g}, {:.6g}, {:.6g})", p.x, p.y, p.z); }
+
+using K2 = K::Point_2;
+
+// The axis k when every point has exactly the same coordinate k (they lie in the plane x_k = c:
+// box sides, flat surfaces), else -1. Exact: no arithmetic.
+template <size_t N>
+int common_axis(const std::array<const Vec3*, N>& p) {
+  for (int k = 0; k < 3; ++k) {
+    bool same = true;
+    for (size_t i = 1; i < N && same; ++i) same = (*p[i])[k] == (*p[0])[k];
+    if (same) return k;
+  }
+  return -1;
+}
+
+K2 drop(const Vec3& p, int k) { return k == 0 ? K2(p.y, p.z) : k == 1 ? K2(p.x, p.z) : K2(p.x, p.y); }
+
+// Exact collinearity; in a coordinate plane by the 2D orientation there (CGAL's 3D test meets
+// exact zeros there, which its filters leave to exact arithmetic).
+bool collinear(const Vec3& a, const Vec3& b, const Vec3& c) {
+  const int k = common_axis(std::array<const Vec3*, 3>{&a, &b, &c});
+  if (k >= 0) return CGAL::orientation(drop(a, k), drop(b, k), drop(c, k)) == CGAL::COLLINEAR;
+  return CGAL::collinear(cg(a), cg(b), cg(c));
+}
+
+bool boxes_apart(const std::array<const Vec3*, 2>& seg, const std::array<const Vec3*, 3>& tri) {
+  for (int k = 0; k < 3; ++k) {
+    const double slo = std::min((*seg[0])[k], (*seg[1])[k]), shi = std::max((*seg[0])[k], (*seg[1])[k]);
+    const double tlo = std::min({(*tri[0])[k], (*tri[1])[k], (*tri[2])[k]});
+    const double thi = std::max({(*tri[0])[k], (*tri[1])[k], (*tri[2])[k]});
+    if (shi < tlo || thi < slo) return true;
+  }
+  return false;
+}
+
+// The points strictly on one side of the plane through (a, b, c): filtered orientation, exact.
+bool one_side(const Vec3& a, const Vec3& b, const Vec3& c, std::initializer_list<const Vec3*> pts) {
+  int side = 0;
+  for (const Vec3* q : pts) {
+    const int o = CGAL::orientation(cg(a), cg(b), cg(c), cg(*q));
+    if (o == 0 || (side != 0 && o != side)) return false;
+    side = o;
+  }
+  return true;
+}
+
+// True only when the two non-degenerate triangles, which share the vertices they share by index,
+// certainly meet in nothing but those: exact tests that are cheap where the full ones are not
+// (coplanar facets in a coordinate plane, where every 3D orientation is exactly zero and CGAL's
+// filters fall back to exact arithmetic). False means "test fully", not "bad".
+bool no_problem_quickly(const std::vector<Vec3>& P, const std::array<Index, 3>& a,
+                        const std::array<Index, 3>& b) {
+  int ia[3] = {-1, -1, -1}, shared = 0;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      if (a[i] == b[j]) {
+        ia[i] = j;
+        ++shared;
+      }
+  const Vec3 *A[3] = {&P[a[0]], &P[a[1]], &P[a[2]]}, *B[3] = {&P[b[0]], &P[b[1]], &P[b[2]]};
+  if (shared == 3) return false;
+  if (shared == 2) {
+    // Overlap needs coplanar facets; across the shared edge, in a coordinate plane, the two third
+    // vertices on opposite sides of the edge's line is no overlap.
+    int ka = 0, kb = 0;
+    for (int i = 0; i < 3; ++i)
+      if (ia[i] < 0) ka = i;
+    bool in_b[3] = {false, false, false};
+    for (int i = 0; i < 3; ++i)
+      if (ia[i] >= 0) in_b[ia[i]] = true;
+    for (int j = 0; j < 3; ++j)
+      if (!in_b[j]) kb = j;
+    const Vec3 &e0 = *A[(ka + 1) % 3], &e1 = *A[(ka + 2) % 3];
+    const int k = common_axis(std::array<const Vec3*, 4>{&e0, &e1, A[ka], B[kb]});
+    if (k < 0) return CGAL::orientation(cg(e0), cg(e1), cg(*A[ka]), cg(*B[kb])) != CGAL::COPLANAR;
+    const auto oa = CGAL::orientation(drop(e0, k), drop(e1, k), drop(*A[ka], k));
+    const auto ob = CGAL::orientation(drop(e0, k), drop(e1, k), drop(*B[kb], k));
+    return oa != CGAL::COLLINEAR && ob != CGAL::COLLINEAR && oa != ob;
+  }
+  if (shared == 1) {
+    int va = 0, vb = 0;
+    for (int i = 0; i < 3; ++i)
+      if (ia[i] >= 0) va = i, vb = ia[i];
+    const Vec3 &v = *A[va], &a1 = *A[(va + 1) % 3], &a2 = *A[(va + 2) % 3];
+    const Vec3 &b1 = *B[(vb + 1) % 3], &b2 = *B[(vb + 2) % 3];
+    // They meet beyond v exactly when the far edge of one meets the other (see test_pair).
+    const bool a_clear = boxes_apart({&a1, &a2}, {B[0], B[1], B[2]});
+    const bool b_clear = boxes_apart({&b1, &b2}, {A[0], A[1], A[2]});
+    if (a_clear && b_clear) return true;
+    const int k = common_axis(std::array<const Vec3*, 5>{&v, &a1, &a2, &b1, &b2});
+    if (k >= 0) {
+      const K::Triangle_2 ta(drop(v, k), drop(a1, k), drop(a2, k)), tb(drop(v, k), drop(b1, k), drop(b2, k));
+      return (a_clear || !CGAL::do_intersect(K::Segment_2(drop(a1, k), drop(a2, k)), tb)) &&
+             (b_clear || !CGAL::do_intersect(K::Segment_2(drop(b1, k), drop(b2, k)), ta));
+    }
+    return one_side(v, a1, a2, {&b1, &b2}) || one_side(v, b1, b2, {&a1, &a2});
+  }
+  const int k = common_axis(std::array<const Vec3*, 6>{A[0], A[1], A[2], B[0], B[1], B[2]});
+  if (k >= 0)
+    return !CGAL::do_intersect(K::Triangle_2(drop(*A[0], k), drop(*A[1], k), drop(*A[2], k)),
+                               K::Triangle_2(drop(*B[0], k), drop(*B[1], k), drop(*B[2], k)));
+  return one_side(*A[0], *A[1], *A[2], {B[0], B[1], B[2]}) ||
+         one_side(*B[0], *B[1], *B[2], {A[0], A[1], A[2]});
+}
 
 }  // namespace
 
@@ -119,8 +224,7 @@ PlcCheckResult check_plc(const Plc& plc, double tol, size_t max_reported) {
   std::vector<bool> degenerate(T.size(), false);
   for (size_t t = 0; t < T.size(); ++t) {
     const auto& v = T[t];
-    if (v[0] == v[1] || v[1] == v[2] || v[0] == v[2] ||
-        CGAL::collinear(cg(P[v[0]]), cg(P[v[1]]), cg(P[v[2]]))) {
+    if (v[0] == v[1] || v[1] == v[2] || v[0] == v[2] || collinear(P[v[0]], P[v[1]], P[v[2]])) {
       degenerate[t] = true;
       report({PlcProblemKind::DegenerateFacet,
               fmt::format("a facet of surface '{}' at {} has collinear corners (zero area)",
@@ -130,20 +234,31 @@ PlcCheckResult check_plc(const Plc& plc, double tol, size_t max_reported) {
     }
   }
 
-  // Broad phase.
-  std::vector<Box> boxes;
-  boxes.reserve(T.size());
+  // Broad phase: the pairs of triangles whose boxes meet (closed boxes), from a uniform grid on
+  // every core (meshing/box_pairs.hpp), or CGAL's box_intersection_d where a grid does not suit the
+  // boxes. Each pair once, as (lower index, higher index): the narrow phase's result does not
+  // depend on which found it.
+  // The near contacts' pairs come from the same pass: the boxes are grown by half their search
+  // distance (far below a facet's size), and a pair whose tight boxes meet is also tested exactly.
+  const NearContactSearch near(plc, tol);
+  const double grow = near.grow();
+  std::vector<Index> live;  // the non-degenerate triangles
+  std::vector<Box3> tight, grown;
+  live.reserve(T.size());
+  tight.reserve(T.size());
   for (size_t t = 0; t < T.size(); ++t) {
     if (degenerate[t]) continue;
     const auto& v = T[t];
-    CGAL::Bbox_3 bb = cg(P[v[0]]).bbox() + cg(P[v[1]]).bbox() + cg(P[v[2]]).bbox();
-    boxes.emplace_back(bb, static_cast<Index>(t));
+    live.push_back(static_cast<Index>(t));
+    tight.push_back(triangle_box(P[v[0]], P[v[1]], P[v[2]]));
   }
-  std::vector<std::pair<Index, Index>> candidates;
-  CGAL::box_self_intersection_d(
-      boxes.begin(), boxes.end(),
-      [&](const Box& a, const Box& b) { candidates.emplace_back(a.info(), b.info()); }, kBoxCutoff);
-  res.pairs_tested = candidates.size();
+  if (grow > 0) {
+    grown.reserve(tight.size());
+    for (size_t i = 0; i < live.size(); ++i) {
+      const auto& v = T[live[i]];
+      grown.push_back(triangle_box(P[v[0]], P[v[1]], P[v[2]], grow));
+    }
+  }
   lap(res.broad_s);
 
   // Narrow phase, exact; the candidate pairs are split between threads, and the problems found
@@ -276,32 +391,72 @@ PlcCheckResult check_plc(const Plc& plc, double tol, size_t max_reported) {
                     surf, what, fmt_point(where)),
         where, sa == sb ? std::vector<int>{sa} : std::vector<int>{sa, sb}};
   };
-  // One thread per 4096 candidate pairs at most, this one included: a small PLC is checked faster
-  // than threads start (the fuzzer's PLCs, the pairs of its oracle).
-  const size_t nthreads = std::clamp<size_t>(
-      std::min<size_t>(std::thread::hardware_concurrency(), candidates.size() / 4096 + 1), 1, 8);
-  std::vector<std::vector<std::pair<size_t, PlcProblem>>> found(nthreads);
-  {
+  // The narrow phase on the broad phase's threads: each worker tests the pairs it finds and keeps
+  // the problems with their pair; they are reported in the order of the pairs, so the result does
+  // not depend on the thread count or on the broad phase that found them.
+  const unsigned nthreads = worker_threads(6 * live.size());
+  struct Found {
+    std::pair<Index, Index> pair;
+    PlcProblem problem;
+  };
+  std::vector<std::vector<Found>> found(nthreads);
+  std::vector<std::vector<FacetGap>> gaps(nthreads);
+  std::vector<size_t> pairs(nthreads, 0), full(nthreads, 0);
+  auto visit = [&](Index i, Index j, unsigned w) {
+    const Index ta = std::min(live[i], live[j]), tb = std::max(live[i], live[j]);
+    if (grow > 0) {
+      if (auto g = near.candidate(ta, tb)) gaps[w].push_back(*g);
+      const Box3 &a = tight[i], &b = tight[j];
+      if (a.lo[0] > b.hi[0] || b.lo[0] > a.hi[0] || a.lo[1] > b.hi[1] || b.lo[1] > a.hi[1] ||
+          a.lo[2] > b.hi[2] || b.lo[2] > a.hi[2])
+        return;  // only near
+    }
+    ++pairs[w];
+    if (no_problem_quickly(P, T[ta], T[tb])) return;
+    ++full[w];
+    if (auto p = test_pair(ta, tb)) found[w].push_back({{ta, tb}, std::move(*p)});
+  };
+  const std::vector<Box3>& boxes3 = grow > 0 ? grown : tight;
+  if (!for_each_box_pair(boxes3, nthreads, visit)) {
+    std::vector<Box> boxes;
+    boxes.reserve(live.size());
+    for (size_t i = 0; i < live.size(); ++i) {
+      const Box3& b = boxes3[i];
+      boxes.emplace_back(CGAL::Bbox_3(b.lo[0], b.lo[1], b.lo[2], b.hi[0], b.hi[1], b.hi[2]),
+                         static_cast<Index>(i));
+    }
+    std::vector<std::pair<Index, Index>> candidates;
+    CGAL::box_self_intersection_d(
+        boxes.begin(), boxes.end(),
+        [&](const Box& a, const Box& b) { candidates.emplace_back(a.info(), b.info()); }, kBoxCutoff);
+    const size_t nt = std::min<size_t>(nthreads, candidates.size() / 4096 + 1);
     // jthreads: if starting one fails (EAGAIN under a memory limit), the started ones are joined
     // while the exception leaves, instead of std::terminate() on a joinable std::thread.
     auto work = [&](size_t w) {
-      const size_t lo = candidates.size() * w / nthreads, hi = candidates.size() * (w + 1) / nthreads;
+      const size_t lo = candidates.size() * w / nt, hi = candidates.size() * (w + 1) / nt;
       for (size_t c = lo; c < hi; ++c)
-        if (auto p = test_pair(candidates[c].first, candidates[c].second))
-          found[w].emplace_back(c, std::move(*p));
+        visit(candidates[c].first, candidates[c].second, static_cast<unsigned>(w));
     };
     std::vector<std::jthread> pool;
-    for (size_t w = 1; w < nthreads; ++w) pool.emplace_back(work, w);
+    for (size_t w = 1; w < nt; ++w) pool.emplace_back(work, w);
     work(0);  // on this thread
     for (auto& t : pool) t.join();
   }
-  for (auto& f : found)
-    for (auto& [c, p] : f) report(std::move(p));
+  std::vector<Found> all;
+  for (size_t w = 0; w < nthreads; ++w) {
+    res.pairs_tested += pairs[w];
+    res.pairs_tested_fully += full[w];
+    for (auto& f : found[w]) all.push_back(std::move(f));
+  }
+  std::sort(all.begin(), all.end(), [](const Found& a, const Found& b) { return a.pair < b.pair; });
+  for (auto& f : all) report(std::move(f.problem));
+  std::vector<FacetGap> near_candidates;
+  for (auto& g : gaps) near_candidates.insert(near_candidates.end(), g.begin(), g.end());
   lap(res.narrow_s);
   // Near contacts: facets of surfaces that do not meet there (no shared vertex; on one surface, far
   // apart on it) closer than the tolerance. They pass the exact checks above, but a mesh between
   // them needs tets thinner than the tolerance, where rounding decides which side a point is on.
-  for (const FacetGap& g : near_contacts(plc, tol)) {
+  for (const FacetGap& g : near.decide(std::move(near_candidates))) {
     // Corners within the tolerance are already the duplicate points above: their cause, not a second problem.
     bool duplicate = false;
     for (Index u : T[g.tri_a])

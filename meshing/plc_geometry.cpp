@@ -18,6 +18,7 @@
 #include <numbers>
 #include <unordered_map>
 
+#include "meshing/box_pairs.hpp"
 #include "meshing/exact_predicates.hpp"
 
 namespace sbrm {
@@ -129,17 +130,34 @@ int compare_gap_exactly(const Tri& A, const Tri& B, double tol) {
 // with their double distance; only those at most `within` apart.
 class GapSearch {
  public:
-  explicit GapSearch(const Plc& plc) : plc_(plc), nbr_(plc.points.size()) {
+  /// `boxes`: also the triangles' boxes, for within() (gap() needs only the adjacency).
+  explicit GapSearch(const Plc& plc, bool boxes = true) : plc_(plc) {
+    // Per point, its edge neighbours, one sorted row per point (counted, filled, each row sorted
+    // and made unique in place).
+    const size_t np = plc.points.size();
+    std::vector<size_t> fill(np + 1, 0);
     for (const auto& t : plc.triangles)
-      for (int k = 0; k < 3; ++k) {
-        nbr_[t[k]].push_back(t[(k + 1) % 3]);
-        nbr_[t[k]].push_back(t[(k + 2) % 3]);
-      }
-    for (auto& n : nbr_) {
-      std::sort(n.begin(), n.end());
-      n.erase(std::unique(n.begin(), n.end()), n.end());
+      for (Index v : t) fill[v + 1] += 2;
+    for (size_t i = 0; i < np; ++i) fill[i + 1] += fill[i];
+    std::vector<Index> all(fill[np]);
+    {
+      std::vector<size_t> at(fill.begin(), fill.end() - 1);
+      for (const auto& t : plc.triangles)
+        for (int k = 0; k < 3; ++k) {
+          all[at[t[k]]++] = t[(k + 1) % 3];
+          all[at[t[k]]++] = t[(k + 2) % 3];
+        }
     }
-    for (size_t t = 0; t < plc.triangles.size(); ++t) {
+    nbr_start_.assign(np + 1, 0);
+    nbr_.reserve(all.size() / 2);
+    for (size_t i = 0; i < np; ++i) {
+      const auto b = all.begin() + static_cast<std::ptrdiff_t>(fill[i]),
+                 e = all.begin() + static_cast<std::ptrdiff_t>(fill[i + 1]);
+      std::sort(b, e);
+      nbr_.insert(nbr_.end(), b, std::unique(b, e));
+      nbr_start_[i + 1] = nbr_.size();
+    }
+    for (size_t t = 0; boxes && t < plc.triangles.size(); ++t) {
       const auto& v = plc.triangles[t];
       if (exact::collinear(plc.points[v[0]], plc.points[v[1]], plc.points[v[2]])) continue;  // the check's
       CGAL::Bbox_3 bb;
@@ -159,42 +177,59 @@ class GapSearch {
   }
 
   std::vector<FacetGap> within(double d) const {
-    std::vector<Box> boxes;
-    boxes.reserve(tri_.size());
     const double h = 0.5 * d;
-    for (size_t i = 0; i < tri_.size(); ++i) {
-      const CGAL::Bbox_3& b = tight_[i];
-      boxes.emplace_back(
-          CGAL::Bbox_3(b.xmin() - h, b.ymin() - h, b.zmin() - h, b.xmax() + h, b.ymax() + h, b.zmax() + h),
-          tri_[i]);
+    std::vector<Box3> boxes;
+    boxes.reserve(tri_.size());
+    for (const CGAL::Bbox_3& b : tight_)
+      boxes.push_back(
+          {{b.xmin() - h, b.ymin() - h, b.zmin() - h}, {b.xmax() + h, b.ymax() + h, b.zmax() + h}});
+    const unsigned nthreads = worker_threads(6 * tri_.size());
+    std::vector<std::vector<FacetGap>> found(nthreads);
+    auto visit = [&](Index i, Index j, unsigned w) {
+      if (auto g = gap(tri_[i], tri_[j], d)) found[w].push_back(*g);
+    };
+    if (!for_each_box_pair(boxes, nthreads, visit)) {  // boxes too unevenly spread for a grid
+      std::vector<Box> cboxes;
+      cboxes.reserve(boxes.size());
+      for (size_t i = 0; i < boxes.size(); ++i) {
+        const Box3& b = boxes[i];
+        cboxes.emplace_back(CGAL::Bbox_3(b.lo[0], b.lo[1], b.lo[2], b.hi[0], b.hi[1], b.hi[2]),
+                            static_cast<Index>(i));
+      }
+      CGAL::box_self_intersection_d(
+          cboxes.begin(), cboxes.end(), [&](const Box& a, const Box& b) { visit(a.info(), b.info(), 0); },
+          std::ptrdiff_t(1000));
     }
     std::vector<FacetGap> out;
-    CGAL::box_self_intersection_d(
-        boxes.begin(), boxes.end(),
-        [&](const Box& a, const Box& b) {
-          Index ta = a.info(), tb = b.info();
-          if (ta > tb) std::swap(ta, tb);
-          if (!apart(ta, tb)) return;
-          FacetGap g;
-          g.tri_a = ta;
-          g.tri_b = tb;
-          g.gap_m = triangle_distance(tri(ta), tri(tb), g.on_a, g.on_b);
-          if (!(g.gap_m <= d)) return;
-          g.surface_a = plc_.triangle_surface[ta];
-          g.surface_b = plc_.triangle_surface[tb];
-          if (g.surface_a > g.surface_b) {
-            std::swap(g.surface_a, g.surface_b);
-            std::swap(g.tri_a, g.tri_b);
-            std::swap(g.on_a, g.on_b);
-          }
-          out.push_back(g);
-        },
-        std::ptrdiff_t(1000));
+    for (auto& f : found) out.insert(out.end(), f.begin(), f.end());
+    sort_gaps(out);
+    return out;
+  }
+
+  static void sort_gaps(std::vector<FacetGap>& out) {
     std::sort(out.begin(), out.end(), [](const FacetGap& x, const FacetGap& y) {
       return x.gap_m != y.gap_m ? x.gap_m < y.gap_m
                                 : std::pair(x.tri_a, x.tri_b) < std::pair(y.tri_a, y.tri_b);
     });
-    return out;
+  }
+
+  // Two triangles of the PLC (any order) apart as above and at most d apart: their gap.
+  std::optional<FacetGap> gap(Index ta, Index tb, double d) const {
+    if (ta > tb) std::swap(ta, tb);
+    if (!apart(ta, tb)) return std::nullopt;
+    FacetGap g;
+    g.tri_a = ta;
+    g.tri_b = tb;
+    g.gap_m = triangle_distance(tri(ta), tri(tb), g.on_a, g.on_b);
+    if (!(g.gap_m <= d)) return std::nullopt;
+    g.surface_a = plc_.triangle_surface[ta];
+    g.surface_b = plc_.triangle_surface[tb];
+    if (g.surface_a > g.surface_b) {
+      std::swap(g.surface_a, g.surface_b);
+      std::swap(g.tri_a, g.tri_b);
+      std::swap(g.on_a, g.on_b);
+    }
+    return g;
   }
 
   Tri tri(Index t) const {
@@ -203,7 +238,9 @@ class GapSearch {
   }
 
  private:
-  bool adjacent(Index u, Index w) const { return std::binary_search(nbr_[u].begin(), nbr_[u].end(), w); }
+  bool adjacent(Index u, Index w) const {
+    return std::binary_search(nbr_.begin() + nbr_start_[u], nbr_.begin() + nbr_start_[u + 1], w);
+  }
   bool apart(Index ta, Index tb) const {
     const auto& a = plc_.triangles[ta];
     const auto& b = plc_.triangles[tb];
@@ -215,7 +252,8 @@ class GapSearch {
   }
 
   const Plc& plc_;
-  std::vector<std::vector<Index>> nbr_;  // per point: the points it shares an edge with
+  std::vector<Index> nbr_;         // per point: the points it shares an edge with, sorted
+  std::vector<size_t> nbr_start_;  // the rows of nbr_
   std::vector<CGAL::Bbox_3> tight_;
   std::vector<Index> tri_;  // the non-degenerate triangles
   CGAL::Bbox_3 bbox_;
@@ -352,17 +390,36 @@ PlcGeometry measure_plc_geometry(const Plc& plc, const std::vector<std::vector<I
   return g;
 }
 
-std::vector<FacetGap> near_contacts(const Plc& plc, double tol) {
+struct NearContactSearch::Impl {
+  Impl(const Plc& plc, double tolerance) : search(plc, false), tol(tolerance) {
+    // Candidates a little beyond the tolerance: the double distances within `margin` of it (far
+    // more than their rounding error, relative to the coordinates' size) are decided exactly.
+    double size = 0;
+    for (const Vec3& p : plc.points) size = std::max({size, std::abs(p.x), std::abs(p.y), std::abs(p.z)});
+    margin = 1e-6 * tolerance + 1e-12 * size;
+  }
+  GapSearch search;
+  double tol, margin = 0;
+};
+
+NearContactSearch::NearContactSearch(const Plc& plc, double tol)
+    : impl_(tol > 0 ? std::make_unique<Impl>(plc, tol) : nullptr) {}
+NearContactSearch::~NearContactSearch() = default;
+
+double NearContactSearch::grow() const { return impl_ ? 0.5 * (impl_->tol + impl_->margin) : 0.0; }
+
+std::optional<FacetGap> NearContactSearch::candidate(Index ta, Index tb) const {
+  if (!impl_) return std::nullopt;
+  return impl_->search.gap(ta, tb, impl_->tol + impl_->margin);
+}
+
+std::vector<FacetGap> NearContactSearch::decide(std::vector<FacetGap> candidates) const {
   std::vector<FacetGap> out;
-  if (!(tol > 0)) return out;
-  const GapSearch search(plc);
-  // Candidates a little beyond the tolerance: the double distances within `margin` of it (far more
-  // than their rounding error, relative to the coordinates' size) are decided exactly.
-  double size = 0;
-  for (const Vec3& p : plc.points) size = std::max({size, std::abs(p.x), std::abs(p.y), std::abs(p.z)});
-  const double margin = 1e-6 * tol + 1e-12 * size;
-  for (const FacetGap& g : search.within(tol + margin)) {
-    const Tri A = search.tri(g.tri_a), B = search.tri(g.tri_b);
+  if (!impl_) return out;
+  GapSearch::sort_gaps(candidates);
+  const double tol = impl_->tol, margin = impl_->margin;
+  for (const FacetGap& g : candidates) {
+    const Tri A = impl_->search.tri(g.tri_a), B = impl_->search.tri(g.tri_b);
     if (CGAL::do_intersect(QK::Triangle_3(q(A[0]), q(A[1]), q(A[2])),
                            QK::Triangle_3(q(B[0]), q(B[1]), q(B[2]))))
       continue;  // they meet: an intersection or a T-junction, which the check reports
@@ -370,6 +427,12 @@ std::vector<FacetGap> near_contacts(const Plc& plc, double tol) {
     if (close) out.push_back(g);
   }
   return out;
+}
+
+std::vector<FacetGap> near_contacts(const Plc& plc, double tol) {
+  if (!(tol > 0)) return {};
+  const NearContactSearch s(plc, tol);
+  return s.decide(GapSearch(plc).within(tol + s.impl_->margin));
 }
 
 }  // namespace sbrm

@@ -17,6 +17,8 @@
 /// box_intersection_d on boxes grown by the distance searched; distances are computed in double and
 /// decided exactly (rational arithmetic) where they decide a near contact against the tolerance.
 
+#include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -66,5 +68,26 @@ PlcGeometry measure_plc_geometry(const Plc& plc, const std::vector<std::vector<I
 /// different surfaces or lie far apart on one (as for the closest approach), and do not meet
 /// (exactly: those that do are the check's intersections and T-junctions). Sorted by gap.
 std::vector<FacetGap> near_contacts(const Plc& plc, double tolerance);
+
+/// near_contacts() on pairs from a broad phase of the caller's (check_plc's, which finds the pairs
+/// of its intersection tests and these in one pass): grow every triangle's box by grow(), offer each
+/// pair of boxes that meet to candidate() (from any thread), and decide() the candidates.
+class NearContactSearch {
+ public:
+  NearContactSearch(const Plc& plc, double tolerance);
+  ~NearContactSearch();
+  NearContactSearch(const NearContactSearch&) = delete;
+  NearContactSearch& operator=(const NearContactSearch&) = delete;
+  double grow() const;  ///< half the search distance (0 with no tolerance: nothing to find)
+  /// The pair's gap when they may be a near contact (apart as above, within the search distance).
+  std::optional<FacetGap> candidate(Index tri_a, Index tri_b) const;
+  /// The candidates that are near contacts, decided exactly; sorted as near_contacts() sorts.
+  std::vector<FacetGap> decide(std::vector<FacetGap> candidates) const;
+
+ private:
+  friend std::vector<FacetGap> near_contacts(const Plc& plc, double tolerance);
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 }  // namespace sbrm

@@ -9,6 +9,7 @@ add_executable(sbrm_unit_tests
   meshing/curve_sampling_test.cpp
   meshing/plc_test.cpp
   meshing/plc_check_test.cpp
+  meshing/box_pairs_test.cpp
   meshing/plc_geometry_test.cpp
   meshing/cdt2_test.cpp
   meshing/tetgen_test.cpp
@@ -56,3 +57,6 @@ add_test(NAME fuzz_regression.model_parser
                  ${PROJECT_SOURCE_DIR}/data)
 add_test(NAME fuzz_regression.plc_check
          COMMAND sbrm_fuzz_replay_plc_check ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions/plc_check)
+# The PLC check against the fuzz target's brute-force exact oracle on 1,000 random inputs (fixed
+# seeds): every broad phase and quick exact test of the check must agree with it on each.
+add_test(NAME fuzz_random.plc_check COMMAND sbrm_fuzz_replay_plc_check --random 1000 17)

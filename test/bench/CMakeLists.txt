@@ -16,3 +16,7 @@ if(SBRM_BUILD_CGAL_REMESH_BENCH)
   add_executable(sbrm_cgal_remesh_bench cgal_remesh_bench.cpp)
   target_link_libraries(sbrm_cgal_remesh_bench PRIVATE sbrm::core sbrm::solver CGAL::CGAL)
 endif()
+
+# The exact PLC check alone, its phases (test/bench/plc_check_vs_tetgen.sh runs it beside tetgen -d).
+add_executable(sbrm_plc_check_bench plc_check_bench.cpp)
+target_link_libraries(sbrm_plc_check_bench PRIVATE sbrm::core sbrm::meshing fmt::fmt)
