@@ -27,6 +27,7 @@
 #include "apps/batch_summary.hpp"
 #include "apps/batch_worker.hpp"
 #include "apps/pipeline.hpp"
+#include "apps/run_page.hpp"
 #include "core/io/output_dir.hpp"
 
 namespace sbrm::app {
@@ -505,7 +506,11 @@ int BatchCommand::run() const {
     }
   }
   const json s = write_summaries(m, out);
+  // OUT/index.html: the batch's page (its runs' pages linked), written whole then renamed.
+  write_text_file(out / ".index.html.tmp", batch_page(nlohmann::ordered_json::parse(s.dump()), out));
+  std::filesystem::rename(out / ".index.html.tmp", out / "index.html");
   std::cout << summary_text(s, out);
+  std::cout << fmt::format("  the page  {}/index.html\n", out.string());
   return s["counts"].contains(to_string(RunStatus::Missing)) ? 2 : 0;
 }
 

@@ -7,8 +7,10 @@
 #include <nlohmann/json.hpp>
 
 #include "apps/failure.hpp"
+#include "apps/pictures.hpp"
 #include "apps/pipeline.hpp"
 #include "apps/report_json.hpp"
+#include "apps/run_page.hpp"
 #include "core/histogram.hpp"
 #include "core/io/output_dir.hpp"
 #include "core/io/vtu_writer.hpp"
@@ -166,7 +168,8 @@ nlohmann::ordered_json build_report(const std::string& path, const Model& m, con
   r["plc"] = plc_json(st);
   r["geometry"] = geometry_json(st);
   r["timings"] = timings;
-  r["files"] = {"curves.vtu", "patches.vtu", "surface.vtu", "model.poly", "report.json"};
+  r["files"] = {"curves.vtu",   "patches.vtu", "surface.vtu", "model.poly",
+                "surfaces.svg", "index.html",  "report.json"};
   return r;
 }
 
@@ -186,20 +189,23 @@ void print_build_summary(const std::string& path, const std::string& out_dir, co
   std::cout << fmt::format("  patches   {} quads on {} grid points: {}\n", quads, pv.points.size(),
                            grid_list);
   print_plc_lines(st);
-  std::cout << fmt::format("  wrote     {}/curves.vtu, patches.vtu, surface.vtu, model.poly, report.json\n",
-                           out_dir);
+  std::cout << fmt::format(
+      "  wrote     {}/curves.vtu, patches.vtu, surface.vtu, model.poly, surfaces.svg, report.json; the page "
+      "{}/index.html\n",
+      out_dir, out_dir);
   std::cout << fmt::format("  time      {:.3f} s\n", seconds_since(t_start));
 }
 
 }  // namespace
 
-int build(const std::string& path, const std::string& out_dir) {
+int build(const std::string& path, const std::string& out_dir, const std::string& section_text) {
   return run_command("build", path, out_dir, [&] {
     const auto t_start = Clock::now();
     nlohmann::ordered_json timings;
     const auto t_parse = Clock::now();
     const Model m = read_model(path);
     print_model_warnings(m);
+    const SectionPlane section = parse_section(section_text, m);
     timings["parse_s"] = seconds_since(t_parse);
     const SurfaceStages st = surface_stages(m, timings);
     if (!st.check.ok()) return fail_plc_check(m, st, "build", out_dir);
@@ -213,12 +219,21 @@ int build(const std::string& path, const std::string& out_dir) {
     write_vtu(out.file("patches.vtu"), pv);
     write_surface_vtu(out.file("surface.vtu"), st.surface, st.plc);
     write_poly(out.file("model.poly"), st.plc);
+    const std::vector<PagePicture> pictures{
+        {"the model's surfaces, coloured by surface (paper figure 6); the section's outline dashed",
+         "surfaces.svg", surfaces_svg(m, st.plc, section)}};
+    write_text_file(out.file("surfaces.svg"), pictures[0].svg);
     timings["write_s"] = seconds_since(t_write);
     timings["total_s"] = seconds_since(t_start);
     const nlohmann::ordered_json r = build_report(path, m, st, cv, pv, quads, timings);
+    const std::string summary =
+        captured_stdout([&] { print_build_summary(path, out_dir, m, st, cv, pv, quads, t_start); });
+    write_text_file(out.file("index.html"), run_page(r, summary, pictures,
+                                                     {"curves.vtu", "model.poly", "patches.vtu",
+                                                      "report.json", "surface.vtu", "surfaces.svg"}));
     write_text_file(out.file("report.json"), r.dump(2) + "\n");
     out.commit();
-    print_build_summary(path, out_dir, m, st, cv, pv, quads, t_start);
+    std::cout << summary;
     return 0;
   });
 }

@@ -14,7 +14,9 @@ namespace sbrm::app {
 /// plc.check.problems[]).
 int check(const std::string& model_path, const std::string& out_dir);
 /// sbrm build MODEL -o OUT: curves.vtu, patches.vtu, report.json.
-int build(const std::string& model_path, const std::string& out_dir);
+/// `section`: the vertical section of the pictures (parse_section in apps/pictures.hpp; "" = through the
+/// wells).
+int build(const std::string& model_path, const std::string& out_dir, const std::string& section = "");
 /// sbrm surface MODEL --patch NAME -o OUT: appendix A, parametric against distance coordinates.
 int surface(const std::string& model_path, const std::string& patch, const std::string& out_dir, int grid_u,
             int grid_v);
@@ -25,11 +27,15 @@ const char* to_string(MeshCommand c);  ///< "mesh", "simulate", "run"
 /// sbrm mesh MODEL -o OUT [--mesher tetgen|cgal]: the volume mesh, its quality and every export;
 /// sbrm simulate: then the waterflood; sbrm run: the waterflood when the model sets
 /// simulation.end_time. Exit 3 when the mesher fails; a failure leaves OUT/report.json with its error.
-int mesh(const std::string& model_path, const std::string& out_dir, Mesher mesher, MeshCommand command);
+/// Pictures (surfaces.svg, section.svg, saturation.svg after a simulation) and OUT/index.html too;
+/// `section` as for build.
+int mesh(const std::string& model_path, const std::string& out_dir, Mesher mesher, MeshCommand command,
+         const std::string& section = "");
 
 /// sbrm compare MODEL -o OUT: TetGen and CGAL Mesh_3 on the same PLC at matched tet counts;
 /// OUT/compare.md, compare.json, compare.svg, tetgen.vtu, cgal.vtu.
-int compare(const std::string& model_path, const std::string& out_dir);
+/// Also OUT/index.html with the two meshers side by side and a section of each mesh.
+int compare(const std::string& model_path, const std::string& out_dir, const std::string& section = "");
 
 /// sbrm quality MESH [-o OUT] [--model MODEL]: measure any mesh file sbrm writes (.vtu, .msh, TetGen
 /// .node/.ele); with a model, also the bound of the smallest dihedral angle (report.json "geometry").

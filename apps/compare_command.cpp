@@ -9,8 +9,10 @@
 #include "apps/commands.hpp"
 #include "apps/failure.hpp"
 #include "apps/meshers.hpp"
+#include "apps/pictures.hpp"
 #include "apps/pipeline.hpp"
 #include "apps/report_json.hpp"
+#include "apps/run_page.hpp"
 #include "core/io/output_dir.hpp"
 #include "core/io/tet_mesh_writers.hpp"
 #include "meshing/conformity.hpp"
@@ -208,11 +210,12 @@ std::pair<MesherRun, ImproveStats> improved(const MesherRun& tetgen, const Plc& 
 
 }  // namespace
 
-int compare(const std::string& path, const std::string& out_dir) {
+int compare(const std::string& path, const std::string& out_dir, const std::string& section_text) {
   return run_command("compare", path, out_dir, [&] {
     const auto t_start = Clock::now();
     Model m = read_model(path);
     print_model_warnings(m);
+    const SectionPlane section = parse_section(section_text, m);  // before the wells are dropped
     nlohmann::ordered_json timings;
     SurfaceStages st = surface_stages(m, timings);
     if (!st.check.ok()) return fail_plc_check(m, st, "compare", out_dir);
@@ -266,27 +269,52 @@ int compare(const std::string& path, const std::string& out_dir) {
     const std::vector<Column> cols{{"TetGen", &tet}, {"TetGen + improvement", &imp}, {"CGAL Mesh_3", &cgx}};
     write_text_file(out.file("compare.md"),
                     markdown(m, path, cols, cgx, improve, attempts, st.plc, st.geometry));
-    write_text_file(out.file("compare.json"), j.dump(2) + "\n");
-    out.commit();
-    std::cout << "sbrm compare " << path << " -> " << out_dir << "\n";
+    // The page: the same section through each mesher's mesh, side by side in one column.
+    std::vector<PagePicture> pictures;
     for (const Column& col : cols) {
-      const Measured* x = col.x;
-      std::cout << fmt::format(
-          "  {:<20} {} nodes, {} tets, {:.2f} s, {:.0f} MiB; aspect > 6: {:.2f}%, dihedral min {:.2f} deg "
-          "(bound {:.3f}), {} slivers; volume error {:.2e}; Hausdorff {:.3g} m; {} wrong-sign edges\n",
-          col.label, x->run.mesh.points.size(), x->run.mesh.tets.size(), x->run.seconds, x->run.peak_rss_mb,
-          100 * x->a.quality.fraction_aspect_above_6, x->a.quality.dihedral_min, st.geometry.bound_deg(),
-          x->a.slivers, x->a.exactness.worst_volume_rel_error, x->a.max_hausdorff(),
-          x->a.dual->wrong_sign.total);
+      const std::string file = fmt::format("section_{}.svg", col.x == &tet   ? "tetgen"
+                                                             : col.x == &imp ? "tetgen_improved"
+                                                                             : "cgal");
+      pictures.push_back(
+          {fmt::format("{}: the vertical section, coloured by region, the worst tets marked", col.label),
+           file,
+           section_svg(col.x->run.mesh, cut_mesh(col.x->run.mesh, section, m.box), col.x->a.quality,
+                       fmt::format("{} ({})", m.name, col.label))});
+      write_text_file(out.file(file), pictures.back().svg);
     }
-    std::cout << fmt::format(
-        "  wrote   {}/compare.md, compare.json, compare.svg, tetgen.vtu, tetgen_improved.vtu, cgal.vtu\n",
-        out_dir);
+    pictures.push_back({"aspect ratio, dihedral angle and radius-edge histograms of the three meshes",
+                        "compare.svg", read_svg(out.file("compare.svg"))});
+    write_text_file(out.file("compare.json"), j.dump(2) + "\n");
+    const std::string summary = captured_stdout([&] {
+      std::cout << "sbrm compare " << path << " -> " << out_dir << "\n";
+      for (const Column& col : cols) {
+        const Measured* x = col.x;
+        std::cout << fmt::format(
+            "  {:<20} {} nodes, {} tets, {:.2f} s, {:.0f} MiB; aspect > 6: {:.2f}%, dihedral min {:.2f} deg "
+            "(bound {:.3f}), {} slivers; volume error {:.2e}; Hausdorff {:.3g} m; {} wrong-sign edges\n",
+            col.label, x->run.mesh.points.size(), x->run.mesh.tets.size(), x->run.seconds, x->run.peak_rss_mb,
+            100 * x->a.quality.fraction_aspect_above_6, x->a.quality.dihedral_min, st.geometry.bound_deg(),
+            x->a.slivers, x->a.exactness.worst_volume_rel_error, x->a.max_hausdorff(),
+            x->a.dual->wrong_sign.total);
+      }
+      std::cout << fmt::format(
+          "  wrote   {}/compare.md, compare.json, compare.svg, section_*.svg, tetgen.vtu, "
+          "tetgen_improved.vtu, "
+          "cgal.vtu; the page {}/index.html\n",
+          out_dir, out_dir);
+    });
+    std::vector<std::string> files;
+    for (const auto& n : out.names())
+      if (std::filesystem::is_regular_file(out.file(n))) files.push_back(n);
+    std::sort(files.begin(), files.end());
+    write_text_file(out.file("index.html"), compare_page(j, summary, pictures, files));
+    out.commit();
+    std::cout << summary;
     return 0;
   });
 }
 #else
-int compare(const std::string& path, const std::string&) {
+int compare(const std::string& path, const std::string&, const std::string&) {
   std::cerr << "error: " << path
             << ": sbrm compare needs CGAL Mesh_3, and this sbrm was built without it "
                "(configure with -DSBRM_WITH_CGAL_MESH3=ON)\n";

@@ -25,7 +25,7 @@ namespace {
 struct Cli {
   CLI::App app{"sbrm " SBRM_VERSION
                ": surface-based reservoir models from NURBS curves, Coons patches and tetrahedral meshes"};
-  std::string model, out, patch, mesher = "tetgen", mesh_file, bound_model;
+  std::string model, out, patch, mesher = "tetgen", mesh_file, bound_model, section;
   std::vector<int> grid;
   CLI::App *check = nullptr, *build = nullptr, *surface = nullptr, *mesh = nullptr, *compare = nullptr,
            *simulate = nullptr, *run = nullptr, *quality = nullptr;
@@ -47,6 +47,9 @@ Cli::Cli() {
                              "write OUT/curves.vtu, OUT/patches.vtu, OUT/report.json");
   build->add_option("MODEL", model, "model file")->required();
   build->add_option("-o,--output", out, "output folder (created if missing)")->required();
+  build->add_option("--section", section,
+                    "the vertical section of the pictures: X0,Y0,X1,Y1 (a line in plan, metres), x=X or y=Y "
+                    "(default: through the first injector and the first producer)");
 
   surface = app.add_subcommand(
       "surface",
@@ -64,6 +67,9 @@ Cli::Cli() {
       "mesh.vtu, mesh.msh, mesh.node/.ele/.face, quality.csv/.svg, wells.csv, report.json");
   mesh->add_option("MODEL", model, "model file")->required();
   mesh->add_option("-o,--output", out, "output folder (created if missing)")->required();
+  mesh->add_option("--section", section,
+                   "the vertical section of the pictures: X0,Y0,X1,Y1 (a line in plan, metres), x=X or y=Y "
+                   "(default: through the first injector and the first producer)");
   mesh->add_option("--mesher", mesher,
                    "tetgen (the main path) or cgal (CGAL Mesh_3, the cross-validation mesher)")
       ->check(CLI::IsMember({"tetgen", "cgal"}));
@@ -72,17 +78,28 @@ Cli::Cli() {
                                "the same code: compare.md, compare.json, compare.svg");
   compare->add_option("MODEL", model, "model file")->required();
   compare->add_option("-o,--output", out, "output folder (created if missing)")->required();
+  compare->add_option(
+      "--section", section,
+      "the vertical section of the pictures: X0,Y0,X1,Y1 (a line in plan, metres), x=X or y=Y "
+      "(default: through the first injector and the first producer)");
   simulate = app.add_subcommand("simulate",
                                 "Everything `mesh` does, then the CVFEM/IMPES waterflood: solution.pvd, "
                                 "profile.csv, profile.svg (Buckley-Leverett cases), report.json");
   simulate->add_option("MODEL", model, "model file")->required();
   simulate->add_option("-o,--output", out, "output folder (created if missing)")->required();
+  simulate->add_option(
+      "--section", section,
+      "the vertical section of the pictures: X0,Y0,X1,Y1 (a line in plan, metres), x=X or y=Y "
+      "(default: through the first injector and the first producer)");
   simulate->add_option("--mesher", mesher, "tetgen (default) or cgal")
       ->check(CLI::IsMember({"tetgen", "cgal"}));
   run = app.add_subcommand("run",
                            "Run every stage: mesh, and simulate when the model sets simulation.end_time");
   run->add_option("MODEL", model, "model file")->required();
   run->add_option("-o,--output", out, "output folder (created if missing)")->required();
+  run->add_option("--section", section,
+                  "the vertical section of the pictures: X0,Y0,X1,Y1 (a line in plan, metres), x=X or y=Y "
+                  "(default: through the first injector and the first producer)");
   run->add_option("--mesher", mesher, "tetgen (default) or cgal")->check(CLI::IsMember({"tetgen", "cgal"}));
 
   quality = app.add_subcommand("quality",
@@ -108,14 +125,17 @@ int main(int argc, char** argv) {
   }
   try {
     if (*c.check) return sbrm::app::check(c.model, c.out);
-    if (*c.build) return sbrm::app::build(c.model, c.out);
+    if (*c.build) return sbrm::app::build(c.model, c.out, c.section);
     if (*c.quality) return sbrm::app::quality(c.mesh_file, c.out, c.bound_model);
     using sbrm::app::MeshCommand;
-    if (*c.mesh) return sbrm::app::mesh(c.model, c.out, sbrm::app::parse_mesher(c.mesher), MeshCommand::Mesh);
-    if (*c.compare) return sbrm::app::compare(c.model, c.out);
-    if (*c.run) return sbrm::app::mesh(c.model, c.out, sbrm::app::parse_mesher(c.mesher), MeshCommand::Run);
+    if (*c.mesh)
+      return sbrm::app::mesh(c.model, c.out, sbrm::app::parse_mesher(c.mesher), MeshCommand::Mesh, c.section);
+    if (*c.compare) return sbrm::app::compare(c.model, c.out, c.section);
+    if (*c.run)
+      return sbrm::app::mesh(c.model, c.out, sbrm::app::parse_mesher(c.mesher), MeshCommand::Run, c.section);
     if (*c.simulate)
-      return sbrm::app::mesh(c.model, c.out, sbrm::app::parse_mesher(c.mesher), MeshCommand::Simulate);
+      return sbrm::app::mesh(c.model, c.out, sbrm::app::parse_mesher(c.mesher), MeshCommand::Simulate,
+                             c.section);
     if (c.batch->chosen()) return c.batch->run();
     if (*c.surface)
       return sbrm::app::surface(c.model, c.patch, c.out, c.grid.empty() ? 0 : c.grid[0],

@@ -11,8 +11,10 @@
 #include "apps/commands.hpp"
 #include "apps/failure.hpp"
 #include "apps/meshers.hpp"
+#include "apps/pictures.hpp"
 #include "apps/pipeline.hpp"
 #include "apps/report_json.hpp"
+#include "apps/run_page.hpp"
 #include "apps/simulate_stage.hpp"
 #include "core/io/output_dir.hpp"
 #include "core/io/tet_mesh_readers.hpp"
@@ -182,8 +184,10 @@ nlohmann::ordered_json mesh_report(const std::string& path, MeshCommand command,
   r["conformity"] = conformity_json(a, true);
   r["exactness"] = exactness_json(a);
   r["timings"] = timings;
-  r["files"] = {"mesh.vtu",    "mesh.msh",  "mesh.node",   "mesh.ele",   "mesh.face",  "quality.csv",
-                "quality.svg", "wells.csv", "surface.vtu", "model.poly", "report.json"};
+  r["files"] = {"mesh.vtu",     "mesh.msh",    "mesh.node",  "mesh.ele",    "mesh.face",
+                "quality.csv",  "quality.svg", "wells.csv",  "surface.vtu", "model.poly",
+                "surfaces.svg", "section.svg", "index.html", "report.json"};
+  if (r.contains("simulation")) r["files"].insert(r["files"].end() - 2, "saturation.svg");
   return r;
 }
 
@@ -285,18 +289,44 @@ bool simulates(MeshCommand command, const Model& m) {
 }
 
 nlohmann::ordered_json simulate(const Model& m, const MeshStage& ms, OutputDir& out,
-                                nlohmann::ordered_json& timings) {
+                                nlohmann::ordered_json& timings, std::vector<double>& final_sw) {
   std::vector<std::vector<Index>> well_nodes = ms.run.well_nodes;
   for (auto& nodes : well_nodes) {  // snapped CGAL nodes can repeat
     std::sort(nodes.begin(), nodes.end());
     nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
   }
-  return simulate_stage(m, ms.run.mesh, well_nodes, out, timings);
+  return simulate_stage(m, ms.run.mesh, well_nodes, out, timings, &final_sw);
+}
+
+// The pictures of a meshed (and simulated) model, written into `out` and returned for the page.
+std::vector<PagePicture> mesh_pictures(OutputDir& out, const Model& m, const SurfaceStages& st,
+                                       const MeshStage& ms, const Assessment& a, const SectionPlane& section,
+                                       const std::vector<double>& final_sw, double time_s) {
+  const std::string title = m.name.empty() ? "model" : m.name;
+  std::vector<PagePicture> pics;
+  pics.push_back({"the model's surfaces, coloured by surface (paper figure 6); the section's outline dashed",
+                  "surfaces.svg", surfaces_svg(m, st.plc, section)});
+  const MeshSection cut = cut_mesh(ms.run.mesh, section, m.box);
+  pics.push_back(
+      {"a vertical section through the mesh, coloured by region, the worst tets marked (figures 7, 10)",
+       "section.svg",
+       section_svg(ms.run.mesh, cut, a.quality, fmt::format("{} ({})", title, label(ms.run.mesher)))});
+  if (!final_sw.empty())
+    pics.push_back({"the water saturation on that section at the last report time (figure 11)",
+                    "saturation.svg", saturation_svg(ms.run.mesh, cut, final_sw, time_s, title)});
+  for (const auto& p : pics) write_text_file(out.file(p.file), p.svg);
+  pics.push_back(
+      {"aspect ratio and dihedral angle histograms", "quality.svg", read_svg(out.file("quality.svg"))});
+  if (std::filesystem::exists(out.file("profile.svg")))
+    pics.push_back(
+        {"the saturation against Buckley-Leverett", "profile.svg", read_svg(out.file("profile.svg"))});
+  return pics;
 }
 
 }  // namespace
 
-int mesh(const std::string& path, const std::string& out_dir, Mesher mesher, MeshCommand command) {
+int mesh(const std::string& path, const std::string& out_dir, Mesher mesher, MeshCommand command,
+         const std::string& section_text) {
   return run_command(to_string(command), path, out_dir, [&] {
     const auto t_start = Clock::now();
     nlohmann::ordered_json timings;
@@ -307,6 +337,7 @@ int mesh(const std::string& path, const std::string& out_dir, Mesher mesher, Mes
     auto t0 = Clock::now();
     const Model m = read_model(path);
     print_model_warnings(m);
+    const SectionPlane section = parse_section(section_text, m);
     timings["parse_s"] = seconds_since(t0);
     const SurfaceStages st = surface_stages(m, timings);
     if (!st.check.ok()) return fail_plc_check(m, st, to_string(command), out_dir);
@@ -327,7 +358,12 @@ int mesh(const std::string& path, const std::string& out_dir, Mesher mesher, Mes
     timings["write_s"] = seconds_since(t_write);
     const double mesh_stages_s = seconds_since(t_start);  // everything up to here: the meshing path
     nlohmann::ordered_json sim;
-    if (simulates(command, m)) sim = simulate(m, ms, out, timings);
+    std::vector<double> final_sw;
+    if (simulates(command, m)) sim = simulate(m, ms, out, timings, final_sw);
+    const auto t_pictures = Clock::now();
+    const std::vector<PagePicture> pictures = mesh_pictures(
+        out, m, st, ms, a, section, final_sw, sim.is_null() ? 0.0 : sim["time_s"].get<double>());
+    timings["pictures_s"] = seconds_since(t_pictures);
     timings["total_s"] = seconds_since(t_start);
     // Our own meshing stages (parse, sampling, PLC, checks, wells, quality, writers) beside the mesher's
     // call.
@@ -338,10 +374,23 @@ int mesh(const std::string& path, const std::string& out_dir, Mesher mesher, Mes
 
     const nlohmann::ordered_json report =
         mesh_report(path, command, m, st, ms, a, before ? &*before : nullptr, std::move(sim), timings);
+    const std::string summary = captured_stdout([&] {
+      print_mesh_summary(path, out_dir, command, m, st, ms, a, before ? &*before : nullptr, report,
+                         mesh_stages_s);
+      std::cout << fmt::format("  pictures  {}/surfaces.svg, section.svg{}; the page {}/index.html\n",
+                               out_dir, final_sw.empty() ? "" : ", saturation.svg", out_dir);
+    });
+    // Every file written so far (a name staged as a stem, "mesh" of mesh.node/.ele/.face, is none).
+    std::vector<std::string> files;
+    for (const auto& n : out.names())
+      if (std::filesystem::is_regular_file(out.file(n))) files.push_back(n);
+    files.push_back("report.json");
+    std::sort(files.begin(), files.end());
+    files.erase(std::unique(files.begin(), files.end()), files.end());
+    write_text_file(out.file("index.html"), run_page(report, summary, pictures, files));
     write_text_file(out.file("report.json"), report.dump(2) + "\n");
     out.commit();
-    print_mesh_summary(path, out_dir, command, m, st, ms, a, before ? &*before : nullptr, report,
-                       mesh_stages_s);
+    std::cout << summary;
     return 0;
   });
 }

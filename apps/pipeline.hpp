@@ -4,7 +4,9 @@
 /// check) and how their results are reported.
 
 #include <chrono>
+#include <iostream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 #include <utility>
 
@@ -21,6 +23,22 @@ namespace sbrm::app {
 
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0);
+
+/// What `print` writes to stdout, as text: a command's summary, printed once its folder is committed
+/// and shown on its page (OUT/index.html).
+template <class F>
+std::string captured_stdout(F&& print) {
+  std::ostringstream s;
+  std::streambuf* old = std::cout.rdbuf(s.rdbuf());
+  try {
+    print();
+  } catch (...) {
+    std::cout.rdbuf(old);
+    throw;
+  }
+  std::cout.rdbuf(old);
+  return s.str();
+}
 
 /// Prints every diagnostic as "error: ..." and a closing line; returns 1.
 int report_invalid(const InvalidInput& e, const std::string& path, const char* command,

@@ -27,11 +27,6 @@ constexpr double kCentiPoise = 1e-3;          // Pa s
 
 namespace {
 
-struct BoundaryCounts {
-  size_t outlet_nodes = 0, inflow_nodes = 0;
-  double inflow_area = 0;
-};
-
 // The flow problem on the mesh: K and porosity per tet from the regions, the wells' and the outlet's
 // fixed pressures, the inflow through a surface, the fluids and the numerics.
 FlowProblem flow_problem(const Model& m, const TetMesh& tm, const std::vector<std::vector<Index>>& well_nodes,
@@ -207,11 +202,12 @@ void write_profile_svg(OutputDir& out, const Model& m, const TetMesh& tm, const 
 }
 
 // Buckley-Leverett: where the model is a 1D displacement from an inflow face to an outlet face (no
-// wells), the L1 error against the analytical solution along x, and profile.svg.
-void buckley_leverett(OutputDir& out, const Model& m, const TetMesh& tm, const DualMesh& dual,
-                      const FlowProblem& pb, const FlowResult& fr, nlohmann::ordered_json& j) {
+// wells), the analytical solution along x.
+bool is_buckley_leverett(const Model& m) {
+  return m.wells.empty() && !m.simulation.inflow_surface.empty() && !m.simulation.outlet_surface.empty();
+}
+BuckleyLeverett buckley_leverett_case(const Model& m, const FlowProblem& pb) {
   const SimulationOptions& so = m.simulation;
-  const size_t np = tm.points.size();
   BrooksCorey bc{so.swi, so.brooks_corey_lambda};
   BuckleyLeverettCase c;
   c.krw = [bc](double s) { return bc.krw(s); };
@@ -221,7 +217,13 @@ void buckley_leverett(OutputDir& out, const Model& m, const TetMesh& tm, const D
   c.s_initial = so.initial_sw;
   c.velocity = so.inflow_velocity;
   c.porosity = m.regions[0].porosity;
-  const BuckleyLeverett bl(c);
+  return BuckleyLeverett(c);
+}
+// The L1 error against it.
+void buckley_leverett(const Model& m, const TetMesh& tm, const DualMesh& dual, const FlowProblem& pb,
+                      const FlowResult& fr, nlohmann::ordered_json& j) {
+  const size_t np = tm.points.size();
+  const BuckleyLeverett bl = buckley_leverett_case(m, pb);
   const double area = (m.box.max.y - m.box.min.y) * (m.box.max.z - m.box.min.z);
   double l1 = 0;
   for (size_t i = 0; i < np; ++i)
@@ -231,30 +233,46 @@ void buckley_leverett(OutputDir& out, const Model& m, const TetMesh& tm, const D
   j["buckley_leverett"] = {{"front_saturation", bl.front_saturation()},
                            {"front_position_m", bl.front_position(fr.time)},
                            {"cross_section_m2", area}};
-  write_profile_svg(out, m, tm, fr, bl, l1);
 }
 
 }  // namespace
 
-nlohmann::ordered_json simulate_stage(const Model& m, const TetMesh& tm,
-                                      const std::vector<std::vector<Index>>& well_nodes, OutputDir& out,
-                                      nlohmann::ordered_json& timings) {
+SimulationRun prepare_simulation(const Model& m, const TetMesh& tm,
+                                 const std::vector<std::vector<Index>>& well_nodes,
+                                 nlohmann::ordered_json& timings) {
   const SimulationOptions& so = m.simulation;
   if (!(so.end_time_s > 0))
     throw InvalidInput(
         {{so.where.file.empty() ? SourceLocation{m.file, 0, 0} : so.where, "simulation options",
           "no simulated time: expected simulation.end_time in seconds"}});
-  auto t0 = Clock::now();
-  const DualMesh dual = build_dual_mesh(tm);
+  const auto t0 = Clock::now();
+  SimulationRun run;
+  run.dual = build_dual_mesh(tm);
   timings["dual_mesh_s"] = seconds_since(t0);
-  BoundaryCounts counts;
-  const FlowProblem pb = flow_problem(m, tm, well_nodes, dual, counts);
-  SnapshotWriter snapshots(out, tm, pb);
-  t0 = Clock::now();
-  const FlowResult fr = run_impes(tm, dual, pb, std::ref(snapshots));
+  run.problem = flow_problem(m, tm, well_nodes, run.dual, run.counts);
+  run.well_nodes = well_nodes;
+  return run;
+}
+
+void run_simulation(SimulationRun& run, const Model& m, const TetMesh& tm, nlohmann::ordered_json& timings,
+                    const std::function<void(const FlowSnapshot&)>& snapshot) {
+  const auto t0 = Clock::now();
+  run.result = run_impes(tm, run.dual, run.problem, snapshot);
+  const FlowResult& fr = run.result;
   timings["simulation_s"] = seconds_since(t0);
   timings["pressure_solves_s"] = fr.pressure_s;
   timings["transport_s"] = fr.transport_s;
+  run.report = flow_json(fr, tm, run.well_nodes, run.counts);
+  if (is_buckley_leverett(m)) buckley_leverett(m, tm, run.dual, run.problem, fr, run.report);
+}
+
+nlohmann::ordered_json simulate_stage(const Model& m, const TetMesh& tm,
+                                      const std::vector<std::vector<Index>>& well_nodes, OutputDir& out,
+                                      nlohmann::ordered_json& timings, std::vector<double>* final_sw) {
+  SimulationRun run = prepare_simulation(m, tm, well_nodes, timings);
+  SnapshotWriter snapshots(out, tm, run.problem);
+  run_simulation(run, m, tm, timings, std::ref(snapshots));
+  const FlowResult& fr = run.result;
   snapshots.write_pvd();
   // profile.csv: one row per node at the final time.
   {
@@ -262,13 +280,14 @@ nlohmann::ordered_json simulate_stage(const Model& m, const TetMesh& tm,
     fmt::format_to(std::back_inserter(b), "x_m,y_m,z_m,cv_volume_m3,sw\n");
     for (size_t i = 0; i < tm.points.size(); ++i)
       fmt::format_to(std::back_inserter(b), "{},{},{},{},{}\n", tm.points[i].x, tm.points[i].y,
-                     tm.points[i].z, dual.cv_volume[i], fr.sw[i]);
+                     tm.points[i].z, run.dual.cv_volume[i], fr.sw[i]);
     write_text_file(out.file("profile.csv"), fmt::to_string(b));
   }
-  nlohmann::ordered_json j = flow_json(fr, tm, well_nodes, counts);
-  if (m.wells.empty() && !so.inflow_surface.empty() && !so.outlet_surface.empty())
-    buckley_leverett(out, m, tm, dual, pb, fr, j);
-  return j;
+  if (is_buckley_leverett(m))
+    write_profile_svg(out, m, tm, fr, buckley_leverett_case(m, run.problem),
+                      run.report["l1_error_m"].get<double>());
+  if (final_sw) *final_sw = fr.sw;
+  return std::move(run.report);
 }
 
 }  // namespace sbrm::app

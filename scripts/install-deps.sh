@@ -19,6 +19,9 @@ pkgs=(
   libbenchmark-dev                       # test/bench (Google Benchmark)
   python3 python3-meshio python3-numpy python3-yaml  # independent readers in tests
   gmsh                                   # opens our .msh files in the tests
+  chromium                               # renders OUT/index.html headless in the page tests
+  pybind11-dev python3-dev python3-pytest  # the Python module (import sbrm) and its tests
+  python3-matplotlib                     # the example study's plots (examples/mesh_size_study.py)
 )
 missing=()
 for p in "${pkgs[@]}"; do

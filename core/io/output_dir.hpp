@@ -23,6 +23,8 @@ class OutputDir {
   /// staging folder. Returns the final paths.
   std::vector<std::filesystem::path> commit();
   const std::filesystem::path& dir() const { return dir_; }
+  /// The names staged so far, in their order.
+  const std::vector<std::string>& names() const { return names_; }
 
  private:
   std::filesystem::path dir_, staging_;

@@ -1,11 +1,11 @@
 # End-to-end tests of the sbrm program.
-find_program(SBRM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
-if(NOT SBRM_PYTHON)
-  find_program(SBRM_PYTHON python3 REQUIRED)
+find_program(SBRM_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT SBRM_PYTHON3)
+  find_program(SBRM_PYTHON3 python3 REQUIRED)
 endif()
-execute_process(COMMAND ${SBRM_PYTHON} -c "import meshio, numpy, yaml" RESULT_VARIABLE py_ok OUTPUT_QUIET ERROR_QUIET)
+execute_process(COMMAND ${SBRM_PYTHON3} -c "import meshio, numpy, yaml" RESULT_VARIABLE py_ok OUTPUT_QUIET ERROR_QUIET)
 if(NOT py_ok EQUAL 0)
-  message(FATAL_ERROR "${SBRM_PYTHON} cannot import meshio, numpy and yaml: install python3-meshio python3-numpy python3-yaml")
+  message(FATAL_ERROR "${SBRM_PYTHON3} cannot import meshio, numpy and yaml: install python3-meshio python3-numpy python3-yaml")
 endif()
 
 find_program(SBRM_TETGEN tetgen REQUIRED)
@@ -38,7 +38,7 @@ file(GLOB hostile_models CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/data/hostile/*.
 foreach(model IN LISTS hostile_models)
   get_filename_component(stem ${model} NAME_WE)
   add_test(NAME hostile.${stem}
-           COMMAND ${SBRM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/valid_model_test.py $<TARGET_FILE:sbrm> ${model}
+           COMMAND ${SBRM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/valid_model_test.py $<TARGET_FILE:sbrm> ${model}
                    ${CMAKE_CURRENT_BINARY_DIR}/hostile_${stem})
 endforeach()
 # A folder given as the model file is named as a folder (not "the file is empty").
@@ -62,12 +62,12 @@ foreach(model IN LISTS example_models)
 endforeach()
 
 add_test(NAME build.paper.meshio_readback
-         COMMAND ${SBRM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/build_readback_test.py $<TARGET_FILE:sbrm>
+         COMMAND ${SBRM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/build_readback_test.py $<TARGET_FILE:sbrm>
                  ${PROJECT_SOURCE_DIR}/data/paper/model.yaml ${CMAKE_CURRENT_BINARY_DIR}/readback_paper)
 foreach(case json failed_build_leaves_nothing failed_rerun_moves_results_aside rebuild_replaces_outputs check_report
              quality_roundtrip mesher_failure_is_reported)
   add_test(NAME cli.${case}
-           COMMAND ${SBRM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.py $<TARGET_FILE:sbrm>
+           COMMAND ${SBRM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.py $<TARGET_FILE:sbrm>
                    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_${case} ${case})
 endforeach()
 
@@ -75,7 +75,7 @@ endforeach()
 # known angle, and a near contact of two surfaces 20 micrometres apart (test/data/geometry/).
 foreach(case wedge_5 wedge_2 wedge_0_5 parallel mesh_below_bound)
   add_test(NAME geometry.${case}
-           COMMAND ${SBRM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/geometry_test.py $<TARGET_FILE:sbrm>
+           COMMAND ${SBRM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/geometry_test.py $<TARGET_FILE:sbrm>
                    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/geometry_${case} ${case})
 endforeach()
 # The bound on the paper's model and on the sweep variant of data/sweeps/regressions/, against an
@@ -98,13 +98,13 @@ foreach(model paper/model sweeps/regressions/paper_a20_v8_wrong_regions)
     set(bound_model ${WRONG_REGIONS_NO_LIMIT})
   endif()
   add_test(NAME geometry.bound.${name}
-           COMMAND ${SBRM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/geometry_test.py $<TARGET_FILE:sbrm>
+           COMMAND ${SBRM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/geometry_test.py $<TARGET_FILE:sbrm>
                    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/geometry_bound_${name} bound:${bound_model})
 endforeach()
 
 # Appendix A: distance coordinates against parametric coordinates on a stretched patch.
 add_test(NAME surface.curved_surface.aspect_ratio
-         COMMAND ${SBRM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/curved_surface_test.py $<TARGET_FILE:sbrm>
+         COMMAND ${SBRM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/curved_surface_test.py $<TARGET_FILE:sbrm>
                  ${PROJECT_SOURCE_DIR}/data/curved_surface/model.yaml stretched ${CMAKE_CURRENT_BINARY_DIR}/curved_surface)
 
 # sbrm mesh on the example models of the TetGen issue, read back by meshio, gmsh and tetgen.
@@ -112,7 +112,7 @@ find_program(SBRM_GMSH gmsh REQUIRED)
 foreach(model paper/model buckley_leverett/model buckley_leverett/model_fine examples/layered_box examples/crossing_pair)
   string(REPLACE "/" "." name ${model})
   add_test(NAME mesh.${name}.readback
-           COMMAND ${SBRM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/mesh_readback_test.py $<TARGET_FILE:sbrm>
+           COMMAND ${SBRM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/mesh_readback_test.py $<TARGET_FILE:sbrm>
                    ${PROJECT_SOURCE_DIR}/data/${model}.yaml ${CMAKE_CURRENT_BINARY_DIR}/mesh_${name})
 endforeach()
 set_tests_properties(mesh.buckley_leverett.model_fine.readback PROPERTIES LABELS slow)
@@ -133,7 +133,7 @@ if(SBRM_WITH_CGAL_MESH3)
       set(scale 3)
     endif()
     add_test(NAME cgal.${mode}.${name}
-             COMMAND ${SBRM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cgal_test.py $<TARGET_FILE:sbrm>
+             COMMAND ${SBRM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/cgal_test.py $<TARGET_FILE:sbrm>
                      ${PROJECT_SOURCE_DIR}/data/${model}.yaml ${CMAKE_CURRENT_BINARY_DIR}/cgal_${mode}_${name} ${mode} ${tol}
                      ${scale})
   endforeach()
@@ -142,10 +142,10 @@ endif()
 # Buckley-Leverett validation (paper figure 13): L1 error at most 1.0 m on the ~1 m mesh and at most
 # 0.6 m on the ~0.5 m mesh, and smaller on the finer one.
 add_test(NAME simulate.buckley_leverett.coarse
-         COMMAND ${SBRM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/simulate_bl_test.py $<TARGET_FILE:sbrm>
+         COMMAND ${SBRM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/simulate_bl_test.py $<TARGET_FILE:sbrm>
                  ${PROJECT_SOURCE_DIR}/data/buckley_leverett/model.yaml ${CMAKE_CURRENT_BINARY_DIR}/bl_coarse 1.0)
 add_test(NAME simulate.buckley_leverett.fine
-         COMMAND ${SBRM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/simulate_bl_test.py $<TARGET_FILE:sbrm>
+         COMMAND ${SBRM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/simulate_bl_test.py $<TARGET_FILE:sbrm>
                  ${PROJECT_SOURCE_DIR}/data/buckley_leverett/model_fine.yaml ${CMAKE_CURRENT_BINARY_DIR}/bl_fine 0.6
                  ${CMAKE_CURRENT_BINARY_DIR}/bl_coarse/out/report.json)
 set_tests_properties(simulate.buckley_leverett.fine PROPERTIES DEPENDS simulate.buckley_leverett.coarse)
@@ -164,7 +164,7 @@ if(NOT SBRM_SANITIZE)
 endif()
 foreach(case IN LISTS batch_cases)
   add_test(NAME batch.${case}
-           COMMAND ${SBRM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/batch_test.py $<TARGET_FILE:sbrm>
+           COMMAND ${SBRM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/batch_test.py $<TARGET_FILE:sbrm>
                    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/batch_${case} ${case})
   set_tests_properties(batch.${case} PROPERTIES TIMEOUT 300 LABELS batch)
 endforeach()
@@ -179,7 +179,7 @@ gtest_discover_tests(sbrm_batch_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS bat
 option(SBRM_TEST_SLURM "Register the Slurm test (starts a local cluster; needs root)" OFF)
 if(SBRM_TEST_SLURM)
   add_test(NAME batch.slurm
-           COMMAND ${SBRM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.py $<TARGET_FILE:sbrm> ${PROJECT_SOURCE_DIR}
+           COMMAND ${SBRM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.py $<TARGET_FILE:sbrm> ${PROJECT_SOURCE_DIR}
                    ${CMAKE_CURRENT_BINARY_DIR}/batch_slurm)
   set_tests_properties(batch.slurm PROPERTIES TIMEOUT 1200 LABELS slurm)
 endif()
@@ -195,3 +195,30 @@ add_test(NAME mesh.no_warning_on_the_paper_model
          COMMAND ${CMAKE_COMMAND} -DEXIT=0 "-DMATCH=conformity ok" "-DNOMATCH=does not reproduce"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_output.cmake -- $<TARGET_FILE:sbrm> mesh
                  ${PROJECT_SOURCE_DIR}/data/paper/model.yaml -o ${CMAKE_CURRENT_BINARY_DIR}/warn_paper)
+
+# The pages (OUT/index.html) and pictures, opened as a person would: headless Chromium (Debian's
+# chromium) renders each to a PNG that must not be blank and show the pictures, with no error logged
+# (page_test.py; `selfcheck` proves the error capture and the blank check can fail).
+find_program(SBRM_CHROMIUM NAMES chromium chromium-browser)
+if(SBRM_CHROMIUM)
+  set(page_test ${SBRM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/page_test.py $<TARGET_FILE:sbrm> ${SBRM_CHROMIUM})
+  add_test(NAME pages.selfcheck COMMAND ${page_test} ${CMAKE_CURRENT_BINARY_DIR}/pages_selfcheck selfcheck)
+  add_test(NAME pages.build_paper COMMAND ${page_test} ${CMAKE_CURRENT_BINARY_DIR}/pages_build build
+                                          ${PROJECT_SOURCE_DIR}/data/paper/model.yaml)
+  add_test(NAME pages.mesh_paper COMMAND ${page_test} ${CMAKE_CURRENT_BINARY_DIR}/pages_mesh mesh
+                                         ${PROJECT_SOURCE_DIR}/data/paper/model.yaml)
+  add_test(NAME pages.run_layered_box COMMAND ${page_test} ${CMAKE_CURRENT_BINARY_DIR}/pages_run run
+                                              ${PROJECT_SOURCE_DIR}/data/examples/layered_box.yaml)
+  add_test(NAME pages.batch COMMAND ${page_test} ${CMAKE_CURRENT_BINARY_DIR}/pages_batch batch)
+  if(SBRM_WITH_CGAL_MESH3)
+    add_test(NAME pages.compare_layered_box COMMAND ${page_test} ${CMAKE_CURRENT_BINARY_DIR}/pages_compare compare
+                                                    ${PROJECT_SOURCE_DIR}/data/examples/layered_box.yaml)
+    set_tests_properties(pages.compare_layered_box PROPERTIES LABELS pages TIMEOUT 600)
+  endif()
+  set_tests_properties(pages.selfcheck pages.build_paper pages.mesh_paper pages.run_layered_box pages.batch
+                       PROPERTIES LABELS pages TIMEOUT 600)
+else()
+  # Not skipped in silence: scripts/install-deps.sh installs chromium.
+  add_test(NAME pages.chromium_missing COMMAND ${CMAKE_COMMAND} -E false)
+  message(WARNING "chromium not found (Debian: chromium): the page tests fail until it is installed")
+endif()
