@@ -55,3 +55,12 @@ add_test(NAME fuzz_regression.model_parser
                  ${PROJECT_SOURCE_DIR}/data)
 add_test(NAME fuzz_regression.plc_check
          COMMAND sbrm_fuzz_replay_plc_check ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions/plc_check)
+
+# The Python module's tests (pytest, Debian's python3-pytest), against the build tree's package.
+if(SBRM_PYTHON AND SBRM_BUILD_APPS)
+  add_test(NAME python.pytest
+           COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python.pytest PROPERTIES
+                       ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;SBRM_EXE=$<TARGET_FILE:sbrm>"
+                       LABELS python TIMEOUT 900)
+endif()
