@@ -64,3 +64,11 @@ if(SBRM_PYTHON AND SBRM_BUILD_APPS)
                        ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;SBRM_EXE=$<TARGET_FILE:sbrm>"
                        LABELS python TIMEOUT 900)
 endif()
+# The example study (examples/mesh_size_study.py): runs in under two minutes, its figures equal sbrm mesh's.
+if(SBRM_PYTHON AND SBRM_BUILD_APPS)
+  add_test(NAME examples.mesh_size_study
+           COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/check_example_study.py $<TARGET_FILE:sbrm>
+                   ${CMAKE_CURRENT_BINARY_DIR}/example_study)
+  set_tests_properties(examples.mesh_size_study PROPERTIES ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python"
+                       LABELS python TIMEOUT 300)
+endif()
