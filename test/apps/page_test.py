@@ -324,6 +324,16 @@ def main():
         for key in ("water_injected_m3", "water_produced_m3", "mass_balance_rel"):
             if key not in page:
                 fail(f"the page has no {key}")
+        # The section option: a plane of constant x goes where it is told; a malformed one is an
+        # input error (exit 1) that names the option.
+        other = WORK / "out_x"
+        sbrm("mesh", model, "-o", other, "--section", "x=50")
+        x0, y0, x1, y1 = check_section(other)
+        if (x0, x1) != (50, 50) or (y0, y1) != tuple(report_box(other)["y"]):
+            fail(f"--section x=50 gave the line ({x0}, {y0}) to ({x1}, {y1})")
+        p = sbrm("mesh", model, "-o", WORK / "out_bad", "--section", "1,2,3", expect=1)
+        if "--section" not in p.stderr:
+            fail(f"a malformed --section is not named: {p.stderr}")
     elif MODE == "compare":
         out = WORK / "out"
         sbrm("compare", MODEL, "-o", out)
@@ -372,6 +382,12 @@ sweep:
     else:
         fail(f"unknown mode {MODE}")
     print("ok")
+
+
+def report_box(folder):
+    model = json.loads((folder / "report.json").read_text())["model"]["file"]
+    import yaml
+    return yaml.safe_load(open(model))["box"]
 
 
 def text_of(parser):
