@@ -7,6 +7,7 @@ usage: check_example_study.py SBRM WORKDIR   (PYTHONPATH: the build tree's pytho
 import csv
 import json
 import os
+import resource
 import shutil
 import subprocess
 import sys
@@ -34,9 +35,13 @@ wall = time.time() - t0
 print(p.stdout)
 if p.returncode != 0:
     fail(f"the study failed ({p.returncode}):\n{p.stderr}")
-print(f"wall time {wall:.1f} s")
-if wall > 120:
-    fail(f"the study took {wall:.0f} s, more than two minutes")
+ru = resource.getrusage(resource.RUSAGE_CHILDREN)
+cpu = ru.ru_utime + ru.ru_stime  # the study and its mesher processes
+print(f"wall time {wall:.1f} s, CPU time {cpu:.1f} s")
+# Two minutes of work: the CPU time decides, since the wall time on a shared machine (ctest -j, other
+# users) says more about the machine than about the study (52 s wall alone, 150 s under a full ctest -j2).
+if cpu > 120:
+    fail(f"the study took {cpu:.0f} s of CPU, more than two minutes")
 
 rows = list(csv.DictReader(open(WORK / "study/mesh_size_study.csv")))
 series = {}
