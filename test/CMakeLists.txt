@@ -61,3 +61,20 @@ add_test(NAME fuzz_regression.plc_check
 # The PLC check against the fuzz target's brute-force exact oracle on 1,000 random inputs (fixed
 # seeds): every broad phase and quick exact test of the check must agree with it on each.
 add_test(NAME fuzz_random.plc_check COMMAND sbrm_fuzz_replay_plc_check --random 1000 17)
+
+# The Python module's tests (pytest, Debian's python3-pytest), against the build tree's package.
+if(SBRM_PYTHON AND SBRM_BUILD_APPS)
+  add_test(NAME python.pytest
+           COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python.pytest PROPERTIES
+                       ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;SBRM_EXE=$<TARGET_FILE:sbrm>"
+                       LABELS python TIMEOUT 900)
+endif()
+# The example study (examples/mesh_size_study.py): runs in under two minutes, its figures equal sbrm mesh's.
+if(SBRM_PYTHON AND SBRM_BUILD_APPS)
+  add_test(NAME examples.mesh_size_study
+           COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/check_example_study.py $<TARGET_FILE:sbrm>
+                   ${CMAKE_CURRENT_BINARY_DIR}/example_study)
+  set_tests_properties(examples.mesh_size_study PROPERTIES ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python"
+                       LABELS python TIMEOUT 300)
+endif()
