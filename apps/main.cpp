@@ -26,7 +26,7 @@ struct Cli {
   CLI::App app{"sbrm " SBRM_VERSION
                ": surface-based reservoir models from NURBS curves, Coons patches and tetrahedral meshes"};
   std::string model, out, patch, mesher = "tetgen", mesh_file, bound_model, section,
-      formats = sbrm::app::kDefaultMeshFormats;
+                                 formats = sbrm::app::kDefaultMeshFormats;
   bool quiet = false;
   std::vector<int> grid;
   CLI::App *check = nullptr, *build = nullptr, *surface = nullptr, *mesh = nullptr, *compare = nullptr,

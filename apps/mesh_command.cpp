@@ -460,8 +460,8 @@ int mesh(const std::string& path, const std::string& out_dir, Mesher mesher, Mes
     timings["outside_" + key + "_s"] = outside;
     timings["outside_over_" + key] = ms.run.seconds > 0 ? outside / ms.run.seconds : 0.0;
 
-    const nlohmann::ordered_json report =
-        mesh_report(path, command, m, st, ms, a, before ? &*before : nullptr, std::move(sim), timings, formats);
+    const nlohmann::ordered_json report = mesh_report(
+        path, command, m, st, ms, a, before ? &*before : nullptr, std::move(sim), timings, formats);
     const std::string summary = captured_stdout([&] {
       print_mesh_summary(path, out_dir, command, m, st, ms, a, before ? &*before : nullptr, report,
                          mesh_stages_s, formats);
