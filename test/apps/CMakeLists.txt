@@ -119,11 +119,11 @@ set_tests_properties(mesh.buckley_leverett.model_fine.readback PROPERTIES LABELS
 # The files on request (sbrm mesh --formats): ASCII VTU and MSH, TetGen's; and the binary ones with
 # TetGen's beside them on the paper's model.
 add_test(NAME mesh.examples.layered_box.readback_ascii_tetgen
-         COMMAND ${SBRM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/mesh_readback_test.py $<TARGET_FILE:sbrm>
+         COMMAND ${SBRM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/mesh_readback_test.py $<TARGET_FILE:sbrm>
                  ${PROJECT_SOURCE_DIR}/data/examples/layered_box.yaml ${CMAKE_CURRENT_BINARY_DIR}/mesh_layered_ascii
                  vtu-ascii,msh-ascii,tetgen)
 add_test(NAME mesh.paper.model.readback_tetgen
-         COMMAND ${SBRM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/mesh_readback_test.py $<TARGET_FILE:sbrm>
+         COMMAND ${SBRM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/mesh_readback_test.py $<TARGET_FILE:sbrm>
                  ${PROJECT_SOURCE_DIR}/data/paper/model.yaml ${CMAKE_CURRENT_BINARY_DIR}/mesh_paper_tetgen
                  vtu,msh,tetgen)
 
