@@ -46,27 +46,6 @@ Rgb viridis(double t) {
           a[i].b + f * (a[i + 1].b - a[i].b)};
 }
 
-std::string escape(std::string_view s) {
-  std::string out;
-  for (char c : s) switch (c) {
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '&':
-        out += "&amp;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  return out;
-}
-
 std::string svg_open(double w, double h) {
   return fmt::format(
       "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{:.0f}\" height=\"{:.0f}\" viewBox=\"0 0 {:.0f} "
@@ -159,6 +138,27 @@ std::string section_caption(const MeshSection& s, const Plot2d& plot) {
 }
 
 }  // namespace
+
+std::string escape(std::string_view s) {
+  std::string out;
+  for (char c : s) switch (c) {
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '&':
+        out += "&amp;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
+    }
+  return out;
+}
 
 SectionPlane clip_to_box(SectionPlane p, const BBox3& box) {
   const double dx = p.x1 - p.x0, dy = p.y1 - p.y0;

@@ -26,6 +26,9 @@ struct SectionPlane {
 /// The default section: the vertical plane through the tops of the first injector and the first
 /// producer (else the first two wells; one well: along x through it; no well: along x through the
 /// box centre), extended to the box sides.
+/// Text for XML and HTML: <, >, & and " as entities (the pictures and the pages).
+std::string escape(std::string_view text);
+
 SectionPlane default_section(const Model& m);
 /// `text` is "X0,Y0,X1,Y1" (two points in plan, metres), "x=X" or "y=Y" (a plane of constant x or
 /// y); "" gives default_section. Throws InvalidInput on anything else, or on a line that misses the box.

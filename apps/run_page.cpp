@@ -10,6 +10,8 @@
 #include <set>
 #include <sstream>
 
+#include "apps/pictures.hpp"
+
 namespace sbrm::app {
 
 namespace fs = std::filesystem;
@@ -17,43 +19,22 @@ using json = nlohmann::ordered_json;
 
 namespace {
 
-std::string esc(std::string_view s) {
-  std::string out;
-  for (char c : s) switch (c) {
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '&':
-        out += "&amp;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  return out;
-}
-
 // A JSON value as table-cell text: numbers to 6 significant digits, short arrays joined.
 std::string cell(const json& v) {
   if (v.is_null()) return "";
-  if (v.is_string()) return esc(v.get<std::string>());
+  if (v.is_string()) return escape(v.get<std::string>());
   if (v.is_boolean()) return v.get<bool>() ? "yes" : "no";
   if (v.is_number_integer() || v.is_number_unsigned()) return v.dump();
   if (v.is_number()) return fmt::format("{:.6g}", v.get<double>());
   if (v.is_array()) {
     std::string s;
     for (const auto& x : v) {
-      if (x.is_structured()) return esc(v.dump());
+      if (x.is_structured()) return escape(v.dump());
       s += (s.empty() ? "" : ", ") + cell(x);
     }
     return s;
   }
-  return esc(v.dump());
+  return escape(v.dump());
 }
 
 // Key/value rows of an object's scalar (and short-array) members, nested objects flattened with
@@ -65,9 +46,9 @@ void kv_rows(const json& o, const std::string& prefix, std::string& out, const s
     if (v.is_object())
       kv_rows(v, key, out, {"histogram"});
     else if (v.is_array() && !v.empty() && v.front().is_structured())
-      out += fmt::format("<tr><th>{}</th><td>{} entries (report.json)</td></tr>\n", esc(key), v.size());
+      out += fmt::format("<tr><th>{}</th><td>{} entries (report.json)</td></tr>\n", escape(key), v.size());
     else
-      out += fmt::format("<tr><th>{}</th><td>{}</td></tr>\n", esc(key), cell(v));
+      out += fmt::format("<tr><th>{}</th><td>{}</td></tr>\n", escape(key), cell(v));
   }
 }
 std::string kv_table(const json& o, const std::set<std::string>& skip = {}) {
@@ -95,7 +76,7 @@ std::string records_table(const json& a, size_t max_rows = 200) {
   for (const auto& r : a)
     if (r.is_object()) add_cols(r);
   std::string s = "<table class=\"rec\">\n<tr>";
-  for (const auto& c : cols) s += "<th>" + esc(c) + "</th>";
+  for (const auto& c : cols) s += "<th>" + escape(c) + "</th>";
   s += "</tr>\n";
   size_t n = 0;
   for (const auto& r : a) {
@@ -137,7 +118,7 @@ std::string head(const std::string& title) {
   return fmt::format(
       "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta "
       "charset=\"utf-8\">\n<title>{}</title>\n{}</head>\n<body>\n",
-      esc(title), kStyle);
+      escape(title), kStyle);
 }
 
 std::string figures(const std::vector<PagePicture>& pictures) {
@@ -148,20 +129,20 @@ std::string figures(const std::vector<PagePicture>& pictures) {
     std::string svg = p.svg;
     if (svg.rfind("<?xml", 0) == 0) svg.erase(0, svg.find("?>") + 2);
     s += fmt::format("<figure>\n{}\n<figcaption>{} (<a href=\"{}\">{}</a>)</figcaption>\n</figure>\n", svg,
-                     esc(p.caption), esc(p.file), esc(p.file));
+                     escape(p.caption), escape(p.file), escape(p.file));
   }
   return s;
 }
 
 std::string file_list(const std::vector<std::string>& files) {
   std::string s = "<h2>Files</h2>\n<ul class=\"files\">\n";
-  for (const auto& f : files) s += fmt::format("<li><a href=\"{}\">{}</a></li>\n", esc(f), esc(f));
+  for (const auto& f : files) s += fmt::format("<li><a href=\"{}\">{}</a></li>\n", escape(f), escape(f));
   return s + "</ul>\n";
 }
 
 std::string json_details(const json& j, const std::string& name) {
-  return fmt::format("<details><summary>{} in full</summary>\n<pre>{}</pre>\n</details>\n", esc(name),
-                     esc(j.dump(2)));
+  return fmt::format("<details><summary>{} in full</summary>\n<pre>{}</pre>\n</details>\n", escape(name),
+                     escape(j.dump(2)));
 }
 
 // The region table: tets, mesh volume, exact PLC volume and their relative difference.
@@ -186,10 +167,10 @@ std::string run_page(const json& r, const std::string& summary, const std::vecto
   const std::string name = r.contains("model") ? r["model"].value("name", std::string()) : "";
   const std::string file = r.contains("model") ? r["model"].value("file", std::string()) : "";
   std::string s = head(fmt::format("sbrm {}: {}", command, name));
-  s += fmt::format("<h1>sbrm {}: {}</h1>\n<p>model file <code>{}</code>; sbrm {}; {}</p>\n", esc(command),
-                   esc(name), esc(file), esc(r.value("sbrm_version", std::string())),
+  s += fmt::format("<h1>sbrm {}: {}</h1>\n<p>model file <code>{}</code>; sbrm {}; {}</p>\n", escape(command),
+                   escape(name), escape(file), escape(r.value("sbrm_version", std::string())),
                    r.value("ok", false) ? "<b class=\"ok\">ok</b>" : "<b class=\"bad\">failed</b>");
-  s += "<h2>Summary</h2>\n<pre class=\"summary\">" + esc(summary) + "</pre>\n";
+  s += "<h2>Summary</h2>\n<pre class=\"summary\">" + escape(summary) + "</pre>\n";
   s += "<h2>Pictures</h2>\n" + figures(pictures);
   if (r.contains("mesh")) s += regions_table(r["mesh"]);
   if (r.contains("mesh")) s += "<h2>Mesh</h2>\n" + kv_table(r["mesh"], {"regions", "wells"});
@@ -230,8 +211,8 @@ std::string compare_page(const json& c, const std::string& summary, const std::v
                          const std::vector<std::string>& files) {
   const std::string name = c.contains("model") ? c["model"].value("name", std::string()) : "";
   std::string s = head("sbrm compare: " + name);
-  s += fmt::format("<h1>sbrm compare: {}</h1>\n", esc(name));
-  s += "<h2>Summary</h2>\n<pre class=\"summary\">" + esc(summary) + "</pre>\n";
+  s += fmt::format("<h1>sbrm compare: {}</h1>\n", escape(name));
+  s += "<h2>Summary</h2>\n<pre class=\"summary\">" + escape(summary) + "</pre>\n";
   // The meshers side by side: one column each, the same rows (every figure of each mesher's entry).
   std::vector<std::string> keys;
   for (const char* k : {"tetgen", "tetgen_improved", "cgal"})
@@ -255,7 +236,7 @@ std::string compare_page(const json& c, const std::string& summary, const std::v
       }
     }
   s += "<h2>The meshers side by side</h2>\n<table class=\"rec\">\n<tr><th></th>";
-  for (const auto& k : keys) s += "<th>" + esc(k) + "</th>";
+  for (const auto& k : keys) s += "<th>" + escape(k) + "</th>";
   s += "</tr>\n";
   for (const auto& key : order) {
     s += "<tr><th>" + key + "</th>";
@@ -265,7 +246,7 @@ std::string compare_page(const json& c, const std::string& summary, const std::v
   s += "</table>\n";
   for (const auto& k : keys) {
     const json& m = c[k];
-    s += "<h3>" + esc(k) + ": regions and surface fidelity</h3>\n";
+    s += "<h3>" + escape(k) + ": regions and surface fidelity</h3>\n";
     if (m.contains("mesh") && m["mesh"].contains("regions")) s += records_table(m["mesh"]["regions"]);
     if (m.contains("surface_fidelity") && m["surface_fidelity"].contains("surfaces"))
       s += records_table(m["surface_fidelity"]["surfaces"]);
@@ -279,7 +260,7 @@ std::string compare_page(const json& c, const std::string& summary, const std::v
 std::string batch_page(const json& sm, const fs::path& out) {
   std::string s = head("sbrm batch: " + sm.value("name", std::string()));
   s += fmt::format("<h1>sbrm batch: {}</h1>\n<p>manifest <code>{}</code>: {} rows, {} distinct runs</p>\n",
-                   esc(sm.value("name", std::string())), esc(sm.value("manifest", std::string())),
+                   escape(sm.value("name", std::string())), escape(sm.value("manifest", std::string())),
                    sm.value("rows", 0), sm.value("distinct_runs", 0));
   s += "<h2>Status counts</h2>\n" + kv_table(sm["counts"]);
   if (sm.contains("sweep")) {
@@ -292,9 +273,9 @@ std::string batch_page(const json& sm, const fs::path& out) {
         counts += fmt::format("{}{} {}", counts.empty() ? "" : ", ", k, v.dump());
       for (const auto& r : a["reasons"])
         reasons += fmt::format("{}{} &times;{}", reasons.empty() ? "" : "; ",
-                               esc(r["reason"].get<std::string>()), r["runs"].dump());
+                               escape(r["reason"].get<std::string>()), r["runs"].dump());
       s += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
-                       cell(a["amplitude_m"]), cell(a["runs"]), cell(a["failed"]), esc(counts), reasons);
+                       cell(a["amplitude_m"]), cell(a["runs"]), cell(a["failed"]), escape(counts), reasons);
     }
     s += "</table>\n";
   }
@@ -323,16 +304,16 @@ std::string batch_page(const json& sm, const fs::path& out) {
           pages.push_back(e.path().filename().string());
       std::sort(pages.begin(), pages.end());
       for (const auto& p : pages)
-        link += fmt::format("<a href=\"runs/{}/{}/index.html\">{}</a> ", esc(id), esc(p), esc(p));
+        link += fmt::format("<a href=\"runs/{}/{}/index.html\">{}</a> ", escape(id), escape(p), escape(p));
       if (link.empty() && fs::exists(dir / "result.json"))
-        link = fmt::format("<a href=\"runs/{}/result.json\">result.json</a>", esc(id));
+        link = fmt::format("<a href=\"runs/{}/result.json\">result.json</a>", escape(id));
     }
     const std::string status = r.value("status", std::string());
     s += fmt::format(
         "<tr><td>{}</td><td>{}</td><td "
         "class=\"{}\">{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></"
         "tr>\n",
-        cell(r["index"]), cell(r["label"]), status == "ok" ? "ok" : "bad", esc(status), cell(r["code"]),
+        cell(r["index"]), cell(r["label"]), status == "ok" ? "ok" : "bad", escape(status), cell(r["code"]),
         cell(r.value("tets", json())), cell(r.value("aspect_ratio_max", json())),
         cell(r.value("fraction_aspect_above_6", json())), cell(r.value("dihedral_min_deg", json())),
         cell(r["message"]), link);
