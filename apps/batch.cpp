@@ -122,7 +122,14 @@ json figures_of(const fs::path& run, const RunSpec& r) {
       f["nodes"] = sim["mesh"]["nodes"];
       f["tets"] = sim["mesh"]["tets"];
     }
-    if (sim.contains("simulation")) f["mass_balance_rel"] = sim["simulation"]["mass_balance_rel"];
+    if (sim.contains("simulation")) {
+      const auto& ss = sim["simulation"];
+      f["mass_balance_rel"] = ss["mass_balance_rel"];
+      if (ss.contains("production")) {
+        f["field_cum_oil_sm3"] = ss["production"].value("field_cum_oil_sm3", nlohmann::json(nullptr));
+        f["water_breakthrough_time_s"] = ss["production"]["water_breakthrough_time_s"];
+      }
+    }
   }
   return f;
 }

@@ -44,6 +44,8 @@ const char* const kColumns[] = {"index",
                                 "radius_edge_max",
                                 "volume_rel_error",
                                 "mass_balance_rel",
+                                "field_cum_oil_sm3",
+                                "water_breakthrough_time_s",
                                 "check_s",
                                 "mesh_s",
                                 "tetgen_s",
@@ -128,7 +130,7 @@ json summary_rows(const Manifest& m, const fs::path& out) {
       const json& f = res.contains("figures") ? res["figures"] : json::object();
       for (const char* k : {"plc_triangles", "nodes", "tets", "aspect_ratio_max", "fraction_aspect_above_6",
                             "dihedral_min_deg", "dihedral_max_deg", "radius_edge_max", "volume_rel_error",
-                            "mass_balance_rel"})
+                            "mass_balance_rel", "field_cum_oil_sm3", "water_breakthrough_time_s"})
         row[k] = f.contains(k) ? f[k] : json(nullptr);
       const json& t = res.contains("times") ? res["times"] : json::object();
       for (const char* k : kTimingColumns) row[k] = t.contains(k) ? t[k] : json(nullptr);

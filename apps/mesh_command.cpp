@@ -301,6 +301,17 @@ void print_mesh_summary(const std::string& path, const std::string& out_dir, Mes
         sim["steps"].get<size_t>(), sim["time_s"].get<double>(), sim["pressure_solves"].get<size_t>(),
         sim["mass_balance_rel"].get<double>(), sim["sw_min"].get<double>(), sim["sw_max"].get<double>(),
         report["dual"]["wrong_sign_edges"].get<size_t>(), report["dual"]["edges"].get<size_t>());
+    if (sim.contains("production") && sim["production"].contains("field_cum_oil_sm3")) {
+      const auto& pr = sim["production"];
+      const auto& bt = pr["water_breakthrough_time_days"];
+      std::cout << fmt::format(
+          "  produced  oil {:.6g} sm3, water {:.6g} sm3, injected {:.6g} sm3; water cut {:.3f} at the end; "
+          "water breakthrough {}; {} well control switches\n",
+          pr["field_cum_oil_sm3"].get<double>(), pr["field_cum_water_sm3"].get<double>(),
+          pr["field_cum_water_injected_sm3"].get<double>(), pr["field_water_cut"].get<double>(),
+          bt.is_null() ? std::string("none") : fmt::format("at {:.4g} days", bt.get<double>()),
+          sim["well_events"].size());
+    }
     if (sim.contains("l1_error_m"))
       std::cout << fmt::format("  Buckley-Leverett L1 error {:.4g} m (front at {:.4g} m)\n",
                                sim["l1_error_m"].get<double>(),
@@ -376,9 +387,16 @@ bool simulates(MeshCommand command, const Model& m) {
 nlohmann::ordered_json simulate(const Model& m, const MeshStage& ms, OutputDir& out,
                                 nlohmann::ordered_json& timings, std::vector<double>& final_sw, bool quiet) {
   std::vector<std::vector<Index>> well_nodes = ms.run.well_nodes;
-  for (auto& nodes : well_nodes) {  // snapped CGAL nodes can repeat
-    std::sort(nodes.begin(), nodes.end());
-    nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
+  for (auto& nodes : well_nodes) {  // snapped CGAL nodes can repeat: the first of each kept, in well order
+    std::vector<Index> seen = nodes, kept;
+    std::sort(seen.begin(), seen.end());
+    std::vector<char> used(seen.size(), 0);
+    for (Index n : nodes) {
+      const size_t k = static_cast<size_t>(std::lower_bound(seen.begin(), seen.end(), n) - seen.begin());
+      if (!used[k]) kept.push_back(n);
+      used[k] = 1;
+    }
+    nodes = std::move(kept);
   }
   return simulate_stage(m, ms.run.mesh, well_nodes, out, timings, &final_sw, quiet);
 }

@@ -51,7 +51,9 @@ nlohmann::ordered_json mesh_json(const MesherRun& run, const Assessment& a, cons
     jw.push_back({{"id", w},
                   {"name", m.wells[w].name},
                   {"type", m.wells[w].kind == WellKind::Injector ? "injector" : "producer"},
+                  {"model", m.wells[w].model == WellModelKind::Dirichlet ? "dirichlet" : "peaceman"},
                   {"pressure_bar", m.wells[w].pressure_bar},
+                  {"rate_m3_per_day", m.wells[w].rate_m3_day},
                   {"nodes", run.well_nodes[w].size()},
                   {"max_node_spacing_m", gap},
                   {"spacing_m", m.well_spacing()}});

@@ -14,6 +14,7 @@
 #include <functional>
 #include <limits>
 
+#include "apps/pictures.hpp"
 #include "core/error.hpp"
 #include "core/io/vtu_writer.hpp"
 #include "solver/buckley_leverett.hpp"
@@ -44,8 +45,48 @@ FlowProblem flow_problem(const Model& m, const TetMesh& tm, const std::vector<st
   }
   pb.dirichlet.assign(np, std::numeric_limits<double>::quiet_NaN());
   pb.inflow.assign(np, 0.0);
-  for (size_t w = 0; w < well_nodes.size(); ++w)
-    for (Index n : well_nodes[w]) pb.dirichlet[n] = m.wells[w].pressure_bar * kBar;
+  for (size_t w = 0; w < well_nodes.size(); ++w) {
+    const WellDef& wd = m.wells[w];
+    FlowWell fw;
+    fw.name = wd.name;
+    fw.injector = wd.kind == WellKind::Injector;
+    fw.model = wd.model == WellModelKind::Dirichlet ? WellModel::Dirichlet : WellModel::Peaceman;
+    fw.nodes = well_nodes[w];
+    fw.pressure = wd.pressure_bar * kBar;  // NaN stays NaN
+    fw.rate = wd.rate_m3_day / 86400.0;
+    fw.surface_rate = wd.surface_rate;
+    fw.radius = wd.radius_m;
+    fw.skin = wd.skin;
+    if (fw.model == WellModel::Dirichlet)
+      for (Index n : well_nodes[w]) pb.dirichlet[n] = fw.pressure;
+    pb.wells.push_back(std::move(fw));
+  }
+  // Initial saturation per node where a region sets its own: the pore-volume-weighted mean of the
+  // regions around the node (the water in place is that of the regions).
+  if (std::any_of(m.regions.begin(), m.regions.end(), [](const RegionDef& r) { return r.initial_sw; })) {
+    std::vector<double> water(np, 0.0), pore(np, 0.0);
+    for (size_t t = 0; t < tm.tets.size(); ++t) {
+      const auto& v = tm.tets[t];
+      const RegionDef& r = m.regions[tm.tet_region[t]];
+      const double pv =
+          0.25 * r.porosity *
+          std::abs(tet_volume(tm.points[v[0]], tm.points[v[1]], tm.points[v[2]], tm.points[v[3]]));
+      for (Index k : v) {
+        pore[k] += pv;
+        water[k] += pv * r.initial_sw.value_or(so.initial_sw);
+      }
+    }
+    pb.initial_sw_node.resize(np);
+    for (size_t i = 0; i < np; ++i) pb.initial_sw_node[i] = pore[i] > 0 ? water[i] / pore[i] : so.initial_sw;
+  }
+  pb.b_w = so.fvf_water;
+  pb.b_o = so.fvf_oil;
+  pb.gravity = so.gravity;
+  pb.rho_w = so.density_water;
+  pb.rho_o = so.density_oil;
+  pb.pc_entry = so.capillary_entry_bar * kBar;
+  pb.pc_max = so.capillary_max_bar * kBar;
+  pb.breakthrough_water_cut = so.breakthrough_water_cut;
   // The model reader checked the names against the patches and sides: each one is a mesh surface.
   auto surface_id = [&](const std::string& name) {
     const auto it = std::find(tm.surface_names.begin(), tm.surface_names.end(), name);
@@ -123,6 +164,160 @@ class SnapshotWriter {
   std::vector<std::pair<double, std::string>> written_;
 };
 
+// Per well: its model, nodes, well index and the state at the end.
+nlohmann::ordered_json wells_json(const FlowResult& fr) {
+  nlohmann::ordered_json a = nlohmann::ordered_json::array();
+  const WellReport* last = nullptr;
+  for (size_t w = 0; w < fr.wells.size(); ++w) {
+    const FlowWell& fw = fr.wells[w];
+    if (!fr.production.empty()) last = &fr.production.back().wells[w];
+    nlohmann::ordered_json j;
+    j["name"] = fw.name;
+    j["type"] = fw.injector ? "injector" : "producer";
+    j["model"] = to_string(fw.model);
+    j["nodes"] = fw.nodes.size();
+    if (fw.model == WellModel::Peaceman) {
+      double wi = 0, len = 0, lo = INFINITY, hi = 0;
+      for (size_t s = 0; s < fw.nodes.size(); ++s) {
+        wi += fw.index[s];
+        len += fw.length[s];
+        lo = std::min(lo, fw.r_o[s]);
+        hi = std::max(hi, fw.r_o[s]);
+      }
+      j["radius_m"] = fw.radius;
+      j["skin"] = fw.skin;
+      j["well_index_m3"] = wi;
+      j["perforated_length_m"] = len;
+      j["equivalent_radius_m"] = {{"min", lo}, {"max", hi}};
+    }
+    if (last) {
+      j["control"] = fw.model == WellModel::Dirichlet ? "dirichlet" : to_string(last->control);
+      j["bhp_bar"] = last->bhp / kBar;
+      j["cum_water_sm3"] = last->cum_water;
+      j["cum_oil_sm3"] = last->cum_oil;
+      j["cum_water_injected_sm3"] = last->cum_injected;
+      j["water_cut"] = last->water_cut;
+    }
+    a.push_back(j);
+  }
+  return a;
+}
+
+// The field's end figures and the breakthrough.
+nlohmann::ordered_json production_json(const FlowResult& fr) {
+  nlohmann::ordered_json j;
+  const double bt = fr.water_breakthrough_s;
+  j["water_breakthrough_time_s"] =
+      std::isnan(bt) ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(bt);
+  j["water_breakthrough_time_days"] =
+      std::isnan(bt) ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(bt / 86400);
+  if (!fr.production.empty()) {
+    const WellReport& f = fr.production.back().field;
+    j["field_cum_oil_sm3"] = f.cum_oil;
+    j["field_cum_water_sm3"] = f.cum_water;
+    j["field_cum_water_injected_sm3"] = f.cum_injected;
+    j["field_water_cut"] = f.water_cut;
+    j["field_oil_rate_sm3_per_day"] = f.oil_rate * 86400;
+    j["field_water_rate_sm3_per_day"] = f.water_rate * 86400;
+  }
+  j["report_times"] = fr.production.size();
+  return j;
+}
+
+// production.csv: a row per well and the field at every report time.
+std::string production_csv(const FlowResult& fr) {
+  fmt::memory_buffer b;
+  fmt::format_to(
+      std::back_inserter(b),
+      "time_s,time_days,well,kind,control,bhp_bar,water_rate_sm3_per_day,oil_rate_sm3_per_day,"
+      "water_injection_rate_sm3_per_day,water_cut,cum_water_sm3,cum_oil_sm3,cum_water_injected_sm3\n");
+  auto row = [&](double t, const WellReport& x, const char* kind, const char* control) {
+    fmt::format_to(std::back_inserter(b), "{},{},{},{},{},{},{},{},{},{},{},{},{}\n", t, t / 86400, x.name,
+                   kind, control, std::isnan(x.bhp) ? std::string() : fmt::format("{}", x.bhp / kBar),
+                   x.water_rate * 86400, x.oil_rate * 86400, x.injection_rate * 86400, x.water_cut,
+                   x.cum_water, x.cum_oil, x.cum_injected);
+  };
+  for (const ProductionReport& r : fr.production) {
+    for (const WellReport& x : r.wells)
+      row(r.time, x, x.injector ? "injector" : "producer",
+          x.model == WellModel::Dirichlet ? "dirichlet" : to_string(x.control));
+    row(r.time, r.field, "field", "");
+  }
+  return fmt::to_string(b);
+}
+
+// production.svg: the producers' and the field's water cut, and the field's rates, over time.
+std::string production_svg(const FlowResult& fr) {
+  const double W = 720, H = 560, L = 70, R = 150, T = 40, gap = 60;
+  const double ph = (H - T - gap - 40) / 2;  // panel height
+  fmt::memory_buffer b;
+  auto out = std::back_inserter(b);
+  fmt::format_to(
+      out,
+      "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{}\" height=\"{}\" font-family=\"sans-serif\" "
+      "font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n",
+      W, H);
+  fmt::format_to(out, "<text x=\"{}\" y=\"22\" text-anchor=\"middle\" font-size=\"14\">Production</text>\n",
+                 W / 2);
+  const double tmax = fr.production.empty() ? 1.0 : fr.production.back().time / 86400;
+  double rmax = 0;
+  for (const auto& r : fr.production)
+    rmax = std::max({rmax, r.field.oil_rate, r.field.water_rate, r.field.injection_rate});
+  rmax = rmax > 0 ? rmax * 86400 * 1.05 : 1.0;
+  const char* colours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd",
+                           "#ff7f0e", "#8c564b", "#e377c2", "#17becf"};
+  auto X = [&](double d) { return L + d / tmax * (W - L - R); };
+  auto panel = [&](double top, const std::string& ylabel, double ymax) {
+    fmt::format_to(out,
+                   "<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"none\" stroke=\"black\"/>\n", L,
+                   top, W - L - R, ph);
+    for (int k = 0; k <= 4; ++k) {
+      fmt::format_to(out, "<text x=\"{}\" y=\"{:.1f}\" text-anchor=\"end\">{:.3g}</text>\n", L - 6,
+                     top + ph - k * ph / 4 + 4, ymax * k / 4);
+      fmt::format_to(out, "<text x=\"{:.1f}\" y=\"{:.1f}\" text-anchor=\"middle\">{:.3g}</text>\n",
+                     X(tmax * k / 4), top + ph + 16, tmax * k / 4);
+    }
+    fmt::format_to(
+        out,
+        "<text x=\"16\" y=\"{:.1f}\" transform=\"rotate(-90 16 {:.1f})\" text-anchor=\"middle\">{}</text>\n",
+        top + ph / 2, top + ph / 2, escape(ylabel));
+  };
+  auto line = [&](double top, double ymax, const std::function<double(const ProductionReport&)>& y,
+                  const char* colour, const std::string& label, int k) {
+    std::string d;
+    for (const auto& r : fr.production)
+      d += fmt::format("{}{:.1f},{:.1f}", d.empty() ? "M" : " L", X(r.time / 86400),
+                       top + ph - std::clamp(y(r) / ymax, 0.0, 1.0) * ph);
+    if (!d.empty())
+      fmt::format_to(out, "<path d=\"{}\" fill=\"none\" stroke=\"{}\" stroke-width=\"2\"/>\n", d, colour);
+    fmt::format_to(out, "<text x=\"{}\" y=\"{:.1f}\" fill=\"{}\">{}</text>\n", W - R + 8, top + 14 + 16 * k,
+                   colour, escape(label));
+  };
+  const double top1 = T, top2 = T + ph + gap;
+  panel(top1, "water cut", 1.0);
+  int k = 0;
+  for (size_t w = 0; w < fr.wells.size(); ++w)
+    if (!fr.wells[w].injector)
+      line(
+          top1, 1.0, [w](const ProductionReport& r) { return r.wells[w].water_cut; }, colours[k % 8],
+          fr.wells[w].name, k),
+          ++k;
+  line(
+      top1, 1.0, [](const ProductionReport& r) { return r.field.water_cut; }, "black", "field", k);
+  panel(top2, "field rates [sm3/day]", rmax);
+  line(
+      top2, rmax, [](const ProductionReport& r) { return r.field.oil_rate * 86400; }, "#2ca02c", "oil", 0);
+  line(
+      top2, rmax, [](const ProductionReport& r) { return r.field.water_rate * 86400; }, "#1f77b4", "water",
+      1);
+  line(
+      top2, rmax, [](const ProductionReport& r) { return r.field.injection_rate * 86400; }, "#d62728",
+      "water injected", 2);
+  fmt::format_to(out, "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">time [days]</text>\n</svg>\n",
+                 (L + W - R) / 2, H - 8);
+  return fmt::to_string(b);
+}
+
 nlohmann::ordered_json flow_json(const FlowResult& fr, const TetMesh& tm,
                                  const std::vector<std::vector<Index>>& well_nodes,
                                  const BoundaryCounts& counts) {
@@ -150,10 +345,23 @@ nlohmann::ordered_json flow_json(const FlowResult& fr, const TetMesh& tm,
   j["dirichlet_nodes"] = {{"wells",
                            [&] {
                              size_t n = 0;
-                             for (const auto& w : well_nodes) n += w.size();
+                             for (const auto& w : fr.wells)
+                               if (w.model == WellModel::Dirichlet) n += w.nodes.size();
                              return n;
                            }()},
                           {"outlet", counts.outlet_nodes}};
+  (void)well_nodes;
+  j["phase_upwinding"] = fr.phase_upwinding;
+  j["wells"] = wells_json(fr);
+  j["production"] = production_json(fr);
+  nlohmann::ordered_json ev = nlohmann::ordered_json::array();
+  for (const WellEvent& e : fr.well_events)
+    ev.push_back({{"time_s", e.time},
+                  {"well", e.well},
+                  {"from", to_string(e.from)},
+                  {"to", to_string(e.to)},
+                  {"why", e.why}});
+  j["well_events"] = ev;
   j["inflow"] = {{"nodes", counts.inflow_nodes}, {"area_m2", counts.inflow_area}};
   nlohmann::ordered_json dj;
   dj["edges"] = fr.wrong_sign.edges;
@@ -337,6 +545,12 @@ nlohmann::ordered_json simulate_stage(const Model& m, const TetMesh& tm,
   progress.finish();
   const FlowResult& fr = run.result;
   snapshots.write_pvd();
+  write_text_file(out.file("production.csv"), production_csv(fr));
+  write_text_file(out.file("production.svg"), production_svg(fr));
+  if (!quiet)
+    for (const WellEvent& e : fr.well_events)
+      std::fprintf(stderr, "simulate: t = %.6g d: well %s switched from %s to %s control: %s\n",
+                   e.time / 86400, e.well.c_str(), to_string(e.from), to_string(e.to), e.why.c_str());
   // profile.csv: one row per node at the final time.
   {
     fmt::memory_buffer b;

@@ -4,6 +4,7 @@
 /// curves, Coons patches on them, regions, wells, mesh options and simulation options.
 
 #include <array>
+#include <limits>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -41,11 +42,12 @@ struct PatchDef {
 
 struct RegionDef {
   std::string name;
-  Vec3 seed;              ///< a point strictly inside the region [m]
-  double porosity = 0.2;  ///< [-]
-  double kh_md = 100;     ///< horizontal permeability [mD]
-  double kv_kh = 0.1;     ///< vertical over horizontal permeability [-]
-  double max_volume = 0;  ///< maximum tet volume in this region [m^3]; 0 = none
+  Vec3 seed;                         ///< a point strictly inside the region [m]
+  double porosity = 0.2;             ///< [-]
+  double kh_md = 100;                ///< horizontal permeability [mD]
+  double kv_kh = 0.1;                ///< vertical over horizontal permeability [-]
+  double max_volume = 0;             ///< maximum tet volume in this region [m^3]; 0 = none
+  std::optional<double> initial_sw;  ///< initial water saturation here (else simulation.initial_sw)
   SourceLocation where;
   SourceLocation max_volume_where;  ///< where max_volume is given (else the region's entry)
 };
@@ -60,13 +62,24 @@ struct WorkBounds {
 };
 
 enum class WellKind { Injector, Producer };
+/// How a well enters the flow: `peaceman` (the default) through a well index per node, under
+/// rate or bottom-hole-pressure control; `dirichlet` (the paper's) its nodes held at `pressure`.
+enum class WellModelKind { Peaceman, Dirichlet };
 
 struct WellDef {
   std::string name;
   WellKind kind = WellKind::Producer;
   std::vector<Vec3> polyline;       ///< trajectory as a polyline, or
   std::optional<NurbsCurve> curve;  ///< trajectory as a NURBS curve
-  double pressure_bar = 0;          ///< Dirichlet bottom-hole pressure [bar]
+  WellModelKind model = WellModelKind::Peaceman;
+  /// [bar]: a Dirichlet well's node pressure; a Peaceman well's bottom-hole pressure: its target
+  /// without a rate, else its limit (an injector's maximum, a producer's minimum). NaN = none.
+  double pressure_bar = std::numeric_limits<double>::quiet_NaN();
+  /// [m^3/day]: an injector's water rate, a producer's liquid rate (Peaceman). NaN = none.
+  double rate_m3_day = std::numeric_limits<double>::quiet_NaN();
+  bool surface_rate = true;  ///< rate_basis: surface (default) or reservoir volumes
+  double radius_m = 0.1;     ///< well radius [m]
+  double skin = 0;           ///< skin factor [-]
   SourceLocation where;
 };
 
@@ -89,8 +102,15 @@ struct SimulationOptions {
       "second_order";  ///< saturation scheme: first_order | second_order (solver/transport.hpp)
   std::string time_stepping = "adaptive";  ///< explicit | adaptive | implicit (solver/transport.hpp)
   double implicit_below = 0.1;  ///< adaptive: implicit below this fraction of the median throughput time
-  double max_saturation_change = 0.2;  ///< implicit: the largest S_w change of a step
-  SourceLocation where;                ///< the simulation block in the file
+  double max_saturation_change = 0.2;              ///< implicit: the largest S_w change of a step
+  double fvf_water = 1.0, fvf_oil = 1.0;           ///< formation volume factors B_w, B_o [rm^3/sm^3]
+  bool gravity = false;                            ///< gravity in the flow (z up)
+  double density_water = 1000, density_oil = 800;  ///< [kg/m^3]
+  double capillary_entry_bar = 0;        ///< Brooks-Corey entry pressure [bar]; 0 = no capillary pressure
+  double capillary_max_bar = 0;          ///< the cap of p_c [bar] (default: p_c at S_e = 0.01)
+  double breakthrough_water_cut = 0.01;  ///< the water cut that marks breakthrough
+  bool transport_given = false, time_stepping_given = false;  ///< set in the file (not defaults)
+  SourceLocation where;                                       ///< the simulation block in the file
 };
 
 struct Model {

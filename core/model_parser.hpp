@@ -87,6 +87,7 @@ class ModelReader : public YamlReader {
   void read_cgal(const YAML::Node& c, CgalMeshOptions& o);
   void read_improve(const YAML::Node& mesh, ImproveOptions& o);
   void read_simulation(const YAML::Node& n, SimulationOptions& s);
+  void read_phases(const YAML::Node& n, const std::string& obj, SimulationOptions& s);
   void read_boundaries(const YAML::Node& n, const std::string& obj, SimulationOptions& s);
 
   // Root causes said before their consequences (model_parser_bounds.cpp): no curves or patches,

@@ -131,9 +131,29 @@ void ModelReader::read_cgal(const YAML::Node& c, CgalMeshOptions& o) {
 void ModelReader::read_simulation(const YAML::Node& n, SimulationOptions& s) {
   const std::string obj = "simulation options";
   if (!check_map(n, obj, "simulation options",
-                 {"end_time", "viscosity_water", "viscosity_oil", "swi", "brooks_corey_lambda", "initial_sw",
-                  "pressure", "inflow", "outlet", "cfl", "outputs", "linear_solver", "transport",
-                  "time_stepping", "implicit_below", "max_saturation_change"}))
+                 {"end_time",
+                  "viscosity_water",
+                  "viscosity_oil",
+                  "swi",
+                  "brooks_corey_lambda",
+                  "initial_sw",
+                  "pressure",
+                  "inflow",
+                  "outlet",
+                  "cfl",
+                  "outputs",
+                  "linear_solver",
+                  "transport",
+                  "time_stepping",
+                  "implicit_below",
+                  "max_saturation_change",
+                  "gravity",
+                  "density_water",
+                  "density_oil",
+                  "capillary",
+                  "fvf_water",
+                  "fvf_oil",
+                  "breakthrough_water_cut"}))
     return;
   s.where = loc(n);
   read_boundaries(n, obj, s);
@@ -162,15 +182,65 @@ void ModelReader::read_simulation(const YAML::Node& n, SimulationOptions& s) {
     if (auto p = choice(n["linear_solver"], obj, "linear_solver", {"auto", "amg", "cg", "ldlt"}))
       s.linear_solver = *p;
   if (n["transport"].IsDefined())
-    if (auto p = choice(n["transport"], obj, "transport", {"first_order", "second_order"})) s.transport = *p;
+    if (auto p = choice(n["transport"], obj, "transport", {"first_order", "second_order"})) {
+      s.transport = *p;
+      s.transport_given = true;
+    }
   if (n["time_stepping"].IsDefined())
-    if (auto p = choice(n["time_stepping"], obj, "time_stepping", {"explicit", "adaptive", "implicit"}))
+    if (auto p = choice(n["time_stepping"], obj, "time_stepping", {"explicit", "adaptive", "implicit"})) {
       s.time_stepping = *p;
+      s.time_stepping_given = true;
+    }
   if (auto v = optional_number(n, "implicit_below", obj, s.implicit_below); v && !(*v >= 0 && *v <= 1))
     error(n["implicit_below"], obj, fmt::format("implicit_below {:g} must be in [0, 1]", *v));
   if (auto v = optional_number(n, "max_saturation_change", obj, s.max_saturation_change);
       v && !(*v > 0 && *v <= 1))
     error(n["max_saturation_change"], obj, fmt::format("max_saturation_change {:g} must be in (0, 1]", *v));
+  read_phases(n, obj, s);
+}
+
+// Gravity, densities, capillary pressure, formation volume factors.
+void ModelReader::read_phases(const YAML::Node& n, const std::string& obj, SimulationOptions& s) {
+  if (n["gravity"].IsDefined()) {
+    if (n["gravity"].IsScalar() && (n["gravity"].Scalar() == "true" || n["gravity"].Scalar() == "false"))
+      s.gravity = n["gravity"].Scalar() == "true";
+    else
+      error(n["gravity"], obj, "gravity must be true or false");
+  }
+  positive_number(n, "density_water", obj, s.density_water, "kg/m3");
+  positive_number(n, "density_oil", obj, s.density_oil, "kg/m3");
+  positive_number(n, "fvf_water", obj, s.fvf_water, "rm3/sm3");
+  positive_number(n, "fvf_oil", obj, s.fvf_oil, "rm3/sm3");
+  if (auto v = optional_number(n, "breakthrough_water_cut", obj, s.breakthrough_water_cut);
+      v && !(*v > 0 && *v < 1))
+    error(n["breakthrough_water_cut"], obj, fmt::format("breakthrough_water_cut {:g} must be in (0, 1)", *v));
+  if (const YAML::Node c = n["capillary"]; c.IsDefined()) {
+    if (check_map(c, obj, "the capillary pressure {entry_pressure, max_pressure}",
+                  {"entry_pressure", "max_pressure"})) {
+      if (auto v = number(need(c, "entry_pressure", obj, "the Brooks-Corey entry pressure in bar"), obj,
+                          "capillary entry_pressure")) {
+        s.capillary_entry_bar = *v;
+        if (!(*v > 0))
+          error(c["entry_pressure"], obj, fmt::format("entry_pressure {:g} bar must be positive", *v));
+      }
+      s.capillary_max_bar = s.capillary_entry_bar * std::pow(0.01, -1.0 / s.brooks_corey_lambda);
+      if (auto v = optional_number(c, "max_pressure", obj, s.capillary_max_bar);
+          v && !(*v >= s.capillary_entry_bar))
+        error(c["max_pressure"], obj,
+              fmt::format("max_pressure {:g} bar must be at least the entry pressure {:g} bar", *v,
+                          s.capillary_entry_bar));
+    }
+  }
+  const bool phases = s.gravity || s.capillary_entry_bar > 0;
+  if (phases && s.transport_given && s.transport != "first_order")
+    error(n["transport"], obj,
+          "with gravity or capillary pressure the transport is first order (each phase upwinded by its own "
+          "potential, explicit); expected transport: first_order or no transport key");
+  if (phases && s.time_stepping_given && s.time_stepping != "explicit")
+    error(
+        n["time_stepping"], obj,
+        "with gravity or capillary pressure the time stepping is explicit; expected time_stepping: explicit "
+        "or no time_stepping key");
 }
 
 // The inflow {surface, velocity} and outlet {surface, pressure} boundaries.

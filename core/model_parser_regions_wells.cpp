@@ -10,8 +10,9 @@ namespace sbrm::detail {
 void ModelReader::read_regions(const YAML::Node& n, Model& m) {
   read_named_list(
       n, "regions", "region", [&](const YAML::Node& e, const std::string& name, const std::string& obj) {
-        if (!check_map(e, obj, "a region",
-                       {"name", "description", "seed", "porosity", "kh", "kv_kh", "max_volume"}))
+        if (!check_map(
+                e, obj, "a region",
+                {"name", "description", "seed", "porosity", "kh", "kv_kh", "max_volume", "initial_sw"}))
           return;
         RegionDef r;
         r.name = name;
@@ -34,6 +35,13 @@ void ModelReader::read_regions(const YAML::Node& n, Model& m) {
         r.max_volume_where = e["max_volume"].IsDefined() ? loc(e["max_volume"]) : r.where;
         if (auto v = optional_number(e, "max_volume", obj, r.max_volume); v && !(*v >= 0))
           error(e["max_volume"], obj, fmt::format("max_volume {:g} m^3 must be at least 0 (0: none)", *v));
+        if (e["initial_sw"].IsDefined())
+          if (auto v = number(e["initial_sw"], obj, "initial_sw")) {
+            r.initial_sw = *v;
+            if (!(*v >= m.simulation.swi && *v <= 1))
+              error(e["initial_sw"], obj,
+                    fmt::format("initial_sw {:g} must lie in [swi, 1] = [{:g}, 1]", *v, m.simulation.swi));
+          }
         m.regions.push_back(r);
       });
 }
@@ -41,7 +49,10 @@ void ModelReader::read_regions(const YAML::Node& n, Model& m) {
 void ModelReader::read_wells(const YAML::Node& n, Model& m) {
   read_named_list(
       n, "wells", "well", [&](const YAML::Node& e, const std::string& name, const std::string& obj) {
-        if (!check_map(e, obj, "a well", {"name", "description", "type", "trajectory", "pressure"})) return;
+        if (!check_map(e, obj, "a well",
+                       {"name", "description", "type", "trajectory", "pressure", "model", "rate",
+                        "rate_basis", "radius", "skin"}))
+          return;
         WellDef w;
         w.name = name;
         w.where = loc(e);
@@ -49,9 +60,43 @@ void ModelReader::read_wells(const YAML::Node& n, Model& m) {
         if (tn.IsDefined() && !tn.IsNull())
           if (auto t = choice(tn, obj, "type", {"injector", "producer"}))
             w.kind = *t == "injector" ? WellKind::Injector : WellKind::Producer;
-        const YAML::Node pn = need(e, "pressure", obj, "the bottom-hole pressure in bar");
-        if (pn.IsDefined() && !pn.IsNull())
-          if (auto p = number(pn, obj, "pressure")) w.pressure_bar = *p;
+        if (e["model"].IsDefined())
+          if (auto t = choice(e["model"], obj, "model", {"peaceman", "dirichlet"}))
+            w.model = *t == "dirichlet" ? WellModelKind::Dirichlet : WellModelKind::Peaceman;
+        if (w.model == WellModelKind::Dirichlet) {
+          const YAML::Node pn = need(e, "pressure", obj, "the pressure of the well's nodes in bar");
+          if (pn.IsDefined() && !pn.IsNull())
+            if (auto p = number(pn, obj, "pressure")) w.pressure_bar = *p;
+          for (const char* key : {"rate", "rate_basis", "radius", "skin"})
+            if (e[key].IsDefined())
+              error(e[key], obj,
+                    fmt::format(
+                        "'{}' is a key of Peaceman wells; a 'model: dirichlet' well has only its pressure",
+                        key));
+        } else {
+          if (e["pressure"].IsDefined())
+            if (auto p = number(e["pressure"], obj, "pressure")) w.pressure_bar = *p;
+          if (e["rate"].IsDefined())
+            if (auto q = number(e["rate"], obj, "rate")) {
+              w.rate_m3_day = *q;
+              if (!(*q > 0))
+                error(
+                    e["rate"], obj,
+                    fmt::format(
+                        "rate {:g} m3/day must be positive (an injector's water, a producer's liquid)", *q));
+            }
+          if (!e["pressure"].IsDefined() && !e["rate"].IsDefined())
+            error(e, obj,
+                  "a Peaceman well needs a 'rate' (m3/day) or a 'pressure' (bottom-hole, bar), or both (the "
+                  "pressure is then the rate's limit); or 'model: dirichlet' with its pressure");
+          if (e["rate_basis"].IsDefined())
+            if (auto t = choice(e["rate_basis"], obj, "rate_basis", {"surface", "reservoir"}))
+              w.surface_rate = *t == "surface";
+          if (auto v = optional_number(e, "radius", obj, w.radius_m); v && !(*v > 0 && *v < 100))
+            error(e["radius"], obj, fmt::format("radius {:g} m must be in (0, 100)", *v));
+          if (auto v = optional_number(e, "skin", obj, w.skin); v && !(*v > -10 && *v < 1000))
+            error(e["skin"], obj, fmt::format("skin {:g} must be in (-10, 1000)", *v));
+        }
         const YAML::Node traj =
             need(e, "trajectory", obj, "{polyline: [[x, y, z], ...]} or {nurbs: {degree, control_points}}");
         if (!traj.IsDefined() || traj.IsNull()) return;

@@ -6,6 +6,8 @@ add_library(sbrm_solver
   fractional_flow.cpp
   pressure_solver.cpp
   transport.cpp
+  wells.cpp
+  phase_transport.cpp
   impes.cpp
 )
 add_library(sbrm::solver ALIAS sbrm_solver)

@@ -4,7 +4,12 @@
 /// mobility upwinded per edge, then the water saturation transported with those fluxes fixed
 /// (transport.hpp: first- or second-order, explicit, adaptive implicit or implicit steps, all of
 /// which keep S_w in [S_iw, 1] without clamping and conserve water).
-/// Gravity and capillary pressure are not included (off in the paper's cases).
+/// Wells (wells.hpp): Dirichlet nodes, or Peaceman wells under rate or bottom-hole-pressure
+/// control, each a node of the pressure system connected to its well nodes by WI lambda_t; a
+/// well runs at whichever of its constraints binds and switches between them, logged.
+/// Gravity and capillary pressure (paper eqs. 5 and 7; off by default, and in the paper's cases):
+/// in the pressure equation as the known terms of the phase potentials, and in the transport by
+/// the phase-upwinded explicit scheme of phase_transport.hpp.
 
 #include <functional>
 #include <limits>
@@ -14,9 +19,11 @@
 #include "core/tet_mesh.hpp"
 #include "solver/cvfem.hpp"
 #include "solver/dual_mesh.hpp"
+#include "solver/phase_transport.hpp"
 #include "solver/pressure_solver.hpp"
 #include "solver/relperm.hpp"
 #include "solver/transport.hpp"
+#include "solver/wells.hpp"
 
 namespace sbrm {
 
@@ -34,8 +41,19 @@ struct FlowProblem {
   double mu_w = 1e-3, mu_o = 1e-3;  ///< viscosities [Pa s]
   BrooksCorey relperm;
   double initial_sw = 0;
-  double end_time = 0;          ///< [s]
-  bool fixed_pressure = false;  ///< solve the pressure once and keep it
+  std::vector<double> initial_sw_node;  ///< per node where given (regions' initial_sw), else initial_sw
+  /// Dirichlet wells (their nodes also fixed in `dirichlet`) and Peaceman wells.
+  std::vector<FlowWell> wells;
+  double b_w = 1, b_o = 1;  ///< formation volume factors: surface volume = reservoir volume / B
+  /// Gravity and capillary pressure (phase_transport.hpp); with either on, the transport is the
+  /// explicit phase-upwinded scheme and `transport` below is not used.
+  bool gravity = false;
+  double rho_w = 1000, rho_o = 800, g = 9.80665;  ///< [kg/m^3], [m/s^2]
+  double pc_entry = 0, pc_max = 0;                ///< Brooks-Corey p_e and the cap [Pa]; 0 = none
+  double reference_pressure = 0;         ///< [Pa] at the highest node of a model with no fixed pressure
+  double breakthrough_water_cut = 0.01;  ///< the producers' water cut that marks breakthrough
+  double end_time = 0;                   ///< [s]
+  bool fixed_pressure = false;           ///< solve the pressure once and keep it
   double cfl = 0.9;
   int outputs = 10;                 ///< snapshots at end_time * k / outputs, k = 1..outputs
   double solver_tolerance = 1e-10;  ///< relative residual of the pressure solves (CG)
@@ -55,6 +73,30 @@ struct FlowSnapshot {
   double time = 0;
   const std::vector<double>* pressure = nullptr;  ///< [Pa]
   const std::vector<double>* sw = nullptr;
+};
+
+/// One well (or the field) over the step ending at a report time: rates at surface conditions
+/// [m^3/s], cumulative volumes [m^3] since t = 0.
+struct WellReport {
+  std::string name;
+  bool injector = false;
+  WellModel model = WellModel::Peaceman;
+  WellControl control = WellControl::Pressure;
+  double bhp = std::numeric_limits<double>::quiet_NaN();  ///< [Pa] (NaN for the field)
+  double water_rate = 0, oil_rate = 0, injection_rate = 0, water_cut = 0;
+  double cum_water = 0, cum_oil = 0, cum_injected = 0;
+};
+struct ProductionReport {
+  double time = 0;  ///< [s]
+  std::vector<WellReport> wells;
+  WellReport field;  ///< every node: the wells, the inflow and outlet boundaries
+};
+/// A well's switch between its constraints.
+struct WellEvent {
+  double time = 0;  ///< [s]
+  std::string well;
+  WellControl from = WellControl::Rate, to = WellControl::Pressure;
+  std::string why;
 };
 
 struct FlowResult {
@@ -77,6 +119,13 @@ struct FlowResult {
   size_t cyclic_blocks = 0;        ///< strongly connected blocks among them (wrong-sign edges)
   size_t implicit_sweeps = 0;      ///< Gauss-Seidel sweeps those blocks took, in all
   double median_throughput_s = 0;  ///< median pore volume / outflow of the control volumes (first flow)
+  bool phase_upwinding = false;    ///< gravity or capillarity on: the transport of phase_transport.hpp
+  std::vector<FlowWell> wells;     ///< the problem's wells with their well indices
+  std::vector<ProductionReport> production;  ///< at every report time
+  std::vector<WellEvent> well_events;
+  /// First time the producers' water cut reached breakthrough_water_cut (linear in time between
+  /// the steps around it) [s]; NaN if it never did.
+  double water_breakthrough_s = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// Runs the flow to end_time; calls `snapshot` at each output time (and at t = 0).

@@ -79,7 +79,8 @@ SaturationTransport::SaturationTransport(const TetMesh& m, const DualMesh& d, co
     node_grad_.resize(np);
     for (auto* v : {&lo_, &hi_, &pplus_, &pminus_, &s1_, &s2_}) v->assign(np, 0.0);
   }
-  for (auto* v : {&outflow_, &water_in_, &step_factor_, &fw_, &ds_, &sl_, &snew_}) v->assign(np, 0.0);
+  for (auto* v : {&outflow_, &water_in_, &step_factor_, &fw_, &ds_, &sl_, &snew_, &produced_})
+    v->assign(np, 0.0);
   implicit_.assign(np, 0);
   controlled_.assign(np, 0);
 }
@@ -534,6 +535,7 @@ bool SaturationTransport::stage(const std::vector<double>& s, std::vector<double
       const double pw = -ext[i] * fw_[i];  // produced by fractional flow
       q -= pw;
       prod += pw;
+      produced_[i] += stage_weight_ * dt * pw;
     }
     ds_[i] += q;
   }
@@ -573,8 +575,10 @@ TransportStep SaturationTransport::advance(std::vector<double>& sw, double dt_ma
       dt_implicit_ = tau_median_ > 0 && L > 0 ? options_.cfl * tau_median_ / L : dt_max;
     }
     double dt = std::min(dt_max, dt_implicit_);
+    stage_weight_ = 1;
     for (int attempt = 0;; ++attempt) {
       TransportStep trial;
+      std::fill(produced_.begin(), produced_.end(), 0.0);
       const bool ok = stage(sw, sl_, dt, trial);
       double change = 0;
       for (size_t i = 0; ok && i < np; ++i)
@@ -601,8 +605,10 @@ TransportStep SaturationTransport::advance(std::vector<double>& sw, double dt_ma
   double dt = std::min(dt_max, explicit_step(sw));
   SBRM_REQUIRE(std::isfinite(dt) && dt > 0, "the explicit step is not finite: no flow and no time limit");
   if (options_.scheme == TransportScheme::FirstOrder) {
+    stage_weight_ = 1;
     for (int attempt = 0;; ++attempt) {
       TransportStep trial;
+      std::fill(produced_.begin(), produced_.end(), 0.0);
       if (stage(sw, sl_, dt, trial)) {
         st = trial;
         break;
@@ -618,8 +624,10 @@ TransportStep SaturationTransport::advance(std::vector<double>& sw, double dt_ma
   // Heun (SSP-RK2): s1 = E(s), s2 = E(s1), s_new = (s + s2) / 2; explicit_step bounds both
   // stages. A step whose implicit blocks do not converge is halved.
   size_t restarts = 0;
+  stage_weight_ = 0.5;
   for (int attempt = 0;; ++attempt) {
     TransportStep a, b;
+    std::fill(produced_.begin(), produced_.end(), 0.0);
     const bool ok = stage(sw, s1_, dt, a) && stage(s1_, s2_, dt, b);
     if (!ok) {
       ++restarts;

@@ -97,6 +97,9 @@ class SaturationTransport {
   /// The CFL-limited explicit step of the explicit nodes at `sw` (infinite where none has outflow).
   double explicit_step(const std::vector<double>& sw) const;
 
+  /// Water produced at each node in the last step [m^3] (its stages weighted as the step's).
+  const std::vector<double>& produced_water() const { return produced_; }
+
   size_t implicit_nodes() const { return implicit_count_; }
   size_t cyclic_blocks() const { return cyclic_blocks_; }        ///< strongly connected implicit blocks
   double median_throughput_time() const { return tau_median_; }  ///< [s]
@@ -159,6 +162,8 @@ class SaturationTransport {
   mutable std::vector<double> step_lo_, step_hi_, step_lo1_, step_hi1_;  // explicit_step's work arrays
   std::vector<double> step_factor_;  // per node: cfl * pore / throughput flow (0: no flow)
   double dt_implicit_ = 0;           // implicit time stepping: the next step to try
+  std::vector<double> produced_;     // per node: water produced in the last step [m^3]
+  double stage_weight_ = 1;          // of a stage in the step (Heun: 1/2 each)
 };
 
 }  // namespace sbrm

@@ -39,10 +39,12 @@ regions:
 wells:
   - name: INJ1
     type: injector
+    model: dirichlet   # the paper's well: its nodes held at the pressure (the default is peaceman)
     trajectory: {polyline: [[10, 10, 29.5], [10, 10, 0.5]]}   # through the whole formation
     pressure: 100   # bar
   - name: PROD1
     type: producer
+    model: dirichlet
     trajectory:
       nurbs: {degree: 2, control_points: [[90, 40, 26], [80, 35, 10], [60, 30, 8]]}
     pressure: 1     # bar

@@ -191,22 +191,27 @@ regions:
 wells:
   - name: INJ_SW
     type: injector
+    model: dirichlet   # the paper's wells: nodes held at the pressure
     pressure: 100   # bar
     trajectory: {polyline: [[50, 50, 599], [50, 50, 1]]}
   - name: INJ_SE
     type: injector
+    model: dirichlet   # the paper's wells: nodes held at the pressure
     pressure: 100
     trajectory: {polyline: [[950, 50, 599], [950, 50, 1]]}
   - name: INJ_NE
     type: injector
+    model: dirichlet   # the paper's wells: nodes held at the pressure
     pressure: 100
     trajectory: {polyline: [[950, 450, 599], [950, 450, 1]]}
   - name: INJ_NW
     type: injector
+    model: dirichlet   # the paper's wells: nodes held at the pressure
     pressure: 100
     trajectory: {polyline: [[50, 450, 599], [50, 450, 1]]}
   - name: PROD
     type: producer
+    model: dirichlet   # the paper's wells: nodes held at the pressure
     pressure: 1     # bar
     trajectory:
       nurbs: {degree: 2, control_points: [[400, 250, 470], [520, 230, 380], [620, 300, 180]]}
