@@ -163,6 +163,8 @@ class FlowSystem {
     }
     for (size_t i = 0; i < np_; ++i)
       f_.ext[i] = std::isnan(sys_dir_[i]) && !perforated_[i] ? 0.0 : f_.out[i] - pb_.inflow[i];
+    // A closed model's reference node is balanced (its imbalance is rounding): nothing enters there.
+    if (reference_node_ != kNone) f_.ext[reference_node_] = 0;
     for (size_t w = 0; w < wells_.size(); ++w)
       if (virtual_[w] != kNone) bhp_[w] = p_[virtual_[w]];
     std::copy(p_.begin(), p_.begin() + static_cast<long>(np_), r_.pressure.begin());

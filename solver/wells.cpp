@@ -128,7 +128,13 @@ void peaceman_index(const TetMesh& m, const DualMesh& d, const Permeability& k,
           "well '{}': node {} at ({:g}, {:g}, {:g}) has no positive transmissibility to nodes off the well; "
           "expected a well node inside the mesh with neighbours around the well",
           w.name, w.nodes[s], x.x, x.y, x.z));
-    w.r_o[s] = std::exp((tlog[s] - two_pi_kl) / tsum[s]);
+    // r_o in the isotropic coordinates, then back: a circle of radius r there is an ellipse here, of
+    // the same flow as a circle of radius r / ((a + 1/a) / 2), a = (k_2 / k_1)^(1/4) the
+    // principal values of K_perp (Peaceman 1983).
+    const Plane& p = pl[s];
+    const double mean = 0.5 * (p.k11 + p.k22), dev = std::hypot(0.5 * (p.k11 - p.k22), p.k12);
+    const double a = std::pow((mean + dev) / (mean - dev), 0.25);
+    w.r_o[s] = std::exp((tlog[s] - two_pi_kl) / tsum[s]) / (0.5 * (a + 1 / a));
     const double denom = std::log(w.r_o[s] / w.radius) + w.skin;
     if (!(denom > 0))
       throw InvalidInput(fmt::format(

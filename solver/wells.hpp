@@ -21,7 +21,11 @@
 /// accuracy is those 5% in r_o, about 1-2% in WI). Anisotropy: with K restricted to the plane
 /// normal to the well direction d, K_perp (2x2), k = sqrt(det K_perp) and r_j^2 = k dx^T K_perp^-1
 /// dx for the neighbour's offset dx in that plane (Peaceman 1983's transformation to an isotropic
-/// medium). k and K_perp are the volume-weighted means over the tets around the node.
+/// medium), where the well is an ellipse: r_o above is divided by (a + 1/a) / 2, a = (k_2 /
+/// k_1)^(1/4) from the principal values of K_perp, to compare with the well radius (Peaceman's
+/// anisotropic formula: 0.28 [(k_z/k_y)^(1/2) dy^2 + (k_y/k_z)^(1/2) dz^2]^(1/2) / [(k_z/k_y)^(1/4)
+/// + (k_y/k_z)^(1/4)] for a well along x). k and K_perp are the volume-weighted means over the
+/// tets around the node.
 
 #include <limits>
 #include <string>

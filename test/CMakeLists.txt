@@ -23,6 +23,7 @@ add_executable(sbrm_unit_tests
   solver/pressure_solver_test.cpp
   solver/fractional_flow_test.cpp
   solver/transport_test.cpp
+  solver/wells_test.cpp
 )
 if(SBRM_WITH_HYPRE)
   target_sources(sbrm_unit_tests PRIVATE solver/amg_test.cpp)
