@@ -386,19 +386,7 @@ bool simulates(MeshCommand command, const Model& m) {
 
 nlohmann::ordered_json simulate(const Model& m, const MeshStage& ms, OutputDir& out,
                                 nlohmann::ordered_json& timings, std::vector<double>& final_sw, bool quiet) {
-  std::vector<std::vector<Index>> well_nodes = ms.run.well_nodes;
-  for (auto& nodes : well_nodes) {  // snapped CGAL nodes can repeat: the first of each kept, in well order
-    std::vector<Index> seen = nodes, kept;
-    std::sort(seen.begin(), seen.end());
-    std::vector<char> used(seen.size(), 0);
-    for (Index n : nodes) {
-      const size_t k = static_cast<size_t>(std::lower_bound(seen.begin(), seen.end(), n) - seen.begin());
-      if (!used[k]) kept.push_back(n);
-      used[k] = 1;
-    }
-    nodes = std::move(kept);
-  }
-  return simulate_stage(m, ms.run.mesh, well_nodes, out, timings, &final_sw, quiet);
+  return simulate_stage(m, ms.run.mesh, ms.run.well_nodes, out, timings, &final_sw, quiet);
 }
 
 // The pictures of a meshed (and simulated) model, written into `out` and returned for the page.

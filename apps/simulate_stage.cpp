@@ -516,8 +516,20 @@ SimulationRun prepare_simulation(const Model& m, const TetMesh& tm,
   SimulationRun run;
   run.dual = build_dual_mesh(tm);
   timings["dual_mesh_s"] = seconds_since(t0);
-  run.problem = flow_problem(m, tm, well_nodes, run.dual, run.counts);
+  // Snapped CGAL well nodes can repeat: the first of each is kept, in the order along the well.
   run.well_nodes = well_nodes;
+  for (auto& nodes : run.well_nodes) {
+    std::vector<Index> seen = nodes, kept;
+    std::sort(seen.begin(), seen.end());
+    std::vector<char> used(seen.size(), 0);
+    for (Index n : nodes) {
+      const auto k = static_cast<size_t>(std::lower_bound(seen.begin(), seen.end(), n) - seen.begin());
+      if (!used[k]) kept.push_back(n);
+      used[k] = 1;
+    }
+    nodes = std::move(kept);
+  }
+  run.problem = flow_problem(m, tm, run.well_nodes, run.dual, run.counts);
   return run;
 }
 

@@ -734,6 +734,43 @@ PYBIND11_MODULE(_sbrm, mod) {
           "cv_volume",
           [](py::object self) { return vec_view(self.cast<const PySimulation&>().run.dual.cv_volume, self); })
       .def(
+          "production",
+          [](const PySimulation& s) {
+            // Per report time (the times after 0): the wells' and the field's rates and volumes.
+            const auto& pr = s.run.result.production;
+            auto column = [&](const std::function<double(const ProductionReport&)>& f) {
+              std::vector<double> v;
+              for (const auto& r : pr) v.push_back(f(r));
+              return py::array_t<double>(static_cast<py::ssize_t>(v.size()), v.data());
+            };
+            auto series = [&](const std::function<const WellReport&(const ProductionReport&)>& x) {
+              py::dict d;
+              d["bhp_bar"] = column([&](const ProductionReport& r) { return x(r).bhp / 1e5; });
+              d["water_rate_sm3_per_day"] =
+                  column([&](const ProductionReport& r) { return x(r).water_rate * 86400; });
+              d["oil_rate_sm3_per_day"] =
+                  column([&](const ProductionReport& r) { return x(r).oil_rate * 86400; });
+              d["water_injection_rate_sm3_per_day"] =
+                  column([&](const ProductionReport& r) { return x(r).injection_rate * 86400; });
+              d["water_cut"] = column([&](const ProductionReport& r) { return x(r).water_cut; });
+              d["cum_water_sm3"] = column([&](const ProductionReport& r) { return x(r).cum_water; });
+              d["cum_oil_sm3"] = column([&](const ProductionReport& r) { return x(r).cum_oil; });
+              d["cum_water_injected_sm3"] =
+                  column([&](const ProductionReport& r) { return x(r).cum_injected; });
+              return d;
+            };
+            py::dict out, wells;
+            out["time_s"] = column([](const ProductionReport& r) { return r.time; });
+            for (size_t w = 0; w < s.run.result.wells.size(); ++w)
+              wells[py::str(s.run.result.wells[w].name)] =
+                  series([w](const ProductionReport& r) -> const WellReport& { return r.wells[w]; });
+            out["wells"] = wells;
+            out["field"] = series([](const ProductionReport& r) -> const WellReport& { return r.field; });
+            return out;
+          },
+          "the production curves at the report times (as OUT/production.csv): {'time_s': array, 'wells': "
+          "{name: {column: array}}, 'field': {column: array}}, rates in sm3/day, volumes in sm3, BHP in bar")
+      .def(
           "report",
           [](const PySimulation& s) {
             json j = s.run.report;
@@ -761,11 +798,7 @@ PYBIND11_MODULE(_sbrm, mod) {
       "simulate",
       [](std::shared_ptr<PyMesh> mesh) {
         auto s = std::make_shared<PySimulation>();
-        std::vector<std::vector<Index>> wells = mesh->ms.run.well_nodes;
-        for (auto& n : wells) {
-          std::sort(n.begin(), n.end());
-          n.erase(std::unique(n.begin(), n.end()), n.end());
-        }
+        const std::vector<std::vector<Index>>& wells = mesh->ms.run.well_nodes;
         const Model& model = mesh->model->model;
         const TetMesh& tm = mesh->ms.run.mesh;
         py::gil_scoped_release nogil;

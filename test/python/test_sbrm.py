@@ -1,6 +1,7 @@
 """The sbrm module against the command line and against numpy: the same model gives the same mesh
 figures as sbrm mesh's report.json; the arrays are views (shared memory, kept alive, read-only);
 invalid models raise with the file, line and object; a sweep in one process does not grow."""
+import csv
 import gc
 import json
 import re
@@ -216,6 +217,18 @@ def test_simulation_equals_cli(data, run_cli, tmp_path):
     # The control volumes tile the model: their sum is the exact volume of the regions.
     exact = sum(x["exact_volume"] for x in sbrm.mesh(sbrm.load_model(f)).region_volumes())
     assert sim.cv_volume.sum() == pytest.approx(exact, rel=1e-12)
+    # The production curves equal the CLI's production.csv, and the field's water balances.
+    prod = sim.production()
+    rows = list(csv.DictReader(open(tmp_path / "out/production.csv")))
+    np.testing.assert_allclose(prod["time_s"], sorted({float(x["time_s"]) for x in rows}), rtol=1e-12)
+    for name, series in list(prod["wells"].items()) + [("FIELD", prod["field"])]:
+        mine = [x for x in rows if x["well"] == name]
+        for col in ("water_rate_sm3_per_day", "oil_rate_sm3_per_day", "cum_water_sm3", "cum_oil_sm3",
+                    "cum_water_injected_sm3", "water_cut"):
+            np.testing.assert_allclose(series[col], [float(x[col]) for x in mine], rtol=1e-9, atol=1e-9)
+    assert prod["field"]["cum_water_injected_sm3"][-1] == pytest.approx(report["simulation"]["water_injected_m3"],
+                                                                       rel=1e-9)
+    assert prod["field"]["cum_water_sm3"][-1] == pytest.approx(report["simulation"]["water_produced_m3"], rel=1e-9)
 
 
 def test_sweep_without_growth(data, capsys):
