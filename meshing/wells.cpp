@@ -228,6 +228,33 @@ PlacedWells place_wells(const Model& m, Plc& plc) {
         if (!dup) cr.push_back({s, x, static_cast<Index>(t)});
       }
     }
+    // A trajectory that ends on a surface within the tolerance but on the inner side of it by
+    // rounding (a flat top evaluated at 10 + 2e-15 and a well ending at z = 10) crosses nothing in
+    // exact arithmetic; its end node would lie 1e-15 from a facet and TetGen would make a flat tet
+    // there. Such an end is a crossing: the end projected onto the nearest triangle within the
+    // tolerance (a geometric choice: the model's tolerance, wells.hpp).
+    for (const bool start : {true, false}) {
+      if (pts.empty()) break;
+      const Vec3 e = start ? pts.front() : pts.back();
+      if (std::any_of(cr.begin(), cr.end(), [&](const Crossing& c) { return distance(c.point, e) <= tol; }))
+        continue;
+      double best = tol;
+      Index tri = kNone;
+      for (size_t t = 0; t < plc.triangles.size(); ++t) {
+        const auto& v = plc.triangles[t];
+        const double dist = point_triangle_distance(e, plc.points[v[0]], plc.points[v[1]], plc.points[v[2]]);
+        if (dist <= best) {
+          best = dist;
+          tri = static_cast<Index>(t);
+        }
+      }
+      if (tri == kNone) continue;
+      const auto& v = plc.triangles[tri];
+      const Vec3 &p0 = plc.points[v[0]], n = cross(plc.points[v[1]] - p0, plc.points[v[2]] - p0);
+      const double n2 = dot(n, n);
+      const Vec3 x = n2 > 0 ? e - (dot(e - p0, n) / n2) * n : e;  // on the triangle's plane
+      cr.push_back({start ? 0.0 : path.length(), x, tri});
+    }
     std::sort(cr.begin(), cr.end(), [](const Crossing& a, const Crossing& b) { return a.s < b.s; });
     // Insert the crossings into the PLC (re-locating each: earlier insertions split triangles).
     std::vector<Index> cross_id;

@@ -232,3 +232,9 @@ else()
   add_test(NAME pages.chromium_missing COMMAND ${CMAKE_COMMAND} -E false)
   message(WARNING "chromium not found (Debian: chromium): the page tests fail until it is installed")
 endif()
+
+# A well that ends exactly on a surface that rounding puts just above it: its end is a crossing,
+# and no flat tet appears there (issue 15: found with the five-spot of the OPM comparison).
+add_test(NAME mesh.well_ends_on_surface
+         COMMAND ${SBRM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/well_end_test.py $<TARGET_FILE:sbrm>
+                 ${PROJECT_SOURCE_DIR}/test/data/wells/well_ends_on_top.yaml ${CMAKE_CURRENT_BINARY_DIR}/well_end)
