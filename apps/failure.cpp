@@ -54,6 +54,8 @@ std::vector<std::string> earlier_results(const fs::path& dir) {
                                 "solution.pvd",
                                 "profile.csv",
                                 "profile.svg",
+                                "production.csv",
+                                "production.svg",
                                 "compare.md",
                                 "compare.json",
                                 "compare.svg",

@@ -83,9 +83,10 @@ Cli::Cli() {
       "--section", section,
       "the vertical section of the pictures: X0,Y0,X1,Y1 (a line in plan, metres), x=X or y=Y "
       "(default: through the first injector and the first producer)");
-  simulate = app.add_subcommand("simulate",
-                                "Everything `mesh` does, then the CVFEM/IMPES waterflood: solution.pvd, "
-                                "profile.csv, profile.svg (Buckley-Leverett cases), report.json");
+  simulate = app.add_subcommand(
+      "simulate",
+      "Everything `mesh` does, then the CVFEM/IMPES waterflood: solution.pvd, "
+      "production.csv/.svg, profile.csv, profile.svg (Buckley-Leverett cases), report.json");
   simulate->add_option("MODEL", model, "model file")->required();
   simulate->add_option("-o,--output", out, "output folder (created if missing)")->required();
   simulate->add_option(

@@ -267,7 +267,8 @@ nlohmann::ordered_json mesh_report(const std::string& path, MeshCommand command,
   std::vector<std::string> files = formats.files();
   files.insert(files.end(), {"quality.csv", "quality.svg", "wells.csv", "surface.vtu", "model.poly",
                              "surfaces.svg", "section.svg"});
-  if (r.contains("simulation")) files.push_back("saturation.svg");
+  if (r.contains("simulation"))
+    files.insert(files.end(), {"saturation.svg", "production.csv", "production.svg"});
   files.insert(files.end(), {"index.html", "report.json"});
   r["files"] = files;
   return r;
@@ -411,6 +412,9 @@ std::vector<PagePicture> mesh_pictures(OutputDir& out, const Model& m, const Sur
   if (std::filesystem::exists(out.file("profile.svg")))
     pics.push_back(
         {"the saturation against Buckley-Leverett", "profile.svg", read_svg(out.file("profile.svg"))});
+  if (!final_sw.empty() && std::filesystem::exists(out.file("production.svg")))
+    pics.push_back({"the producers' water cut and the field's rates against time", "production.svg",
+                    read_svg(out.file("production.svg"))});
   return pics;
 }
 

@@ -255,13 +255,15 @@ def run_mesh_like(command, model, extra_svgs, simulate=False):
     out = WORK / "out"
     sbrm(command, model, "-o", out)
     report = json.loads((out / "report.json").read_text())
-    n_svg = 1 + (0 if command == "build" else 1 + (1 if simulate else 0)) + extra_svgs
+    # surfaces; section; with a simulation its saturation and production pictures
+    n_svg = 1 + (0 if command == "build" else 1 + (2 if simulate else 0)) + extra_svgs
     expect = [report["model"]["name"]]
     if command != "build":
         expect += [r["name"] for r in report["mesh"]["regions"]] + [str(report["mesh"]["tets"])]
     parser = check_page(out, n_svg, expect)
     check_files_linked(out, parser, report)
-    for f in ["surfaces.svg"] + ([] if command == "build" else ["section.svg"]) + (["saturation.svg"] if simulate else []):
+    for f in (["surfaces.svg"] + ([] if command == "build" else ["section.svg"]) +
+              (["saturation.svg", "production.svg", "production.csv"] if simulate else [])):
         if f not in report["files"] or not (out / f).exists():
             fail(f"{f} is not written or not listed in report.json files")
     if command != "build":
