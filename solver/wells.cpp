@@ -112,7 +112,13 @@ void peaceman_index(const TetMesh& m, const DualMesh& d, const Permeability& k,
       const size_t s = it->second;
       const Plane& p = pl[s];
       const Vec3 dx = m.points[other] - m.points[w.nodes[s]];
-      const double a1 = dot(dx, p.e1), a2 = dot(dx, p.e2);
+      const double a1 = dot(dx, p.e1), a2 = dot(dx, p.e2), ax = dot(dx, p.d);
+      // The radial picture holds beside the well, not beyond its ends: at an end node, the
+      // neighbours more than 45 degrees past the plane normal to the well see the tip (spherical
+      // flow), and a neighbour on the axis (r ~ 0) is no part of a line source. Both are left out.
+      const double perp = std::hypot(a1, a2);
+      const bool beyond = (s == 0 && ax < -perp) || (s + 1 == n && ax > perp);
+      if (beyond || perp <= 1e-3 * norm(dx)) continue;
       const double det = p.k11 * p.k22 - p.k12 * p.k12;
       const double r2 = p.k * (p.k22 * a1 * a1 - 2 * p.k12 * a1 * a2 + p.k11 * a2 * a2) / det;
       if (!(r2 > 0)) continue;

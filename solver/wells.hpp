@@ -13,16 +13,17 @@
 ///     ln r_o = (sum_j T_ij ln r_j - 2 pi k L_i) / sum_j T_ij,
 ///     WI_i = 2 pi k L_i / (ln(r_o / r_w) + skin),     q_i = WI_i lambda_t (p_w - p_i),
 /// the sums over the neighbours not on the same well (those lie on the line source: the same
-/// pressure), r_j their distance from the well axis. This uses the scheme's own coefficients
-/// T_ij, so it is the Peaceman radius of exactly this discretisation (vertex-centred, median dual,
-/// unstructured), not a Cartesian block's 0.2 dx transplanted: on a structured mesh whose
-/// coefficients are the 5-point stencil it gives r_o = e^(-pi/2) dx = 0.208 dx, Peaceman's first
-/// result (his exact value, from the numerical solution, is 0.198 dx: the argument's stated
-/// accuracy is those 5% in r_o, about 1-2% in WI). Anisotropy: with K restricted to the plane
-/// normal to the well direction d, K_perp (2x2), k = sqrt(det K_perp) and r_j^2 = k dx^T K_perp^-1
-/// dx for the neighbour's offset dx in that plane (Peaceman 1983's transformation to an isotropic
-/// medium), where the well is an ellipse: r_o above is divided by (a + 1/a) / 2, a = (k_2 /
-/// k_1)^(1/4) from the principal values of K_perp, to compare with the well radius (Peaceman's
+/// pressure), r_j their distance from the well axis. The picture is radial beside the well: at a
+/// well's end node the neighbours more than 45 degrees past the plane normal to the well (which
+/// see the tip's spherical flow), and any neighbour on the axis, are left out. This uses the scheme's own
+/// coefficients T_ij, so it is the Peaceman radius of exactly this discretisation (vertex-centred, median
+/// dual, unstructured), not a Cartesian block's 0.2 dx transplanted: on a structured mesh whose coefficients
+/// are the 5-point stencil it gives r_o = e^(-pi/2) dx = 0.208 dx, Peaceman's first result (his exact value,
+/// from the numerical solution, is 0.198 dx: the argument's stated accuracy is those 5% in r_o, about 1-2% in
+/// WI). Anisotropy: with K restricted to the plane normal to the well direction d, K_perp (2x2), k = sqrt(det
+/// K_perp) and r_j^2 = k dx^T K_perp^-1 dx for the neighbour's offset dx in that plane (Peaceman 1983's
+/// transformation to an isotropic medium), where the well is an ellipse: r_o above is divided by (a + 1/a) /
+/// 2, a = (k_2 / k_1)^(1/4) from the principal values of K_perp, to compare with the well radius (Peaceman's
 /// anisotropic formula: 0.28 [(k_z/k_y)^(1/2) dy^2 + (k_y/k_z)^(1/2) dz^2]^(1/2) / [(k_z/k_y)^(1/4)
 /// + (k_y/k_z)^(1/4)] for a well along x). k and K_perp are the volume-weighted means over the
 /// tets around the node.

@@ -77,6 +77,33 @@ TEST(PeacemanIndex, VerticalWellOnAStructuredMeshHasPeacemansRadius) {
   }
 }
 
+// A well that ends inside the mesh, and nodes just beyond its ends, nearly on its axis (0.01 h
+// off it, as unstructured meshes have them): they see the tip, not the line source, and must not
+// enter the radial sum (with them, ln r_j -> -inf drove r_o to 1e-5 m on the Buckley-Leverett case
+// of the OPM comparison). Moving them by 0.01 h changes no r_o by more than 10%.
+TEST(PeacemanIndex, NodesBeyondAWellsEndDoNotEnterItsRadius) {
+  auto radii = [](bool perturb) {
+    Box b(12, 12, 8, 1.0);
+    if (perturb) {
+      b.mesh.points[b.id(6, 6, 7)].x += 0.01;  // just beyond the top end, nearly on the axis
+      b.mesh.points[b.id(6, 6, 1)].y += 0.01;  // just beyond the bottom end
+      b.dual = build_dual_mesh(b.mesh);
+    }
+    const Permeability k = uniform(b.mesh, 100 * kMd, 100 * kMd);
+    FlowWell w;
+    w.name = "W";
+    for (int kz = 2; kz <= 6; ++kz) w.nodes.push_back(b.id(6, 6, kz));
+    peaceman_index(b.mesh, b.dual, k, edge_transmissibility(b.mesh, b.dual, k), w);
+    return w.r_o;
+  };
+  const std::vector<double> a = radii(false), b = radii(true);
+  for (size_t s = 0; s < a.size(); ++s) {
+    EXPECT_LT(std::abs(std::log(b[s] / a[s])), std::log(1.1))
+        << "node " << s << ": " << a[s] << " -> " << b[s];
+    EXPECT_GT(a[s], 0.1);  // of h: finite, of the order of Peaceman's 0.2 h (the ends: exp(-pi/4) h)
+  }
+}
+
 // A horizontal well along x in an anisotropic medium (k_z = k_h / 10): Peaceman's (1983)
 // anisotropic equivalent radius 0.28 [(kz/ky)^(1/2) dy^2 + (ky/kz)^(1/2) dz^2]^(1/2) /
 // [(kz/ky)^(1/4) + (ky/kz)^(1/4)], within the argument's accuracy.
