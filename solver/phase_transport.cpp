@@ -21,7 +21,7 @@ PhaseTransport::PhaseTransport(const TetMesh& mesh, const DualMesh& dual, const 
                                const PhaseProperties& phases, double cfl)
     : mesh_(mesh), dual_(dual), trans_(trans), pore_(pore), inflow_(inflow), ph_(phases), cfl_(cfl) {
   const size_t np = pore.size();
-  for (auto* v : {&ds_, &next_, &produced_, &pw_, &deriv_}) v->assign(np, 0.0);
+  for (auto* v : {&ds_, &next_, &produced_, &pw_, &deriv_, &delta_}) v->assign(np, 0.0);
 }
 
 void PhaseTransport::set_flow(const std::vector<double>& flux, const std::vector<double>& ext) {
@@ -29,6 +29,17 @@ void PhaseTransport::set_flow(const std::vector<double>& flux, const std::vector
                "fluxes per edge and per node are needed");
   flux_ = &flux;
   ext_ = &ext;
+  // The total flux of an iterative or a direct solve balances each control volume only to its
+  // rounding (and the solver's tolerance): delta_i = out - in - inflow - ext. Left alone, a control
+  // volume full of water (f_w = 1) would gain delta_i of water per second and creep past S_w = 1.
+  // The transport adds f_w(S_i) delta_i back: where all is water that cancels exactly; elsewhere it
+  // is a rounding-sized source, which the water balance of the run measures.
+  std::fill(delta_.begin(), delta_.end(), 0.0);
+  for (size_t e = 0; e < dual_.edges.size(); ++e) {
+    delta_[dual_.edges[e][0]] += flux[e];
+    delta_[dual_.edges[e][1]] -= flux[e];
+  }
+  for (size_t i = 0; i < delta_.size(); ++i) delta_[i] -= inflow_[i] + ext[i];
 }
 
 double PhaseTransport::water_flux(double F, double T, double si, double sj, double zi, double zj) const {
@@ -68,7 +79,7 @@ void PhaseTransport::rates(const std::vector<double>& s, std::vector<double>& ds
   for (size_t i = 0; i < s.size(); ++i) {
     const double q = inflow_[i] + std::max(0.0, ext[i]);  // water in through the boundary, a well
     pw_[i] = ext[i] < 0 ? -ext[i] * ph_.mobility.fw(s[i]) : 0.0;
-    ds[i] += q - pw_[i];
+    ds[i] += q - pw_[i] + ph_.mobility.fw(s[i]) * delta_[i];
     inj += q;
     prod += pw_[i];
   }

@@ -15,8 +15,10 @@
 /// one face (gravity segregation, capillary imbibition), and F_w + F_o = F always.
 /// The scheme is explicit and first order; its step is cfl times the stable step of the
 /// monotone scheme, pore_i / sum_faces |dF_w / dS_i|, the derivative taken numerically at the
-/// step's start; a step whose saturations leave [S_iw, 1] is halved and redone. Water is
-/// conserved exactly: every face flux leaves one control volume and enters the other.
+/// step's start; a step whose saturations leave [S_iw, 1] is halved and redone. Every face flux
+/// leaves one control volume and enters the other; the rounding-sized imbalance of the total flux
+/// at a node is taken out at the node's f_w (so a control volume full of water stays so), and the
+/// run's water balance measures what that moves.
 /// Capillary pressure is Brooks and Corey's p_c = p_e S_e^(-1/lambda) (the lambda of the relative
 /// permeabilities), capped at p_c,max (the curve is infinite at S_e = 0).
 
@@ -77,7 +79,7 @@ class PhaseTransport {
   double cfl_;
   const std::vector<double>* flux_ = nullptr;
   const std::vector<double>* ext_ = nullptr;
-  std::vector<double> ds_, next_, produced_, pw_, deriv_;
+  std::vector<double> ds_, next_, produced_, pw_, deriv_, delta_;  // delta_: the flux's imbalance per node
 };
 
 }  // namespace sbrm
