@@ -520,8 +520,9 @@ FlowResult run_impes(const TetMesh& m, const DualMesh& d, const FlowProblem& pb,
       in_place += f.pore[i] * sw[i];
     }
     r.in_place_change = in_place - in_place0;
-    // Relative to the water injected; in a model without injection, to the water in place.
-    const double scale = r.injected > 0 ? r.injected : in_place0;
+    // Relative to the water in the system: the larger of the water injected and the water in
+    // place at the start (a closed model injects only rounding).
+    const double scale = std::max(r.injected, in_place0);
     if (scale > 0)
       r.mass_balance_rel =
           std::max(r.mass_balance_rel, std::abs(r.injected - r.produced - r.in_place_change) / scale);

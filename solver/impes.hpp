@@ -104,7 +104,8 @@ struct FlowResult {
   size_t steps = 0, pressure_solves = 0;
   double time = 0;
   double injected = 0, produced = 0, in_place_change = 0;  ///< water [m^3]
-  double mass_balance_rel = 0;       ///< worst over the steps: |inj - prod - change| / inj
+  /// Worst over the steps: |inj - prod - change| / max(inj, water in place at the start).
+  double mass_balance_rel = 0;
   double sw_min = 1, sw_max = 0;     ///< over all steps and nodes
   double max_pressure_residual = 0;  ///< worst true relative residual of a pressure solve
   size_t max_solver_iterations = 0;

@@ -79,8 +79,10 @@ void PhaseTransport::rates(const std::vector<double>& s, std::vector<double>& ds
   for (size_t i = 0; i < s.size(); ++i) {
     const double q = inflow_[i] + std::max(0.0, ext[i]);  // water in through the boundary, a well
     pw_[i] = ext[i] < 0 ? -ext[i] * ph_.mobility.fw(s[i]) : 0.0;
-    ds[i] += q - pw_[i] + ph_.mobility.fw(s[i]) * delta_[i];
-    inj += q;
+    const double c = ph_.mobility.fw(s[i]) * delta_[i];  // the imbalance's water (set_flow), counted
+    ds[i] += q - pw_[i] + c;
+    inj += q + std::max(0.0, c);
+    pw_[i] += std::max(0.0, -c);
     prod += pw_[i];
   }
 }

@@ -17,8 +17,9 @@
 /// monotone scheme, pore_i / sum_faces |dF_w / dS_i|, the derivative taken numerically at the
 /// step's start; a step whose saturations leave [S_iw, 1] is halved and redone. Every face flux
 /// leaves one control volume and enters the other; the rounding-sized imbalance of the total flux
-/// at a node is taken out at the node's f_w (so a control volume full of water stays so), and the
-/// run's water balance measures what that moves.
+/// at a node is taken out at the node's f_w (so a control volume full of water stays so) and
+/// counted as water injected or produced there (rounding-sized: 1e-13 m^3 over the OPM gravity
+/// column's 60 days), so the water balance stays exact.
 /// Capillary pressure is Brooks and Corey's p_c = p_e S_e^(-1/lambda) (the lambda of the relative
 /// permeabilities), capped at p_c,max (the curve is infinite at S_e = 0).
 

@@ -177,8 +177,12 @@ TEST(GravityCapillarity, ClosedColumnReachesTheAnalyticEquilibrium) {
   pb.outputs = 1;
   const FlowResult r = run_impes(b.mesh, b.dual, pb);
   EXPECT_TRUE(r.phase_upwinding);
-  EXPECT_EQ(r.injected, 0.0);  // closed: nothing enters, nothing leaves
-  EXPECT_EQ(r.produced, 0.0);
+  // Closed: nothing enters, nothing leaves, but the rounding of the total flux that the transport
+  // takes out at each node's f_w (phase_transport.hpp), counted as injected and produced.
+  double in_place = 0;
+  for (size_t i = 0; i < b.mesh.points.size(); ++i) in_place += b.dual.cv_volume[i] * 0.2 * 0.64;
+  EXPECT_LT(r.injected, 1e-10 * in_place);  // measured 4e-12 m^3 of 0.32 m^3 over 39k steps
+  EXPECT_LT(r.produced, 1e-10 * in_place);
   EXPECT_LE(r.mass_balance_rel, 1e-12);
   EXPECT_GE(r.sw_min, 0.1 - 1e-12);
   EXPECT_LE(r.sw_max, 1 + 1e-12);
