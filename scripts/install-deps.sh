@@ -22,6 +22,7 @@ pkgs=(
   chromium                               # renders OUT/index.html headless in the page tests
   pybind11-dev python3-dev python3-pytest  # the Python module (import sbrm) and its tests
   python3-matplotlib                     # the example study's plots (examples/mesh_size_study.py)
+  libopm-simulators-bin python3-opm-common  # OPM Flow (program flow) and its result readers: the independent judge in test/opm
 )
 missing=()
 for p in "${pkgs[@]}"; do
