@@ -41,7 +41,7 @@ wells:
   rate: 1.0
   rate_basis: surface
   pressure: 400.0
-  radius: 0.1
+  radius: 0.01
   skin: 0.0
   trajectory:
     polyline: [[0.5, 1.0, 0.9], [0.5, 1.0, 0.1]]
@@ -49,7 +49,7 @@ wells:
   type: producer
   model: peaceman
   pressure: 100.0
-  radius: 0.1
+  radius: 0.01
   skin: 0.0
   trajectory:
     polyline: [[99.5, 1.0, 0.9], [99.5, 1.0, 0.1]]

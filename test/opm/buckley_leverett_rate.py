@@ -1,12 +1,12 @@
 #!/usr/bin/python3
 """1D Buckley-Leverett displacement at rate control: sbrm against OPM Flow and Welge (issue #15).
 
-Usage: buckley_leverett_rate.py SBRM WORKDIR [--opm-only] [--write-deck FILE] [--write-model FILE]
+Usage: buckley_leverett_rate.py SBRM WORKDIR [--capillary] [--opm-only] [--write-deck FILE] [--write-model FILE]
 
 A thin box 100 m x 2 m x 1 m, kh = kv = 1000 mD, porosity 0.2, swi = initial sw = 0.2, mu_w = 1 cP,
 mu_o = 2 cP (mildly unfavourable), Brooks-Corey lambda = 2, no gravity, no capillary pressure. A
 vertical injector at x = 0.5 m (y = 1) at 1 m3/day of water, a vertical producer at x = 99.5 m at BHP
-100 bar. Welge's breakthrough is at 24.5 days; the run goes to 45 days.
+100 bar, both of radius 0.01 m. Welge's breakthrough is at 24.5 days; the run goes to 45 days.
 
 OPM: 198 x 1 x 1 cells, the first and the last 1 m wide (their centres are the wells' points), the
 others 0.5 m; reports every 0.5 days, time steps of at most 0.05 days (CFL ~ 0.5). sbrm: target edge length 0.5 m, 90 reports (every 0.5 days).
@@ -32,6 +32,14 @@ Tolerances, and why:
     the shock, growing with time); the sbrm test of the paper's case allows 1.0 m against the exact
     solution on a 1 m mesh (test/apps), so the two together stay within 1.5 m.
   * breakthrough within 5% of OPM's (the five-spot's criterion).
+
+--capillary: the same with capillary pressure, pc = 1.0 Se^(-1/2) bar capped at 10 bar (PCOW in
+SWOF), at a tenth of the rate (0.1 m3/day, 270 days, 90 reports, profiles at 60, 120, 180 days, OPM
+steps of at most 0.5 days). Welge no longer holds: the fronts and profiles are compared with OPM's
+only (same tolerances), Welge's front is printed for reference. The numbers make the capillary
+spreading count against the tolerances: in OPM the fronts move 3.1, 4.0, 4.6 m ahead of the same
+run without capillary pressure, and the profiles' L1 distance between the two is 3.1, 3.8, 4.2 m
+(with the 0.05 bar entry pressure of data/README.md's example only 0.2-0.3 m: no test).
 """
 import os
 import sys
@@ -56,33 +64,50 @@ PROFILE_L1_TOL_M = 1.5
 BT_TOL = 0.05
 BT_WATER_CUT = 0.01
 X_INJ, X_PROD = 0.5, 99.5
+# Well radius: 0.01 m, not 0.1: sbrm's Peaceman radius r_o at a well node scales with the control
+# volume there (edges ~0.25 m at the wells of this 0.5 m mesh: r_o of a few cm), and r_w must stay
+# below it. Rate control: the radius only moves the BHPs.
+R_W = 0.01
+
+
+CAPILLARY = None        # (entry, max) bar with --capillary
+NAME = "buckley_leverett_rate"
+
+
+def capillary_variant():
+    """--capillary: a tenth of the rate and ten times the time, capillary pressure on."""
+    global RATE, END_DAYS, REPORT_DAYS, PROFILE_DAYS, OPM_MAX_STEP_DAYS, CAPILLARY, NAME
+    RATE, END_DAYS, REPORT_DAYS, PROFILE_DAYS = 0.1, 270.0, 3.0, (60.0, 120.0, 180.0)
+    OPM_MAX_STEP_DAYS, CAPILLARY, NAME = 0.5, (1.0, 10.0), "buckley_leverett_capillary"
 
 
 def opm_case():
     dx = [1.0] + [0.5] * 196 + [1.0]
     n = len(dx)
     return od.Case(
-        name="buckley_leverett_rate", dx=dx, dy=[W], dz=[H], porosity=PHI, kh=KH, kv=KH, swi=SWI, lam=LAM,
+        name=NAME, dx=dx, dy=[W], dz=[H], porosity=PHI, kh=KH, kv=KH, swi=SWI, lam=LAM,
         mu_w=MU_W, mu_o=MU_O, gravity=False, p_init=P_INIT, sw_init=SWI,
-        wells=[od.Well("INJ", "injector", 1, 1, 1, 1, rate=RATE, bhp=BHP_INJ_MAX),
-               od.Well("PROD", "producer", n, 1, 1, 1, bhp=BHP_PROD)],
+        wells=[od.Well("INJ", "injector", 1, 1, 1, 1, rate=RATE, bhp=BHP_INJ_MAX, radius=R_W),
+               od.Well("PROD", "producer", n, 1, 1, 1, bhp=BHP_PROD, radius=R_W)],
         report_days=list(np.arange(1, int(round(END_DAYS / REPORT_DAYS)) + 1) * REPORT_DAYS),
-        max_step_days=OPM_MAX_STEP_DAYS)
+        max_step_days=OPM_MAX_STEP_DAYS, capillary=CAPILLARY)
 
 
 def sbrm_model():
     wells = [
         {"name": "INJ", "type": "injector", "model": "peaceman", "rate": RATE, "rate_basis": "surface",
-         "pressure": BHP_INJ_MAX, "radius": 0.1, "skin": 0.0,
+         "pressure": BHP_INJ_MAX, "radius": R_W, "skin": 0.0,
          "trajectory": {"polyline": [[X_INJ, W / 2, H - 0.1], [X_INJ, W / 2, 0.1]]}},
-        {"name": "PROD", "type": "producer", "model": "peaceman", "pressure": BHP_PROD, "radius": 0.1, "skin": 0.0,
+        {"name": "PROD", "type": "producer", "model": "peaceman", "pressure": BHP_PROD, "radius": R_W, "skin": 0.0,
          "trajectory": {"polyline": [[X_PROD, W / 2, H - 0.1], [X_PROD, W / 2, 0.1]]}},
     ]
     sim = {"end_time": END_DAYS * od.SECONDS_PER_DAY, "viscosity_water": MU_W, "viscosity_oil": MU_O,
            "swi": SWI, "initial_sw": SWI, "brooks_corey_lambda": LAM, "pressure": "every_step",
            "outputs": SBRM_OUTPUTS, "gravity": False}
+    if CAPILLARY:
+        sim["capillary"] = {"entry_pressure": CAPILLARY[0], "max_pressure": CAPILLARY[1]}
     return od.box_model_yaml(
-        "buckley_leverett_rate", {"x": [0, L], "y": [0, W], "z": [0, H]}, 0.5,
+        NAME, {"x": [0, L], "y": [0, W], "z": [0, H]}, 0.5,
         [{"name": "sand", "seed": [50, 1, 0.5], "porosity": PHI, "kh": KH, "kv_kh": 1.0, "initial_sw": SWI}],
         wells, sim, description="1D Buckley-Leverett at rate control against OPM Flow (test/opm/buckley_leverett_rate.py)")
 
@@ -108,13 +133,16 @@ def welge_front(day, sf_slope):
 
 
 def main():
-    a = od.parse_args(__doc__)
+    a = od.parse_args(__doc__, [("--capillary", "with capillary pressure, at a tenth of the rate")])
+    if a.capillary:
+        capillary_variant()
     case = opm_case()
     r = od.run(case, os.path.join(a.workdir, "opm"))
     if a.write_deck:
         open(a.write_deck, "w").write(r.deck_text)
     print(f"OPM Flow: {' '.join(r.command)}")
-    print(f"OPM Flow wall time: {r.wall_s:.1f} s ({case.ncells} cells, {len(case.report_days)} reports)")
+    print(f"OPM Flow wall time: {r.wall_s:.1f} s ({case.ncells} cells, {len(case.report_days)} reports, "
+          f"{r.time_steps} time steps)")
     sf, slope = od.welge(SWI, LAM, MU_W, MU_O)
     level = 0.5 * (SWI + sf)
     bt_welge = L * W * H * PHI / (RATE * slope)
@@ -133,14 +161,15 @@ def main():
     xo = {d: front(opm_prof[d], level) for d in PROFILE_DAYS}
     exact = {d: od.welge_profile(CENTRES / (RATE * d / (W * H * PHI)), SWI, LAM, MU_W, MU_O) for d in PROFILE_DAYS}
     l1_opm = {d: float(np.sum(np.abs(opm_prof[d] - exact[d])) * BIN) for d in PROFILE_DAYS}
-    for d in PROFILE_DAYS:
+    for d in PROFILE_DAYS if not CAPILLARY else ():
         if xo[d] is None or abs(xo[d] - xw[d]) > OPM_WELGE_TOL_M:
             failures.append(f"the judge: OPM's front at {d} d is {xo[d]} m, Welge's {xw[d]:.2f} m "
                             f"(tolerance {OPM_WELGE_TOL_M} m): the deck or flow is off")
 
     model = sbrm_model()
-    mpath = os.path.join(a.workdir, "buckley_leverett_rate.yaml")
-    hdr = "1D Buckley-Leverett at rate control against OPM Flow: written by test/opm/buckley_leverett_rate.py"
+    mpath = os.path.join(a.workdir, NAME + ".yaml")
+    hdr = ("1D Buckley-Leverett at rate control" + (" with capillary pressure" if CAPILLARY else "")
+           + " against OPM Flow: written by test/opm/buckley_leverett_rate.py" + (" --capillary" if CAPILLARY else ""))
     od.write_yaml(model, mpath, hdr)
     if a.write_model:
         od.write_yaml(model, a.write_model, hdr + "\n(a copy for reading; the test writes its own). Schema: data/README.md.")
@@ -151,7 +180,7 @@ def main():
         print(od.table(["x m"] + [f"OPM {d:g} d" for d in PROFILE_DAYS] + [f"Welge {d:g} d" for d in PROFILE_DAYS],
                        [(float(CENTRES[k]),) + tuple(float(opm_prof[d][k]) for d in PROFILE_DAYS)
                         + tuple(float(exact[d][k]) for d in PROFILE_DAYS) for k in range(0, len(CENTRES), 4)]))
-        od.finish(failures, "buckley_leverett_rate (OPM only)")
+        od.finish(failures, NAME + " (OPM only)")
         return
 
     out = os.path.join(a.workdir, "sbrm")
@@ -201,13 +230,13 @@ def main():
             continue
         if abs(xs[d] - xo[d]) > FRONT_TOL_M:
             failures.append(f"front at {d} d: sbrm {xs[d]:.2f} m, OPM {xo[d]:.2f} m (tolerance {FRONT_TOL_M} m)")
-        if abs(xs[d] - xw[d]) > FRONT_TOL_M:
+        if not CAPILLARY and abs(xs[d] - xw[d]) > FRONT_TOL_M:
             failures.append(f"front at {d} d: sbrm {xs[d]:.2f} m, Welge {xw[d]:.2f} m (tolerance {FRONT_TOL_M} m)")
         if not l1[d] <= PROFILE_L1_TOL_M:
             failures.append(f"profile at {d} d: L1 distance to OPM {l1[d]:.3f} m (tolerance {PROFILE_L1_TOL_M} m)")
-    if not abs(bt / bt_opm - 1) <= BT_TOL:
+    if not abs(bt / bt_opm - 1) <= BT_TOL:  # noqa: E501
         failures.append(f"breakthrough: sbrm {bt:.3f} d, OPM {bt_opm:.3f} d (tolerance {BT_TOL * 100:.0f}%)")
-    od.finish(failures, "buckley_leverett_rate")
+    od.finish(failures, NAME)
 
 
 if __name__ == "__main__":

@@ -132,7 +132,8 @@ def main():
     if a.write_deck:
         open(a.write_deck, "w").write(r.deck_text)
     print(f"OPM Flow: {' '.join(r.command)}")
-    print(f"OPM Flow wall time: {r.wall_s:.1f} s ({case.ncells} cells, {len(case.report_days)} reports)")
+    print(f"OPM Flow wall time: {r.wall_s:.1f} s ({case.ncells} cells, {len(case.report_days)} reports, "
+          f"{r.time_steps} time steps)")
     s1, s2, v1, v2 = analytic()
     lw, lo = 0.5 * (SWI + s1), 0.5 * (s2 + 1.0)
     t_bottom, t_top = ZC / v1, (H - ZC) / v2

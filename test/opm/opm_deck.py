@@ -42,7 +42,11 @@ def fail(msg):
 
 def find_flow():
     """The `flow` program, or a clear failure naming the package (it is required: scripts/install-deps.sh)."""
-    flow = shutil.which("flow") or ("/usr/bin/flow" if os.access("/usr/bin/flow", os.X_OK) else None)
+    flow = os.environ.get("SBRM_OPM_FLOW")  # ctest passes CMake's find_program result
+    if flow and not os.access(flow, os.X_OK):
+        flow = None
+    elif not flow:
+        flow = shutil.which("flow") or ("/usr/bin/flow" if os.access("/usr/bin/flow", os.X_OK) else None)
     if not flow:
         fail(f"OPM Flow (program `flow`) is not installed: apt-get install {FLOW_PACKAGE} {READER_PACKAGE} "
              "(scripts/install-deps.sh installs it)")
@@ -237,7 +241,7 @@ def write_deck(case, path):
     w(f"DIMENS\n  {nx} {ny} {nz} /\n\n")
     w("OIL\nWATER\n\nMETRIC\n\n")
     if not case.gravity:
-        w("NOGRAV\n\n")
+        w("-- flow 2022.10 ignores NOGRAV: test/opm/opm_deck.py runs it with --enable-gravity=false\nNOGRAV\n\n")
     w(f"TABDIMS\n  1 1 {len(sw) + 2} 20 /\n\n")
     w(f"WELLDIMS\n  {max(len(case.wells), 1)} {max(nz, 1)} 1 {max(len(case.wells), 1)} /\n\n")
     w("START\n  1 'JAN' 2000 /\n\n")
@@ -339,6 +343,7 @@ class Result:
     swat: np.ndarray     # (reports + 1, cells): SWAT at t = 0 and at each report
     swat_days: np.ndarray
     base: str            # the output files' path without extension (BASE.SMSPEC, BASE.UNRST, BASE.PRT)
+    time_steps: int      # flow's time steps (summary entries)
 
     def s(self, key):
         return self.summary[key]
@@ -355,12 +360,19 @@ def run(case, workdir, timeout=600):
     outdir = os.path.join(workdir, "out")
     cmd = ["nice", flow, f"--output-dir={outdir}", "--threads-per-process=1", "--enable-terminal-output=false",
            "--enable-async-ecl-output=false"]
+    if not case.gravity:
+        # flow 2022.10 reads NOGRAV but ignores it (a closed column still segregates); its hidden
+        # parameter (--help-all) turns gravity off
+        cmd.append("--enable-gravity=false")
     if case.max_step_days:
         cmd.append(f"--solver-max-time-step-in-days={case.max_step_days:g}")
     cmd.append(deck)
     env = dict(os.environ, OMP_NUM_THREADS="1")
     t0 = time.monotonic()
-    r = subprocess.run(cmd, cwd=workdir, env=env, capture_output=True, text=True, timeout=timeout)
+    try:
+        r = subprocess.run(cmd, cwd=workdir, env=env, capture_output=True, text=True, timeout=timeout)
+    except subprocess.TimeoutExpired:
+        fail(f"flow did not finish in {timeout} s: {' '.join(cmd)}")
     wall = time.monotonic() - t0
     with open(os.path.join(workdir, "flow.log"), "w") as fh:
         fh.write(r.stdout + "\n" + r.stderr)
@@ -376,10 +388,13 @@ def run(case, workdir, timeout=600):
     # flow 2022.10 writes the restart at report steps 1..N (not 0): the initial state is the deck's
     if steps != list(range(1, len(summary["TIME"]) + 1)):
         fail(f"restart steps {steps[:3]}...{steps[-3:]} for {len(summary['TIME'])} report times in {base}.UNRST")
+    if not np.allclose(summary["TIME"], case.report_days, rtol=1e-6, atol=1e-6):
+        fail(f"{base}: report times {summary['TIME'][:3]}... are not the deck's {list(case.report_days[:3])}...")
     sw0 = case.cell_field(case.swi if case.sw_init is None else case.sw_init)
     swat = np.array([sw0] + [np.array(rst["SWAT", s], float) for s in steps])
     days = np.concatenate([[0.0], summary["TIME"]])
-    return Result(case, text, cmd, wall, summary, summary["TIME"], swat, days, base)
+    steps_taken = len(smry["TIME"])
+    return Result(case, text, cmd, wall, summary, summary["TIME"], swat, days, base, steps_taken)
 
 
 # ---------------------------------------------------------------------------------------------------
@@ -617,10 +632,12 @@ def last_upward_crossing(t, y, level, valid=None):
     return float(t[k] + (t[k + 1] - t[k]) * (level - y[k]) / (y[k + 1] - y[k]))
 
 
-def parse_args(doc):
-    """script.py SBRM WORKDIR [--opm-only] [--write-deck FILE] [--write-model FILE]."""
+def parse_args(doc, flags=()):
+    """script.py SBRM WORKDIR [--opm-only] [--write-deck FILE] [--write-model FILE] [flags: (name, help)]."""
     import argparse
     ap = argparse.ArgumentParser(description=doc, formatter_class=argparse.RawDescriptionHelpFormatter)
+    for name, hlp in flags:
+        ap.add_argument(name, action="store_true", help=hlp)
     ap.add_argument("sbrm", help="the sbrm program")
     ap.add_argument("workdir", help="a scratch folder (emptied)")
     ap.add_argument("--opm-only", action="store_true", help="run OPM Flow and print its figures, no sbrm run")
