@@ -3,13 +3,15 @@
 
 Usage: gravity_column.py SBRM WORKDIR [--opm-only] [--write-deck FILE] [--write-model FILE]
 
-A column 1 m x 1 m x 10 m (z up), kh = kv = 1000 mD, porosity 0.2, swi = 0.1, mu_w = mu_o = 1 cP,
+A column 0.5 m x 0.5 m x 10 m (z up), kh = kv = 1000 mD, porosity 0.2, swi = 0.1, mu_w = mu_o = 1 cP,
 Brooks-Corey lambda = 2, densities 1000 (water) and 800 (oil) kg/m3, gravity on, no capillary
 pressure, no wells, closed. Water (sw = 1) above a horizon at z = 5 m, oil (sw = swi) below: the
 water sinks, the oil rises, counter-current. 60 days.
 
-OPM: 1 x 1 x 400 cells of 0.025 m, reports every 0.5 days, time steps of at most 0.0125 days. sbrm:
-target edge length 0.2 m, two regions split by the horizon, 120 reports (every 0.5 days).
+OPM: 1 x 1 x 400 cells of 0.025 m (0.5 m x 0.5 m), reports every 0.5 days, time steps of at most 0.0125 days. sbrm:
+target edge length 0.2 m, two regions split by the horizon, 120 reports (every 0.5 days). (At
+1 m x 1 m, 3.4k nodes, the work-in-progress sbrm of 15 Dec took over 16 minutes: ~66k steps of
+~80 s; 0.5 m x 0.5 m has a quarter of the nodes.)
 
 Analytical solution (until a front meets the top or the bottom): the Riemann problem of
 phi dS/dt + dF/dzeta = 0 (zeta down), F(S) = k g (rho_w - rho_o) lw lo / (lw + lo), l = kr / mu, with
@@ -42,7 +44,7 @@ import numpy as np
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import opm_deck as od  # noqa: E402
 
-A, H, ZC = 1.0, 10.0, 5.0
+A, H, ZC = 0.5, 10.0, 5.0   # a 1D problem: the cross-section only sets sbrm's node count (and run time)
 PHI, K, SWI, LAM, MU_W, MU_O = 0.2, 1000.0, 0.1, 2.0, 1.0, 1.0
 RHO_W, RHO_O = 1000.0, 800.0
 NZ = 400
@@ -74,8 +76,8 @@ def sbrm_model():
            "swi": SWI, "initial_sw": SWI, "brooks_corey_lambda": LAM, "pressure": "every_step",
            "outputs": SBRM_OUTPUTS, "gravity": True, "density_water": RHO_W, "density_oil": RHO_O}
     regions = [
-        {"name": "lower", "seed": [0.5, 0.5, 2.5], "porosity": PHI, "kh": K, "kv_kh": 1.0, "initial_sw": SWI},
-        {"name": "upper", "seed": [0.5, 0.5, 7.5], "porosity": PHI, "kh": K, "kv_kh": 1.0, "initial_sw": 1.0},
+        {"name": "lower", "seed": [A / 2, A / 2, 2.5], "porosity": PHI, "kh": K, "kv_kh": 1.0, "initial_sw": SWI},
+        {"name": "upper", "seed": [A / 2, A / 2, 7.5], "porosity": PHI, "kh": K, "kv_kh": 1.0, "initial_sw": 1.0},
     ]
     return od.box_model_yaml("gravity_column", {"x": [0, A], "y": [0, A], "z": [0, H]}, 0.2, regions, [], sim,
                              horizons=[("contact", ZC)],
