@@ -12,9 +12,10 @@ OPM: 198 x 1 x 1 cells, the first and the last 1 m wide (their centres are the w
 others 0.5 m; reports every 0.5 days, time steps of at most 0.05 days (CFL ~ 0.5). sbrm: target edge length 0.5 m, 90 reports (every 0.5 days).
 
 Compared:
-  * water-saturation profiles at 6, 12 and 18 days (before breakthrough): sbrm's snapshot nodes
-    averaged in 1 m bins along x (weights: the nodes' control volumes, a quarter of each tet), OPM's
-    cells averaged in the same bins (pairs of 0.5 m cells);
+  * water-saturation profiles at 6, 12 and 18 days (before breakthrough): sbrm's nodal saturations
+    averaged in 1 m bins along x over their control volumes (each tet's four median-dual sub-cells
+    binned at their centroids: opm_deck.dual_subcells), OPM's cells averaged in the same bins (pairs
+    of 0.5 m cells);
   * the front position: where the binned profile, scanned from the producer, first rises above the
     middle of the shock, (S_init + S_f)/2, S_f Welge's front saturation; against Welge's front
     x_f = q t f'(S_f) / (A phi) (from x = 0: the injector's cell or control volume spans the box from
@@ -189,6 +190,7 @@ def main():
     rep = od.read_report(out)
     snaps = od.read_snapshots(out)
     pts, wts = od.dual_volumes(out)
+    sub_c, sub_node, sub_w = od.dual_subcells(out)
     sb_prof, xs, l1 = {}, {}, {}
     for d in PROFILE_DAYS:
         k = int(np.argmin([abs(t - d * od.SECONDS_PER_DAY) for t, _, _ in snaps]))
@@ -197,7 +199,7 @@ def main():
             od.fail(f"sbrm has no snapshot at {d} d (nearest {t / od.SECONDS_PER_DAY} d)")
         if len(sw) != len(wts) or not np.allclose(p, pts):
             od.fail("the snapshot's points are not mesh.vtu's")
-        sb_prof[d] = od.bin_average(p[:, 0], sw, wts, EDGES)
+        sb_prof[d] = od.bin_average(sub_c[:, 0], sw[sub_node], sub_w, EDGES)
         xs[d] = front(sb_prof[d], level)
         l1[d] = float(np.nansum(np.abs(sb_prof[d] - opm_prof[d])) * BIN)
     prod = od.read_production(out)

@@ -19,8 +19,8 @@ S = 1 above and swi below: the concave hull of F gives a shock from swi up to S1
 F(S1) / (phi (S1 - swi)) (the water front), a rarefaction, and a shock from S2 up to 1 moving up at
 F(S2) / (phi (1 - S2)) (the oil front); S1, S2 the tangent points from (swi, 0) and (1, 0).
 
-Contacts from the 1D profiles (sbrm: its snapshot nodes averaged in 0.2 m bins of z, weighted by
-their control volumes; OPM: SWAT per cell): the water front is the lowest z where sw exceeds the
+Contacts from the 1D profiles (sbrm: its nodal saturations averaged over their control volumes in
+0.2 m bins of z, each tet's median-dual sub-cells binned at their centroids; OPM: SWAT per cell): the water front is the lowest z where sw exceeds the
 middle of its shock, (swi + S1) / 2; the oil front the highest z where sw is below the middle of its
 shock, (S2 + 1) / 2 (so exceeds (1 - S2) / 2). Compared: the times the water front reaches
 z = 4, 3, 2, 1 m and the oil front z = 6, 7, 8, 9 m (interpolated between reports).
@@ -33,7 +33,9 @@ water front at z = 4 m (analytically 10.65 d) on 100, 200, 400, 800 cells: 9.04,
 10.36 d (-15%, -9%, -5%, -3%), the time step (0.05 to 0.005 d) changes nothing; 2 m and more from
 the contact the same offset is 1.5-4% at 400 cells (water z = 3, 2, 1: -2.8%, -2.0%, -1.5%; oil
 z = 7, 8, 9: -3.9%, -2.8%, -2.2%). So 400 cells (6 s), and the 1 m heights are not a fair test at
-5%. The judge is checked too: OPM's times at the checked heights reached before a front meets a
+5%. sbrm's initial state puts the volume-weighted mean saturation on the nodes of the horizon
+(mass-exact), so its t = 0 fronts sit at about z = 4.93 and 5.09 m (one control volume), a further
+reason to measure 2 m and more from the contact. The judge is checked too: OPM's times at the checked heights reached before a front meets a
 boundary within JUDGE_TOL (5%) of the analytical ones.
 """
 import os
@@ -184,15 +186,25 @@ def main():
     print(f"sbrm mass balance (rel): {rep.get('simulation', {}).get('mass_balance_rel')}")
     snaps = od.read_snapshots(out)
     pts, wts = od.dual_volumes(out)
+    sub_c, sub_node, sub_w = od.dual_subcells(out)
     edges = np.arange(0.0, H + 1e-9, BIN)
     zb = 0.5 * (edges[1:] + edges[:-1])
     sdays, spos = [], []
     for t, p, sw in snaps:
         if len(sw) != len(wts) or not np.allclose(p, pts):
             od.fail("the snapshot's points are not mesh.vtu's")
-        prof = od.bin_average(p[:, 2], sw, wts, edges)
+        prof = od.bin_average(sub_c[:, 2], sw[sub_node], sub_w, edges)
         sdays.append(t / od.SECONDS_PER_DAY)
         spos.append(fronts(zb, prof, lw, lo))
+    # closed column: the water in place (sum of control volume x porosity x sw) stays what it was
+    wip = [float(np.sum(wts * sw) * PHI) for _, _, sw in snaps]
+    drift = max(abs(w / wip[0] - 1) for w in wip)
+    print(f"sbrm water in place: {wip[0]:.6f} -> {wip[-1]:.6f} m3 (largest relative change {drift:.2e})")
+    if not drift <= 1e-6:
+        failures.append(f"sbrm's water in place changes by {drift:.2e} (relative) in a closed column")
+    if abs(wip[0] / (A * A * PHI * (ZC * SWI + (H - ZC) * 1.0)) - 1) > 1e-9:
+        failures.append(f"sbrm's initial water in place {wip[0]:.6f} m3 is not the two regions' "
+                        f"{A * A * PHI * (ZC * SWI + (H - ZC)):.6f} m3")
     sw_ = times_at(sdays, [p[0] for p in spos], WATER_HEIGHTS, "down")
     so_ = times_at(sdays, [p[1] for p in spos], OIL_HEIGHTS, "up")
     rows = []

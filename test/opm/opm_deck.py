@@ -557,6 +557,24 @@ def dual_volumes(out):
     return p, w
 
 
+def dual_subcells(out):
+    """The median-dual sub-cells of OUT/mesh.vtu: a tet's share of each of its vertices' control
+    volumes (a quarter of its volume, the points whose barycentric coordinate of that vertex is the
+    largest), as (centroids (4 ntets, 3), vertex index (4 ntets), volumes (4 ntets)). The centroid of
+    vertex a's sub-cell is 25/48 a + 23/144 (b + c + d) (the mean largest coordinate of a uniform
+    point, 25/48). Binning these instead of whole control volumes at their nodes spreads a node's
+    control volume over the bins it overlaps: a step in saturation at a horizon stays within a bin."""
+    import meshio
+    m = meshio.read(os.path.join(out, "mesh.vtu"))
+    tets = np.asarray(m.cells_dict["tetra"])
+    p = np.asarray(m.points, float)
+    v = p[tets]                                   # (n, 4, 3)
+    vol = np.abs(np.einsum("ij,ij->i", np.cross(v[:, 1] - v[:, 0], v[:, 2] - v[:, 0]), v[:, 3] - v[:, 0])) / 6.0
+    tot = v.sum(axis=1, keepdims=True)            # (n, 1, 3)
+    cen = 25.0 / 48.0 * v + 23.0 / 144.0 * (tot - v)
+    return cen.reshape(-1, 3), tets.reshape(-1), np.repeat(vol / 4.0, 4)
+
+
 def bin_average(coord, values, weights, edges):
     """Weighted mean of values in each bin [edges[i], edges[i+1])."""
     idx = np.clip(np.searchsorted(edges, coord, side="right") - 1, 0, len(edges) - 2)
