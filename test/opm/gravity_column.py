@@ -161,7 +161,7 @@ def main():
                     failures.append(f"the judge: OPM's {lab} front reaches z = {h} m at {o[h]} d, analytically "
                                     f"{an[h]:.3f} d (tolerance {JUDGE_TOL * 100:.0f}%)")
     # mass: OPM's water volume is conserved (closed column)
-    wv = [float(np.sum(sw) * (H / NZ) * A * PHI) for sw in r.swat]
+    wv = [float(np.sum(sw) * (H / NZ) * A * A * PHI) for sw in r.swat]
     print(f"OPM water in place: {wv[0]:.6f} -> {wv[-1]:.6f} m3")
 
     model = sbrm_model()
