@@ -38,6 +38,7 @@ gtest_discover_tests(sbrm_unit_tests DISCOVERY_TIMEOUT 60)
 
 if(SBRM_BUILD_APPS)
   add_subdirectory(apps)
+  add_subdirectory(opm)  # OPM Flow as the outside judge of the wells and gravity (issue 15)
 endif()
 if(SBRM_BUILD_BENCH)
   add_subdirectory(bench)

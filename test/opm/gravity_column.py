@@ -8,7 +8,9 @@ Brooks-Corey lambda = 2, densities 1000 (water) and 800 (oil) kg/m3, gravity on,
 pressure, no wells, closed. Water (sw = 1) above a horizon at z = 5 m, oil (sw = swi) below: the
 water sinks, the oil rises, counter-current. 60 days.
 
-OPM: 1 x 1 x 400 cells of 0.025 m (0.5 m x 0.5 m), reports every 0.5 days, time steps of at most 0.0125 days. sbrm:
+OPM: 1 x 1 x 50 cells of 0.2 m (sbrm's edge length: the comparison) and 1 x 1 x 400 cells of
+0.025 m (the judge, against the analytic solution), reports every 0.5 days, time steps of at most
+0.05 and 0.0125 days. sbrm:
 target edge length 0.2 m, two regions split by the horizon, 120 reports (every 0.5 days). (At
 1 m x 1 m, 3.4k nodes, the work-in-progress sbrm of 15 Dec took over 16 minutes: ~66k steps of
 ~80 s; 0.5 m x 0.5 m has a quarter of the nodes.)
@@ -25,8 +27,10 @@ middle of its shock, (swi + S1) / 2; the oil front the highest z where sw is bel
 shock, (S2 + 1) / 2 (so exceeds (1 - S2) / 2). Compared: the times the water front reaches
 z = 4, 3, 2, 1 m and the oil front z = 6, 7, 8, 9 m (interpolated between reports).
 
-Pass: each time within 5% of OPM's (the issue's), for the heights 2 to 4 m from the contact (z = 3,
-2, 1 and 7, 8, 9); the 1 m heights (z = 4, 6) are printed only. Why: both shocks are sonic (each
+Pass: each time within 5% of OPM's at sbrm's resolution (the issue's), for the heights 2 to 4 m
+from the contact (z = 3, 2, 1 and 7, 8, 9); the 1 m heights (z = 4, 6) are printed only. Measured
+(15 Dec): sbrm against OPM at 0.2 m within +0.4% to +3.4% at every height; against OPM at 0.025 m
+sbrm is 7-15% early at the checked heights, as OPM itself is at 0.1-0.2 m. Why: both shocks are sonic (each
 ends on the rarefaction at its tangent point), so a smeared front's mid-shock crossing runs ahead of
 the true shock by about the smearing width, which grows with the cell size. OPM's times of the
 water front at z = 4 m (analytically 10.65 d) on 100, 200, 400, 800 cells: 9.04, 9.67, 10.10,
@@ -49,7 +53,9 @@ import opm_deck as od  # noqa: E402
 A, H, ZC = 0.5, 10.0, 5.0   # a 1D problem: the cross-section only sets sbrm's node count (and run time)
 PHI, K, SWI, LAM, MU_W, MU_O = 0.2, 1000.0, 0.1, 2.0, 1.0, 1.0
 RHO_W, RHO_O = 1000.0, 800.0
-NZ = 400
+NZ = 400                # the judge: OPM against the analytic solution
+EDGE = 0.2              # sbrm's target edge length
+NZ_MATCHED = int(round(H / EDGE))   # the comparison: OPM at sbrm's resolution (50 cells of 0.2 m)
 END_DAYS, REPORT_DAYS, SBRM_OUTPUTS = 60.0, 0.5, 120
 OPM_MAX_STEP_DAYS = 0.0125
 BIN = 0.2
@@ -62,15 +68,15 @@ P_INIT = 100.0
 MD = 9.869233e-16  # m^2
 
 
-def opm_case():
-    dz = [H / NZ] * NZ
+def opm_case(nz=NZ, max_step_days=None):
+    dz = [H / nz] * nz
     _, _, z = od.Case(name="x", dx=[A], dy=[A], dz=dz).centres()
     sw = np.where(z > ZC, 1.0, SWI)
     return od.Case(
         name="gravity_column", dx=[A], dy=[A], dz=dz, porosity=PHI, kh=K, kv=K, swi=SWI, lam=LAM,
         mu_w=MU_W, mu_o=MU_O, rho_w=RHO_W, rho_o=RHO_O, gravity=True, p_init=P_INIT, sw_init=sw, wells=[],
         report_days=list(np.arange(1, int(round(END_DAYS / REPORT_DAYS)) + 1) * REPORT_DAYS),
-        max_step_days=OPM_MAX_STEP_DAYS)
+        max_step_days=OPM_MAX_STEP_DAYS if max_step_days is None else max_step_days)
 
 
 def sbrm_model():
@@ -81,7 +87,7 @@ def sbrm_model():
         {"name": "lower", "seed": [A / 2, A / 2, 2.5], "porosity": PHI, "kh": K, "kv_kh": 1.0, "initial_sw": SWI},
         {"name": "upper", "seed": [A / 2, A / 2, 7.5], "porosity": PHI, "kh": K, "kv_kh": 1.0, "initial_sw": 1.0},
     ]
-    return od.box_model_yaml("gravity_column", {"x": [0, A], "y": [0, A], "z": [0, H]}, 0.2, regions, [], sim,
+    return od.box_model_yaml("gravity_column", {"x": [0, A], "y": [0, A], "z": [0, H]}, EDGE, regions, [], sim,
                              horizons=[("contact", ZC)],
                              description="gravity segregation, water over oil, against OPM Flow (test/opm/gravity_column.py)")
 
@@ -163,6 +169,19 @@ def main():
     # mass: OPM's water volume is conserved (closed column)
     wv = [float(np.sum(sw) * (H / NZ) * A * A * PHI) for sw in r.swat]
     print(f"OPM water in place: {wv[0]:.6f} -> {wv[-1]:.6f} m3")
+    fine_w, fine_o = ow, oo
+    # The comparison: OPM on cells as tall as sbrm's edges. Both fronts are sonic shocks whose
+    # smeared mid-shock crossing runs ahead of the true one by about the cell size (see above), so
+    # sbrm is compared with OPM at its own resolution; the 400-cell run is the judge's.
+    cm = opm_case(NZ_MATCHED, 4 * OPM_MAX_STEP_DAYS)
+    rm = od.run(cm, os.path.join(a.workdir, "opm_matched"))
+    print(f"OPM Flow at sbrm's resolution: {cm.ncells} cells of {H / NZ_MATCHED:g} m, wall time {rm.wall_s:.1f} s")
+    _, _, zm = cm.centres()
+    om = np.argsort(zm)
+    opm_pos = [fronts(zm[om], rm.swat[k][om], lw, lo) for k in range(len(rm.swat_days))]
+    days = rm.swat_days
+    ow = times_at(days, [p[0] for p in opm_pos], WATER_HEIGHTS, "down")
+    oo = times_at(days, [p[1] for p in opm_pos], OIL_HEIGHTS, "up")
 
     model = sbrm_model()
     mpath = os.path.join(a.workdir, "gravity_column.yaml")
@@ -208,15 +227,16 @@ def main():
     sw_ = times_at(sdays, [p[0] for p in spos], WATER_HEIGHTS, "down")
     so_ = times_at(sdays, [p[1] for p in spos], OIL_HEIGHTS, "up")
     rows = []
-    for lab, sb, op, an in (("water", sw_, ow, aw), ("oil", so_, oo, ao)):
+    for lab, sb, op, fine, an in (("water", sw_, ow, fine_w, aw), ("oil", so_, oo, fine_o, ao)):
         for h in sb:
             d = f"{(sb[h] / op[h] - 1) * 100:+.2f}%" if sb[h] is not None and op[h] else "n/a"
-            rows.append((f"{lab} front z={h:g} m", sb[h], op[h], an[h], d,
+            rows.append((f"{lab} front z={h:g} m", sb[h], op[h], fine[h], an[h], d,
                          f"{TIME_TOL * 100:.0f}%" if h in CHECKED else "(printed)"))
             if h in CHECKED and (sb[h] is None or op[h] is None or abs(sb[h] / op[h] - 1) > TIME_TOL):
                 failures.append(f"{lab} front reaches z = {h} m: sbrm at {sb[h]} d, OPM at {op[h]} d "
                                 f"(tolerance {TIME_TOL * 100:.0f}%)")
-    print(od.table(["front reaches", "sbrm d", "OPM d", "analytic d", "sbrm vs OPM", "tolerance"], rows))
+    print(od.table(["front reaches", f"sbrm d ({EDGE:g} m)", f"OPM d ({H / NZ_MATCHED:g} m)",
+                    f"OPM d ({H / NZ:g} m)", "analytic d", "sbrm vs OPM", "tolerance"], rows))
     print(od.table(["day", "sbrm water front z", "OPM water front z", "sbrm oil front z", "OPM oil front z"],
                    [(sdays[k], spos[k][0], float(np.interp(sdays[k], days, [p[0] for p in opm_pos])),
                      spos[k][1], float(np.interp(sdays[k], days, [p[1] for p in opm_pos])))

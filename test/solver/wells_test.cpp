@@ -245,6 +245,8 @@ TEST(PeacemanWell, BalanceHoldsWithSwitchesGravityAndCapillarity) {
   }
   pb.wells = {inj, prod};
   const FlowResult r = run_impes(b.mesh, b.dual, pb);
+  std::printf("mass balance %.3g over %zu steps, %zu control switches\n", r.mass_balance_rel, r.steps,
+              r.well_events.size());
   EXPECT_LE(r.mass_balance_rel, 1e-12);
   EXPECT_GE(r.sw_min, 0.2 - 1e-12);
   EXPECT_LE(r.sw_max, 1 + 1e-12);
