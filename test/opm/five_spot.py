@@ -79,7 +79,11 @@ def sbrm_model():
         wells.append(w)
     sim = {"end_time": END_DAYS * od.SECONDS_PER_DAY, "viscosity_water": MU_W, "viscosity_oil": MU_O,
            "swi": SWI, "initial_sw": SWI, "brooks_corey_lambda": LAM, "pressure": "every_step",
-           "outputs": SBRM_OUTPUTS, "gravity": False}
+           "outputs": SBRM_OUTPUTS, "gravity": False,
+           # The radial flow near the wells: control volumes there pass their pore volume 3-10 times
+           # faster than the median; implicit below 0.3 of it (default 0.1) takes 2.7x fewer steps
+           # (five-spot, 120 days: 960 -> 360 steps, 22 -> 10 s).
+           "implicit_below": 0.3}
     return od.box_model_yaml(
         "five_spot", {"x": [0, L], "y": [0, L], "z": [0, H]}, 5.0,
         [{"name": "sand", "seed": [100, 100, 5], "porosity": PHI, "kh": KH, "kv_kh": 1.0, "initial_sw": SWI}],
