@@ -178,6 +178,12 @@ foreach(case IN LISTS batch_cases)
                    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/batch_${case} ${case})
   set_tests_properties(batch.${case} PROPERTIES TIMEOUT 300 LABELS batch)
 endforeach()
+# Its nine workers under 70-110 MB each take 15-18 s to run out of memory (6 s to mesh unlimited):
+# 162 s inside a loaded full-suite run, over 300 s once on the reduced preset at load 4-6. The timeout
+# guards against a hang, not a speed target.
+if(NOT SBRM_SANITIZE)
+  set_tests_properties(batch.memory_limit PROPERTIES TIMEOUT 600)
+endif()
 
 # The batch's worker processes and their classification, on real processes.
 add_executable(sbrm_batch_tests batch_worker_test.cpp)
