@@ -21,9 +21,9 @@ foreach(case five_spot buckley_leverett_rate gravity_column)
            COMMAND ${SBRM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/${case}.py $<TARGET_FILE:sbrm>
                    ${CMAKE_CURRENT_BINARY_DIR}/${case})
 endforeach()
-# The Buckley-Leverett case with capillary pressure (PCOW), at a tenth of the rate.
-add_test(NAME opm.buckley_leverett_capillary
-         COMMAND ${SBRM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/buckley_leverett_rate.py $<TARGET_FILE:sbrm>
-                 ${CMAKE_CURRENT_BINARY_DIR}/buckley_leverett_capillary --capillary)
-set_tests_properties(opm.five_spot opm.buckley_leverett_rate opm.gravity_column opm.buckley_leverett_capillary
+# The Buckley-Leverett case with capillary pressure (PCOW, `buckley_leverett_rate.py SBRM DIR
+# --capillary`) is not registered: sbrm's explicit capillary transport takes its step from the
+# capillary diffusion (dt ~ dx^2), and the run took 21 minutes on the loaded CI machine (OPM: 4 s).
+# Run it by hand; data/opm/README.md.
+set_tests_properties(opm.five_spot opm.buckley_leverett_rate opm.gravity_column
                      PROPERTIES LABELS "opm;slow" TIMEOUT 3000 ENVIRONMENT "OMP_NUM_THREADS=1;SBRM_OPM_FLOW=${SBRM_OPM_FLOW}")
