@@ -142,12 +142,7 @@ def main():
     if a.capillary:
         capillary_variant()
     case = opm_case()
-    r = od.run(case, os.path.join(a.workdir, "opm"))
-    if a.write_deck:
-        open(a.write_deck, "w").write(r.deck_text)
-    print(f"OPM Flow: {' '.join(r.command)}")
-    print(f"OPM Flow wall time: {r.wall_s:.1f} s ({case.ncells} cells, {len(case.report_days)} reports, "
-          f"{r.time_steps} time steps)")
+    r = od.run_and_print(case, os.path.join(a.workdir, "opm"), a.write_deck)
     sf, slope = od.welge(SWI, LAM, MU_W, MU_O)
     level = 0.5 * (SWI + sf)
     bt_welge = L * W * H * PHI / (RATE * slope)

@@ -138,12 +138,7 @@ def times_at(days, pos, heights, direction):
 def main():
     a = od.parse_args(__doc__)
     case = opm_case()
-    r = od.run(case, os.path.join(a.workdir, "opm"))
-    if a.write_deck:
-        open(a.write_deck, "w").write(r.deck_text)
-    print(f"OPM Flow: {' '.join(r.command)}")
-    print(f"OPM Flow wall time: {r.wall_s:.1f} s ({case.ncells} cells, {len(case.report_days)} reports, "
-          f"{r.time_steps} time steps)")
+    r = od.run_and_print(case, os.path.join(a.workdir, "opm"), a.write_deck)
     s1, s2, v1, v2 = analytic()
     lw, lo = 0.5 * (SWI + s1), 0.5 * (s2 + 1.0)
     t_bottom, t_top = ZC / v1, (H - ZC) / v2

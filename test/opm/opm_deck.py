@@ -349,6 +349,17 @@ class Result:
         return self.summary[key]
 
 
+def run_and_print(case, workdir, write_deck=None):
+    """run(), the deck copied to WRITE_DECK when given, and the command and wall time printed."""
+    r = run(case, workdir)
+    if write_deck:
+        open(write_deck, "w").write(r.deck_text)
+    print(f"OPM Flow: {' '.join(r.command)}")
+    print(f"OPM Flow wall time: {r.wall_s:.1f} s ({case.ncells} cells, {len(case.report_days)} reports, "
+          f"{r.time_steps} time steps)")
+    return r
+
+
 def run(case, workdir, timeout=600):
     """Writes the deck into WORKDIR, runs flow there, reads the summary and the restart. Fails clearly."""
     flow = find_flow()
