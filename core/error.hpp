@@ -45,7 +45,7 @@ class InvalidInput : public Error {
 };
 
 /// The kinds of failure a run reports: report.json's `error.kind` (spelled by to_string) and what
-/// `sbrm batch` turns into a run status. Every failing stage writes one (see apps/failure.hpp).
+/// `sbrm batch` turns into a run status. Every failing stage writes one (see apps/cli/failure.hpp).
 enum class FailureKind {
   InvalidInput,     ///< the model file (or another input) is invalid
   PlcCheck,         ///< a valid model whose PLC fails the exact check

@@ -46,7 +46,7 @@ ImproveStats improve_mesh(TetMesh& mesh, const std::vector<char>& fixed, const I
 /// every tet positive (exact orientation), the fixed points (the first `num_fixed` points) and the
 /// well markers bit for bit, the constrained faces and their markers, each region's volume equal
 /// to the mesher's within `volume_rel` relative (the mesh against the exact PLC volumes is the
-/// assessment's check, apps/meshers.hpp, as for any mesher's mesh). Returns one sentence per
+/// assessment's check, apps/stages/meshers.hpp, as for any mesher's mesh). Returns one sentence per
 /// broken property naming what broke and where; empty when everything held.
 std::vector<std::string> improvement_kept(const TetMesh& before, const TetMesh& after, size_t num_fixed,
                                           double volume_rel = 1e-12);

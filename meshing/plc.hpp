@@ -35,7 +35,7 @@ enum class PlcProblemKind {
   TJunction,        ///< t_junction: a vertex of one facet on another facet, not its vertex
   Intersection,     ///< intersection: facets crossing each other
   NearContact,      ///< near_contact: facets of surfaces that do not meet there closer than the tolerance
-  // Found from the PLC's geometry (meshing/plc_geometry.hpp; apps/pipeline.cpp):
+  // Found from the PLC's geometry (meshing/plc_geometry.hpp; apps/stages/pipeline.cpp):
   ThinWedge,  ///< thin_wedge: two surfaces meeting at a junction at a wedge below mesh.min_wedge_angle
 };
 

@@ -1,7 +1,7 @@
 #pragma once
 /// \file yaml_reader.hpp
 /// What the readers of YAML files share (the model: core/model_parser*.cpp; the batch manifest:
-/// apps/batch_manifest.cpp): file:line:column locations from yaml-cpp's marks, every problem
+/// apps/batch/manifest.cpp): file:line:column locations from yaml-cpp's marks, every problem
 /// collected as a Diagnostic (not just the first), typed readers that say what they expected and
 /// what they found, mappings checked for unknown and repeated keys with the nearest valid key as
 /// a suggestion, and the wording of nodes and lists in messages.

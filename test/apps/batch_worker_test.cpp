@@ -1,8 +1,6 @@
 // The batch's worker processes and the classification of their ends, on real processes (a shell
 // that kills itself, a process tree that outlives the limit) rather than on made-up statuses.
 
-#include "apps/batch_worker.hpp"
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -13,7 +11,8 @@
 #include <set>
 #include <thread>
 
-#include "apps/batch_manifest.hpp"
+#include "apps/batch/manifest.hpp"
+#include "apps/batch/worker.hpp"
 
 namespace fs = std::filesystem;
 using namespace sbrm::app::batch;

@@ -1,6 +1,6 @@
-// The pictures of a run as SVG, written by sbrm itself (apps/pictures.hpp).
+// The pictures of a run as SVG, written by sbrm itself (apps/report/pictures.hpp).
 
-#include "apps/pictures.hpp"
+#include "apps/report/pictures.hpp"
 
 #include <fmt/format.h>
 

@@ -1,6 +1,6 @@
 #pragma once
-/// \file batch_sweep.hpp
-/// Inside the manifest reader (apps/batch_manifest.cpp): what one entry of a manifest says, and
+/// \file sweep.hpp
+/// Inside the manifest reader (apps/batch/manifest.cpp): what one entry of a manifest says, and
 /// its expansion into runs. An entry of `models` is one run; the sweep is one run per (amplitude,
 /// variant, mesh size), its model's curves moved by seeded random offsets, its mesh size and its
 /// overridden keys set, and the model re-emitted.
@@ -13,7 +13,7 @@
 #include <utility>
 #include <vector>
 
-#include "apps/batch_manifest.hpp"
+#include "apps/batch/manifest.hpp"
 #include "core/io/yaml_reader.hpp"
 
 namespace sbrm::app::batch {

@@ -1,4 +1,4 @@
-#include "apps/failure.hpp"
+#include "apps/cli/failure.hpp"
 
 #include <fmt/format.h>
 
@@ -8,7 +8,7 @@
 #include <new>
 #include <system_error>
 
-#include "apps/pipeline.hpp"
+#include "apps/stages/pipeline.hpp"
 #include "core/io/output_dir.hpp"
 #include "core/io/yaml_reader.hpp"
 

@@ -1,12 +1,12 @@
 #pragma once
-/// \file simulate_stage.hpp
+/// \file simulation.hpp
 /// The simulation stage: boundary conditions from the model, dual mesh, IMPES, outputs.
 
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <vector>
 
-#include "apps/pipeline.hpp"
+#include "apps/stages/pipeline.hpp"
 #include "core/io/output_dir.hpp"
 #include "core/model.hpp"
 #include "core/tet_mesh.hpp"

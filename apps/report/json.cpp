@@ -1,6 +1,6 @@
 // The report.json pieces, in one place.
 
-#include "apps/report_json.hpp"
+#include "apps/report/json.hpp"
 
 namespace sbrm::app {
 

@@ -1,5 +1,5 @@
 #pragma once
-/// \file batch_summary.hpp
+/// \file summary.hpp
 /// OUT/summary.csv and OUT/summary.json of a batch: one row per manifest row with its run's
 /// status, message and key figures, and a roll-up (counts per status, quality distributions of
 /// the meshed runs, and for a sweep the failures per amplitude with their reasons). Built from
@@ -8,7 +8,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
-#include "apps/batch_manifest.hpp"
+#include "apps/batch/manifest.hpp"
 
 namespace sbrm::app::batch {
 

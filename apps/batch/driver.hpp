@@ -1,5 +1,5 @@
 #pragma once
-/// \file batch.hpp
+/// \file driver.hpp
 /// sbrm batch MANIFEST -o OUT [-j N] [--task I | --gather | --emit-slurm]: many runs, each in its
 /// own worker process with a wall-time and a memory limit, resumable (runs are identified by a
 /// content hash; OUT/runs/ID/ appears complete, result.json last, or not at all), summarised in

@@ -1,5 +1,5 @@
 // Linked into sbrm only in sanitizer builds (SBRM_SANITIZE, the asan preset): a sanitizer that
-// reports a bug ends the process with exit code 86 (apps/batch_worker.hpp kSanitizerExitCode), so
+// reports a bug ends the process with exit code 86 (apps/batch/worker.hpp kSanitizerExitCode), so
 // that sbrm batch classifies the run as crashed: sanitizer from its exit code, not from its output.
 // Options given in ASAN_OPTIONS, UBSAN_OPTIONS and LSAN_OPTIONS are added to these.
 

@@ -1,7 +1,7 @@
 // The simulation stage of sbrm simulate / run: boundary conditions from the model, the dual
 // mesh, IMPES, and the outputs (solution.pvd + VTUs, profile.csv/.svg, report entries).
 
-#include "apps/simulate_stage.hpp"
+#include "apps/stages/simulation.hpp"
 
 #include <fmt/format.h>
 #include <fmt/os.h>
@@ -14,7 +14,7 @@
 #include <functional>
 #include <limits>
 
-#include "apps/pictures.hpp"
+#include "apps/report/pictures.hpp"
 #include "core/error.hpp"
 #include "core/io/vtu_writer.hpp"
 #include "solver/buckley_leverett.hpp"

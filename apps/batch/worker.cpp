@@ -1,6 +1,6 @@
 // Worker processes of sbrm batch and the classification of how they end.
 
-#include "apps/batch_worker.hpp"
+#include "apps/batch/worker.hpp"
 
 #include <fcntl.h>
 #include <fmt/format.h>
@@ -320,7 +320,7 @@ Outcome classify_stage(const std::string& stage, const ProcessResult& p, const s
     return o;
   }
   // A sanitizer build's report (AddressSanitizer, LeakSanitizer, UBSan) ends the process with its
-  // own exit code (set in apps/sanitizer_options.cpp): a bug, whatever the stage wrote.
+  // own exit code (set in apps/cli/sanitizer_options.cpp): a bug, whatever the stage wrote.
   if (p.exit_code == kSanitizerExitCode) {
     o.status = RunStatus::Crashed;
     o.code = "sanitizer";

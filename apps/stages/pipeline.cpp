@@ -1,4 +1,4 @@
-#include "apps/pipeline.hpp"
+#include "apps/stages/pipeline.hpp"
 
 #include <fmt/format.h>
 

@@ -1,4 +1,4 @@
-#include "apps/commands.hpp"
+#include "apps/cli/commands.hpp"
 
 #include <fmt/format.h>
 
@@ -6,11 +6,11 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include "apps/failure.hpp"
-#include "apps/pictures.hpp"
-#include "apps/pipeline.hpp"
-#include "apps/report_json.hpp"
-#include "apps/run_page.hpp"
+#include "apps/cli/failure.hpp"
+#include "apps/report/json.hpp"
+#include "apps/report/pictures.hpp"
+#include "apps/report/run_page.hpp"
+#include "apps/stages/pipeline.hpp"
 #include "core/histogram.hpp"
 #include "core/io/output_dir.hpp"
 #include "core/io/vtu_writer.hpp"

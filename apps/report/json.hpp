@@ -1,11 +1,11 @@
 #pragma once
-/// \file report_json.hpp
+/// \file json.hpp
 /// The report.json pieces, in one place: every command that writes a report builds it from these.
 
 #include <nlohmann/json.hpp>
 #include <vector>
 
-#include "apps/meshers.hpp"
+#include "apps/stages/meshers.hpp"
 #include "core/quality.hpp"
 #include "meshing/conformity.hpp"
 #include "meshing/surface_fidelity.hpp"

@@ -1,6 +1,6 @@
 // The summaries of a batch, from the runs' result.json files.
 
-#include "apps/batch_summary.hpp"
+#include "apps/batch/summary.hpp"
 
 #include <fmt/format.h>
 
@@ -10,7 +10,7 @@
 #include <map>
 #include <sstream>
 
-#include "apps/batch_worker.hpp"
+#include "apps/batch/worker.hpp"
 #include "core/io/output_dir.hpp"
 
 namespace sbrm::app::batch {

@@ -7,7 +7,7 @@
 #include <string_view>
 #include <vector>
 
-#include "apps/meshers.hpp"
+#include "apps/stages/meshers.hpp"
 #include "core/io/tet_mesh_writers.hpp"
 
 namespace sbrm::app {
@@ -17,8 +17,8 @@ namespace sbrm::app {
 /// plc.check.problems[]).
 int check(const std::string& model_path, const std::string& out_dir);
 /// sbrm build MODEL -o OUT: curves.vtu, patches.vtu, report.json.
-/// `section`: the vertical section of the pictures (parse_section in apps/pictures.hpp; "" = through the
-/// wells).
+/// `section`: the vertical section of the pictures (parse_section in apps/report/pictures.hpp; "" = through
+/// the wells).
 int build(const std::string& model_path, const std::string& out_dir, const std::string& section = "");
 /// sbrm surface MODEL --patch NAME -o OUT: appendix A, parametric against distance coordinates.
 int surface(const std::string& model_path, const std::string& patch, const std::string& out_dir, int grid_u,
@@ -45,7 +45,7 @@ MeshFormats parse_mesh_formats(std::string_view list);
 /// simulation.end_time. Exit 3 when the mesher fails; a failure leaves OUT/report.json with its error.
 /// `formats`: the mesh files written; pictures (surfaces.svg, section.svg, saturation.svg after a
 /// simulation) and OUT/index.html too, `section` as for build; `quiet`: no progress lines during
-/// the simulation (simulate_stage.hpp).
+/// the simulation (apps/stages/simulation.hpp).
 int mesh(const std::string& model_path, const std::string& out_dir, Mesher mesher, MeshCommand command,
          const MeshFormats& formats = {}, const std::string& section = "", bool quiet = false);
 

@@ -8,7 +8,7 @@
 //   sbrm batch data/sweeps/paper-perturb.yaml -o out/sweep --emit-slurm
 //   sbrm batch data/sweeps/paper-perturb.yaml -o out/sweep --gather
 
-#include "apps/batch.hpp"
+#include "apps/batch/driver.hpp"
 
 #include <fmt/format.h>
 #include <signal.h>
@@ -23,11 +23,11 @@
 #include <sstream>
 #include <thread>
 
-#include "apps/batch_manifest.hpp"
-#include "apps/batch_summary.hpp"
-#include "apps/batch_worker.hpp"
-#include "apps/pipeline.hpp"
-#include "apps/run_page.hpp"
+#include "apps/batch/manifest.hpp"
+#include "apps/batch/summary.hpp"
+#include "apps/batch/worker.hpp"
+#include "apps/report/run_page.hpp"
+#include "apps/stages/pipeline.hpp"
 #include "core/io/output_dir.hpp"
 
 namespace sbrm::app {

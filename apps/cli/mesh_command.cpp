@@ -9,14 +9,14 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 
-#include "apps/commands.hpp"
-#include "apps/failure.hpp"
-#include "apps/meshers.hpp"
-#include "apps/pictures.hpp"
-#include "apps/pipeline.hpp"
-#include "apps/report_json.hpp"
-#include "apps/run_page.hpp"
-#include "apps/simulate_stage.hpp"
+#include "apps/cli/commands.hpp"
+#include "apps/cli/failure.hpp"
+#include "apps/report/json.hpp"
+#include "apps/report/pictures.hpp"
+#include "apps/report/run_page.hpp"
+#include "apps/stages/meshers.hpp"
+#include "apps/stages/pipeline.hpp"
+#include "apps/stages/simulation.hpp"
 #include "core/io/output_dir.hpp"
 #include "core/io/tet_mesh_readers.hpp"
 #include "core/io/tet_mesh_writers.hpp"

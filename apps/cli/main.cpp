@@ -16,8 +16,8 @@
 #include <iostream>
 #include <memory>
 
-#include "apps/batch.hpp"
-#include "apps/commands.hpp"
+#include "apps/batch/driver.hpp"
+#include "apps/cli/commands.hpp"
 
 namespace {
 

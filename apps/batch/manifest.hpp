@@ -1,5 +1,5 @@
 #pragma once
-/// \file batch_manifest.hpp
+/// \file manifest.hpp
 /// The manifest of `sbrm batch` (format: data/README.md, "Batch manifests"): models, or one model
 /// plus a sweep of seeded random perturbations of named curves, mesh-size series, the mesher and
 /// the stages; read and validated with file:line:column messages, expanded into one RunSpec per

@@ -1,5 +1,5 @@
 #pragma once
-/// \file batch_worker.hpp
+/// \file worker.hpp
 /// One worker process of `sbrm batch` and what its end means: fork + exec with its own process
 /// group (killed as a whole at the wall-time limit), an address-space limit (RLIMIT_AS), stdout
 /// and stderr into files; then the classification of the stage's end into a run status from the
@@ -41,7 +41,7 @@ inline constexpr RunStatus kAllRunStatuses[] = {
     RunStatus::Failed,  RunStatus::Missing};
 
 /// The exit code a sanitizer build's runtime ends a process with when it reports a bug
-/// (apps/sanitizer_options.cpp), so that the batch tells it from sbrm's own exit codes.
+/// (apps/cli/sanitizer_options.cpp), so that the batch tells it from sbrm's own exit codes.
 inline constexpr int kSanitizerExitCode = 86;
 
 struct ProcessLimits {

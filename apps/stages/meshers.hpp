@@ -10,7 +10,7 @@
 #include <string_view>
 #include <vector>
 
-#include "apps/pipeline.hpp"
+#include "apps/stages/pipeline.hpp"
 #include "core/model.hpp"
 #include "core/quality.hpp"
 #include "core/tet_mesh.hpp"

@@ -1,6 +1,6 @@
 // The mesh stage (wells, mesher, invariants) and the assessment every meshing command shares.
 
-#include "apps/meshers.hpp"
+#include "apps/stages/meshers.hpp"
 
 #include <fmt/format.h>
 

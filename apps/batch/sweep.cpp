@@ -1,7 +1,7 @@
 // The expansion of a manifest entry into runs: seeded perturbations of control points (or fit
 // points), mesh sizes and key overrides, each variant's model re-emitted and hashed.
 
-#include "apps/batch_sweep.hpp"
+#include "apps/batch/sweep.hpp"
 
 #include <fmt/format.h>
 

@@ -1,8 +1,8 @@
 // The batch manifest: reading with located messages (on core/io/yaml_reader), the stages and
 // meshers, and the content hash of every run; the expansion of the entries into runs is
-// apps/batch_sweep.cpp.
+// apps/batch/sweep.cpp.
 
-#include "apps/batch_manifest.hpp"
+#include "apps/batch/manifest.hpp"
 
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
@@ -12,7 +12,7 @@
 #include <filesystem>
 #include <set>
 
-#include "apps/batch_sweep.hpp"
+#include "apps/batch/sweep.hpp"
 #include "core/error.hpp"
 #include "core/io/yaml_reader.hpp"
 

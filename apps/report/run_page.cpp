@@ -1,7 +1,7 @@
-// OUT/index.html of a run, of sbrm compare and of sbrm batch (apps/run_page.hpp): plain HTML and
+// OUT/index.html of a run, of sbrm compare and of sbrm batch (apps/report/run_page.hpp): plain HTML and
 // CSS, the pictures inline, no script and no network.
 
-#include "apps/run_page.hpp"
+#include "apps/report/run_page.hpp"
 
 #include <fmt/format.h>
 
@@ -10,7 +10,7 @@
 #include <set>
 #include <sstream>
 
-#include "apps/pictures.hpp"
+#include "apps/report/pictures.hpp"
 
 namespace sbrm::app {
 
