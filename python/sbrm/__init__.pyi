@@ -1,4 +1,4 @@
-# Type stubs of the sbrm module (python/sbrm_module.cpp): completion and help() in notebooks.
+# Type stubs of the sbrm module (python/bind_*.cpp): completion and help() in notebooks.
 from os import PathLike
 from typing import Any, Sequence
 
