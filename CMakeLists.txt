@@ -5,8 +5,9 @@ set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG" CACHE STRING "Flags of the Release bu
 project(sbrm VERSION 0.1.0 LANGUAGES CXX)
 
 # Surface-based reservoir models: NURBS curves -> Coons patches -> PLC -> tets -> CVFEM.
-# Layout and dependency direction (enforced by target_link_libraries):
-#   core <- meshing, core <- solver, apps <- all. meshing and solver never see each other.
+# Layout and dependency direction (enforced by target_link_libraries and scripts/check-layers.py):
+#   core <- meshing, solver <- apps/stages <- apps/report <- apps/cli, apps/batch, python.
+#   meshing and solver never see each other.
 
 string(COMPARE EQUAL "${CMAKE_SOURCE_DIR}" "${PROJECT_SOURCE_DIR}" SBRM_TOPLEVEL)
 option(SBRM_BUILD_TESTS "Build the unit and end-to-end tests" ${SBRM_TOPLEVEL})
@@ -64,10 +65,6 @@ endif()
 # headers are found; built for Debian's /usr/bin/python3 unless Python_EXECUTABLE says otherwise.
 # The static libraries it links are then position-independent.
 option(SBRM_PYTHON "The Python module (import sbrm; pybind11), where pybind11 is found" ON)
-if(SBRM_PYTHON AND NOT SBRM_BUILD_APPS)
-  message(WARNING "SBRM_PYTHON needs SBRM_BUILD_APPS (the stage functions): building without the Python module")
-  set(SBRM_PYTHON OFF)
-endif()
 if(SBRM_PYTHON)
   if(NOT Python_EXECUTABLE AND EXISTS /usr/bin/python3)
     set(Python_EXECUTABLE /usr/bin/python3)
@@ -91,7 +88,9 @@ add_subdirectory(meshing)
 add_subdirectory(solver)
 if(SBRM_BUILD_APPS)
   find_package(CLI11 REQUIRED)
-  add_subdirectory(apps)
+endif()
+if(SBRM_BUILD_APPS OR SBRM_PYTHON)
+  add_subdirectory(apps)  # the stages and the report always; the command line and the batch with SBRM_BUILD_APPS
 endif()
 if(SBRM_PYTHON)
   add_subdirectory(python)

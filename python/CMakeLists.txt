@@ -6,7 +6,7 @@
 pybind11_add_module(sbrm_python MODULE NO_EXTRAS module.cpp bind_model.cpp bind_surfaces.cpp bind_mesh.cpp bind_simulation.cpp)
 set_target_properties(sbrm_python PROPERTIES OUTPUT_NAME _sbrm LIBRARY_OUTPUT_DIRECTORY
                                                               ${CMAKE_CURRENT_BINARY_DIR}/sbrm)
-target_link_libraries(sbrm_python PRIVATE sbrm::stages yaml-cpp sbrm_warnings)
+target_link_libraries(sbrm_python PRIVATE sbrm::report yaml-cpp sbrm_warnings)
 target_compile_definitions(sbrm_python PRIVATE SBRM_VERSION="${PROJECT_VERSION}")
 
 set(sbrm_python_files sbrm/__init__.py sbrm/__init__.pyi sbrm/py.typed)

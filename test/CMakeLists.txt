@@ -64,6 +64,16 @@ add_test(NAME fuzz_regression.plc_check
 # seeds): every broad phase and quick exact test of the check must agree with it on each.
 add_test(NAME fuzz_random.plc_check COMMAND sbrm_fuzz_replay_plc_check --random 1000 17)
 
+# The layer order of the includes (scripts/check-layers.py, also in .ci/run), and that a planted
+# upward include of each kind is caught.
+find_program(SBRM_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT SBRM_PYTHON3)
+  find_program(SBRM_PYTHON3 python3 REQUIRED)
+endif()
+add_test(NAME scripts.check_layers
+         COMMAND ${SBRM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/check_layers_test.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(scripts.check_layers PROPERTIES LABELS scripts TIMEOUT 60)
+
 # The Python module's tests (pytest, Debian's python3-pytest), against the build tree's package.
 if(SBRM_PYTHON AND SBRM_BUILD_APPS)
   add_test(NAME python.pytest

@@ -10,6 +10,7 @@
 #include "core/io/output_dir.hpp"
 #include "core/model.hpp"
 #include "core/tet_mesh.hpp"
+#include "solver/buckley_leverett.hpp"
 #include "solver/dual_mesh.hpp"
 #include "solver/impes.hpp"
 
@@ -39,15 +40,9 @@ SimulationRun prepare_simulation(const Model& m, const TetMesh& tm,
 void run_simulation(SimulationRun& run, const Model& m, const TetMesh& tm, nlohmann::ordered_json& timings,
                     const std::function<void(const FlowSnapshot&)>& snapshot = {});
 
-/// Runs the simulation on the mesh; writes solution.pvd (+ VTUs), profile.csv and, for a
-/// Buckley-Leverett case, profile.svg into `out`; returns the report's "simulation" section and,
-/// when `final_sw` is given, the water saturation per node at the end. Unless `quiet`, a run
-/// longer than a few seconds shows its progress on stderr: simulated time and its fraction,
-/// steps, elapsed and estimated time left; refreshed in place on a terminal, a line per tenth of
-/// the simulated time otherwise.
-nlohmann::ordered_json simulate_stage(const Model& m, const TetMesh& tm,
-                                      const std::vector<std::vector<Index>>& well_nodes, OutputDir& out,
-                                      nlohmann::ordered_json& timings,
-                                      std::vector<double>* final_sw = nullptr, bool quiet = false);
+/// Buckley-Leverett: the model is a 1D displacement from an inflow face to an outlet face (no wells).
+bool is_buckley_leverett(const Model& m);
+/// Its analytical solution along x, for the problem's fluids.
+BuckleyLeverett buckley_leverett_case(const Model& m, const FlowProblem& pb);
 
 }  // namespace sbrm::app
