@@ -8,6 +8,8 @@ add_library(sbrm_core
   model_parser.cpp
   model_parser_curves.cpp
   model_parser_patches.cpp
+  model_parser_intersections.cpp
+  model_writer.cpp
   model_parser_regions_wells.cpp
   model_parser_options.cpp
   model_parser_bounds.cpp
@@ -15,6 +17,8 @@ add_library(sbrm_core
   tet_mesh.cpp
   quality.cpp
   io/output_dir.cpp
+  io/text_file.cpp
+  stop_signals.cpp
   io/vtu_writer.cpp
   io/tet_mesh_writers.cpp
   io/tet_mesh_readers.cpp
@@ -25,4 +29,4 @@ target_include_directories(sbrm_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_features(sbrm_core PUBLIC cxx_std_20)
 target_link_libraries(sbrm_core
   PUBLIC fmt::fmt
-  PRIVATE Eigen3::Eigen yaml-cpp Threads::Threads sbrm_warnings)
+  PRIVATE Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json Threads::Threads sbrm_warnings)

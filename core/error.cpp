@@ -28,10 +28,10 @@ static std::string join(const std::vector<Diagnostic>& d) {
 }
 
 namespace {
-constexpr FailureKind kAllKinds[] = {FailureKind::InvalidInput, FailureKind::PlcCheck,
-                                     FailureKind::Mesher,       FailureKind::MesherTimeLimit,
-                                     FailureKind::BadMesh,      FailureKind::OutOfMemory,
-                                     FailureKind::NotConverged, FailureKind::Internal};
+constexpr FailureKind kAllKinds[] = {
+    FailureKind::InvalidInput,    FailureKind::PlcCheck, FailureKind::Mesher,
+    FailureKind::MesherTimeLimit, FailureKind::BadMesh,  FailureKind::OutOfMemory,
+    FailureKind::NotConverged,    FailureKind::Output,   FailureKind::Internal};
 }  // namespace
 
 const char* to_string(FailureKind k) {
@@ -50,6 +50,8 @@ const char* to_string(FailureKind k) {
       return "out_of_memory";
     case FailureKind::NotConverged:
       return "not_converged";
+    case FailureKind::Output:
+      return "output";
     case FailureKind::Internal:
       break;
   }

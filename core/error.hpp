@@ -54,10 +54,12 @@ enum class FailureKind {
   BadMesh,          ///< the mesher returned a mesh that breaks the model (no region, no tets)
   OutOfMemory,      ///< an allocation failed (in sbrm or in the mesher)
   NotConverged,     ///< an iterative method did not converge
-  Internal,         ///< anything else: a bug, an unwritable folder
+  Output,           ///< the output folder cannot take the results: a full disk, a file-size limit,
+                    ///< a file of the user's in the way (core/io/output_dir.hpp)
+  Internal,         ///< anything else: a bug
 };
 /// "invalid_input", "plc_check", "mesher", "mesher_time_limit", "bad_mesh", "out_of_memory",
-/// "not_converged", "internal".
+/// "not_converged", "output", "internal".
 const char* to_string(FailureKind k);
 /// The inverse of to_string; std::nullopt for any other text.
 std::optional<FailureKind> parse_failure_kind(std::string_view s);
@@ -81,6 +83,12 @@ class MeshingFailed : public Error {
 
 /// An iterative method did not converge.
 class NotConverged : public Error {
+ public:
+  using Error::Error;
+};
+
+/// A file or folder of the output cannot be written (the message names it and the reason).
+class OutputError : public Error {
  public:
   using Error::Error;
 };

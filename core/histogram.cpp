@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "core/error.hpp"
+#include "core/io/text_file.hpp"
 
 namespace sbrm {
 
@@ -59,7 +60,7 @@ void write_histogram_svg(const std::filesystem::path& path, const std::string& t
 void write_histogram_svg(const std::filesystem::path& path, const std::vector<HistogramPanel>& panels) {
   SBRM_REQUIRE(!panels.empty(), "no histogram to plot");
   const double W = 640, H = 400, L = 70, R = 20, T = 40, B = 60;
-  auto out = fmt::output_file(path.string());
+  TextFile out(path);
   out.print(
       "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{}\" height=\"{}\" font-family=\"sans-serif\" "
       "font-size=\"12\">\n",

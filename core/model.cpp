@@ -36,6 +36,10 @@ const char* to_string(PatchRole r) {
   return "";
 }
 
+const char* to_string(IntersectionRuleKind k) {
+  return k == IntersectionRuleKind::Cross ? "cross" : "ends_at";
+}
+
 std::optional<PatchRole> parse_patch_role(std::string_view s) {
   for (PatchRole r :
        {PatchRole::Top, PatchRole::Bottom, PatchRole::Horizon, PatchRole::Fault, PatchRole::Other})

@@ -20,7 +20,10 @@ namespace sbrm {
 struct CurveDef {
   std::string name;
   NurbsCurve curve;
-  std::string source;  ///< "control_points", "fit:interpolate" or "fit:least_squares"
+  /// "control_points", "fit:interpolate", "fit:least_squares"; for curves sbrm derived itself
+  /// (meshing/intersections.hpp): "derived:intersection" (where two patches cross) or
+  /// "derived:split" (a part of a model curve cut where an intersection curve ends on it)
+  std::string source;
   SourceLocation where;
 };
 
@@ -38,6 +41,33 @@ struct PatchDef {
   std::optional<std::array<int, 2>> grid;  ///< points along u and v, if the file fixes them
   CoonsPatch patch;                        ///< built and corner-checked by the parser
   SourceLocation where;
+  std::string origin;  ///< the model patch this one was cut from by an intersection ("" = itself)
+};
+
+/// What happens where two patches cross with no curve drawn where they meet (the model's
+/// `intersections:` list, data/README.md): both continue through each other (`cross`, an
+/// X-junction), or `surface` ends at `other` and keeps its part on the side of `keep` (`ends_at`,
+/// a T-junction: a horizon ending at a fault).
+enum class IntersectionRuleKind { Cross, EndsAt };
+const char* to_string(IntersectionRuleKind k);  ///< "cross", "ends_at"
+struct IntersectionRule {
+  IntersectionRuleKind kind = IntersectionRuleKind::Cross;
+  std::string surface, other;  ///< patch names: cross [surface, other]; surface ends_at other
+  Vec3 keep{};                 ///< ends_at: a point on the side of `other` where `surface` stays
+  SourceLocation where;
+};
+
+/// An intersection curve sbrm computed (meshing/intersections.hpp), for the report.
+struct DerivedIntersection {
+  std::string surface_a, surface_b;  ///< the two model patches
+  IntersectionRuleKind rule = IntersectionRuleKind::Cross;
+  std::string curve;                          ///< the derived curve's name in the model
+  Vec3 from{}, to{};                          ///< its end points [m]
+  std::array<std::string, 2> from_on, to_on;  ///< the model curves each end lies on (of a, of b)
+  double length_m = 0;
+  double max_distance_m = 0;  ///< of the polyline to the two smooth surfaces
+  bool exact = true;          ///< the end points are the exact crossing points (no rounding)
+  SourceLocation where;       ///< the rule that resolved it
 };
 
 struct RegionDef {
@@ -122,6 +152,10 @@ struct Model {
   std::vector<PatchDef> patches;
   std::vector<RegionDef> regions;
   std::vector<WellDef> wells;
+  std::vector<IntersectionRule> intersection_rules;  ///< as the file gives them
+  /// Filled by resolve_intersections (meshing/intersections.hpp), which also cuts the patches.
+  std::vector<DerivedIntersection> intersections;
+  bool intersections_resolved = false;
   MeshOptions mesh;
   SimulationOptions simulation;
   WorkBounds bounds;

@@ -35,9 +35,9 @@ Model ModelReader::parse(const YAML::Node& root) {
           "(see data/README.md)");
     return m;
   }
-  if (!check_map(
-          root, "model", "a model",
-          {"name", "description", "box", "curves", "patches", "regions", "wells", "mesh", "simulation"}))
+  if (!check_map(root, "model", "a model",
+                 {"name", "description", "box", "curves", "patches", "intersections", "regions", "wells",
+                  "mesh", "simulation"}))
     return m;
   if (root["name"].IsDefined())
     if (auto s = text(root["name"], "model", "name")) m.name = *s;
@@ -53,6 +53,7 @@ Model ModelReader::parse(const YAML::Node& root) {
 
   read_curves(need(root, "curves", "model", "a list of named NURBS curves"), m);
   read_patches(need(root, "patches", "model", "a list of Coons patches, each on four curves"), m);
+  read_intersections(root["intersections"], m);
   read_regions(root["regions"], m);
   read_wells(root["wells"], m);
   check_boundary_surfaces(root, m);
@@ -273,15 +274,7 @@ Model parse_model(const std::string& raw, const std::string& file) {
 }
 
 Model read_model(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw InvalidInput(
-        {{{path, 0, 0}, "", "is a directory, not a model file; expected a YAML or JSON model file"}});
-  const std::optional<std::string> text = read_text_file(path);
-  if (!text)
-    throw InvalidInput(
-        {{{path, 0, 0}, "", "cannot open the model file (does it exist and is it readable?)"}});
-  return parse_model(*text, path);
+  return parse_model(read_input_file(path, "model file (YAML or JSON)"), path);
 }
 
 }  // namespace sbrm

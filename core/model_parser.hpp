@@ -76,6 +76,9 @@ class ModelReader : public YamlReader {
   bool read_patch_curves(const YAML::Node& cn, const std::string& obj, PatchDef& pd,
                          std::array<std::string, 4>& names);
 
+  // Intersection rules (model_parser_intersections.cpp).
+  void read_intersections(const YAML::Node& n, Model& m);
+
   // Regions and wells (model_parser_regions_wells.cpp).
   void read_regions(const YAML::Node& n, Model& m);
   void read_wells(const YAML::Node& n, Model& m);

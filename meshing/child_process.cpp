@@ -14,6 +14,8 @@
 #include <cstdio>
 #include <new>
 
+#include "core/stop_signals.hpp"
+
 namespace sbrm {
 
 void PipeWriter::bytes(const void* p, std::size_t n) {
@@ -217,6 +219,7 @@ ChildRun run_in_child(const std::function<void(PipeWriter&)>& body, double time_
   std::fflush(stdout);
   std::fflush(stderr);
   const auto t0 = Clock::now();
+  const pid_t parent = ::getpid();
   const pid_t pid = ::fork();
   if (pid < 0) {
     ::close(fds[0]);
@@ -225,6 +228,9 @@ ChildRun run_in_child(const std::function<void(PipeWriter&)>& body, double time_
     throw MeshingFailed(fmt::format("cannot start the {} process: {}", what, std::strerror(errno)));
   }
   if (pid == 0) {
+    // The child dies with its parent (SIGKILL, SIGTERM or a crash of sbrm): no TetGen or CGAL run
+    // outlives the process that waits for it.
+    if (!reset_stop_signals_in_child(parent)) ::_exit(1);
     ::close(fds[0]);
     if (log) {
       ::dup2(fileno(log), STDOUT_FILENO);

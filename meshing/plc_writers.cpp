@@ -4,6 +4,7 @@
 #include <fmt/os.h>
 
 #include "core/error.hpp"
+#include "core/io/text_file.hpp"
 #include "core/io/vtu_writer.hpp"
 
 namespace sbrm {
@@ -44,7 +45,7 @@ void write_surface_vtu(const std::filesystem::path& path, const SurfaceMesh& sm,
 }
 
 void write_poly(const std::filesystem::path& path, const Plc& plc) {
-  auto out = fmt::output_file(path.string());
+  TextFile out(path);
   out.print("# sbrm PLC: {} points, {} triangular facets (marker = surface id + 1), {} regions\n",
             plc.points.size(), plc.triangles.size(), plc.seeds.size());
   for (size_t s = 0; s < plc.surfaces.size(); ++s)

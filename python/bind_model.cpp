@@ -75,7 +75,7 @@ void set_dotted(YAML::Node root, const std::string& key, const YAML::Node& value
 void reread(PyModel& pm, YAML::Node root) {
   std::string text = emit(root);
   const std::string file = edited_name(pm.file);
-  Model m = parse_model(text, file);
+  Model m = app::resolved(parse_model(text, file));
   pm.text = std::move(text);
   pm.file = file;
   pm.model = std::move(m);
@@ -211,7 +211,7 @@ void init_model(py::module_& mod) {
   mod.def(
       "_read_model_file",
       [](const std::string& path) {
-        Model m = read_model(path);  // the file's own errors, located in it
+        Model m = app::load_model(path);  // the file's own errors, located in it
         return std::make_shared<PyModel>(read_text_file(path).value_or(""), path, std::move(m));
       },
       py::arg("path"));

@@ -89,6 +89,11 @@ void init_surfaces(py::module_& mod) {
                              })
       .def_property_readonly("region_names", [](const PySurfaces& s) { return s.st.plc.region_names; })
       .def_property_readonly(
+          "intersections",
+          [](const PySurfaces& s) { return to_python(app::intersections_json(s.model->model)); },
+          "the crossings sbrm computed and resolved by the model's rules (report.json's intersections: "
+          "surfaces, rule, curve, length_m, from/to with the curves they end on, exact)")
+      .def_property_readonly(
           "region_volumes", [](const PySurfaces& s) { return s.st.plc.region_volume; },
           "the exact PLC region volumes [m^3] (divergence theorem)")
       .def_property_readonly("check_ok", [](const PySurfaces& s) { return s.st.check.ok(); })

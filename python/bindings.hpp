@@ -70,7 +70,7 @@ struct PyModel {
   std::string text, file;
   Model model;
   PyModel(std::string t, std::string f)
-      : text(std::move(t)), file(std::move(f)), model(parse_model(text, file)) {}
+      : text(std::move(t)), file(std::move(f)), model(app::resolved(parse_model(text, file))) {}
   PyModel(std::string t, std::string f, Model m)
       : text(std::move(t)), file(std::move(f)), model(std::move(m)) {}
 };

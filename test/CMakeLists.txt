@@ -8,6 +8,7 @@ add_executable(sbrm_unit_tests
   core/model_test.cpp
   meshing/curve_sampling_test.cpp
   meshing/plc_test.cpp
+  meshing/intersections_test.cpp
   meshing/plc_check_test.cpp
   meshing/box_pairs_test.cpp
   meshing/plc_geometry_test.cpp

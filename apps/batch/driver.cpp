@@ -29,6 +29,7 @@
 #include "apps/report/run_page.hpp"
 #include "apps/stages/pipeline.hpp"
 #include "core/io/output_dir.hpp"
+#include "core/stop_signals.hpp"
 
 namespace sbrm::app {
 
@@ -448,8 +449,8 @@ BatchCommand::BatchCommand(CLI::App& app) {
   cmd_->add_option("-o,--output", out_,
                    "output folder: OUT/runs/ID/ per run, OUT/summary.csv, OUT/summary.json")
       ->required();
-  cmd_->add_option("-j,--jobs", jobs_, "runs at a time (with --emit-slurm: array tasks at a time)")
-      ->check(CLI::PositiveNumber);
+  cmd_->add_option("-j,--jobs", jobs_, "runs at a time (with --emit-slurm: array tasks at a time), 1 to 256")
+      ->check(CLI::Range(1, kMaxBatchJobs));
   auto* t = cmd_->add_option("--task", task_, "run only distinct run I (0-based; a Slurm array task)")
                 ->check(CLI::NonNegativeNumber);
   auto* g =
@@ -499,10 +500,7 @@ int BatchCommand::run() const {
         "sbrm batch {}: {} rows, {} distinct runs; {} with a result already, {} to run{}\n", manifest_,
         m.runs.size(), m.distinct.size(), already, left.size(),
         task_ >= 0 ? fmt::format(" (task {})", task_) : "");
-    struct sigaction sa {};
-    sa.sa_handler = on_stop_signal;
-    ::sigaction(SIGINT, &sa, nullptr);
-    ::sigaction(SIGTERM, &sa, nullptr);
+    set_stop_hook(on_stop_signal);  // core/stop_signals.hpp: a stop ends the batch as interrupted
     const int rc = run_all(m, left, runs, jobs_, already, already_failed);
     if (rc != 0) return rc;
     if (task_ >= 0) {

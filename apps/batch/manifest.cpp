@@ -199,7 +199,15 @@ void ManifestParser::limits(const YAML::Node& n, const std::string& key, Limits&
     if (auto v = number_at_least(n["time"], key_path(key, "time"), 0, true)) l.time_s = *v;
   }
   if (n["memory"]) {
-    if (auto v = number_at_least(n["memory"], key_path(key, "memory"), 0, false)) l.memory_mb = *v;
+    if (auto v = number_at_least(n["memory"], key_path(key, "memory"), 0, false)) {
+      if (*v > 0 && *v < kMinWorkerMemoryMb)
+        error(n["memory"], key_path(key, "memory"),
+              fmt::format("{:g} MiB is less than the {:g} MiB an sbrm worker needs to start; expected 0 (no "
+                          "limit) or at least {:g} MiB",
+                          *v, kMinWorkerMemoryMb, kMinWorkerMemoryMb));
+      else
+        l.memory_mb = *v;
+    }
   }
 }
 
@@ -288,8 +296,16 @@ Entry ManifestParser::read_sweep(const YAML::Node& sweep, const Entry& defaults,
   read_seed(sweep, "sweep", e.seed);
   if (sweep["variants"]) {
     auto v = number_at_least(sweep["variants"], "sweep.variants", 1, false);
-    if (v && *v != std::floor(*v)) error(sweep["variants"], "sweep.variants", "expected a whole number >= 1");
-    if (v) e.variants = static_cast<int>(*v);
+    if (v && *v != std::floor(*v))
+      error(sweep["variants"], "sweep.variants", "expected a whole number >= 1");
+    else if (v && *v > kMaxBatchRuns)
+      error(
+          sweep["variants"], "sweep.variants",
+          fmt::format("{:g} variants are more than the {} runs a batch takes; expected at most {} (split the "
+                      "sweep into several manifests, or run it as a Slurm array, --emit-slurm)",
+                      *v, kMaxBatchRuns, kMaxBatchRuns));
+    else if (v)
+      e.variants = static_cast<int>(*v);
   }
   if (sweep["mesh_sizes"]) e.mesh_sizes = number_list(sweep["mesh_sizes"], "sweep.mesh_sizes", 0, true);
   if (const YAML::Node pert = sweep["perturb"]; pert) read_perturb(pert, e.perturb);
@@ -373,6 +389,23 @@ Manifest ManifestParser::parse(const YAML::Node& root, const fs::path& base) {
   }
   if (!diagnostics().empty()) return man;
 
+  // The rows before they are made: a bound on the work, located at the sweep.
+  double rows = 0;
+  for (size_t ei = 0; ei < entries.size(); ++ei) {
+    const Entry& e = entries[ei];
+    const bool sweeping = man.has_sweep && ei + 1 == entries.size() && !e.amplitudes.empty();
+    rows += sweeping ? double(e.variants) * double(e.amplitudes.size()) *
+                           double(std::max<size_t>(1, e.mesh_sizes.size()))
+                     : double(std::max<size_t>(1, e.mesh_sizes.size()));
+  }
+  if (rows > kMaxBatchRuns) {
+    error(sweep ? sweep : root, sweep ? "sweep" : "models",
+          fmt::format(
+              "the manifest makes {:g} runs, more than the {} a batch takes; expected at most {} (fewer "
+              "variants, amplitudes or mesh sizes, or several manifests)",
+              rows, kMaxBatchRuns, kMaxBatchRuns));
+    return man;
+  }
   for (size_t ei = 0; ei < entries.size(); ++ei)
     expand_entry(entries[ei], man.has_sweep && ei + 1 == entries.size(), *this, man);
   std::set<std::string> seen;
@@ -409,9 +442,7 @@ std::string run_id(const RunSpec& r) {
 }
 
 Manifest read_manifest(const std::string& path) {
-  const std::optional<std::string> text = read_text_file(path);
-  if (!text)
-    throw InvalidInput({{{path, 0, 0}, "", "cannot open the manifest (does it exist and is it readable?)"}});
+  const std::optional<std::string> text = read_input_file(path, "manifest (YAML)");
   if (text->find_first_not_of(" \t\r\n") == std::string::npos)
     throw InvalidInput({{{path, 0, 0},
                          "",

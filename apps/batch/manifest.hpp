@@ -15,6 +15,13 @@
 
 namespace sbrm::app::batch {
 
+/// The most runs one manifest may make (rows: models, and a sweep's variants x amplitudes x mesh sizes).
+inline constexpr int kMaxBatchRuns = 100000;
+/// The smallest memory limit (limits.memory, MiB) under which an sbrm worker can start at all.
+inline constexpr double kMinWorkerMemoryMb = 64;
+/// The most runs at a time (-j).
+inline constexpr int kMaxBatchJobs = 256;
+
 /// A stage of a run: one sbrm subcommand in its own worker process. Adding a subcommand to the
 /// batch (`compare`, `mesh --mesher cgal`) is one entry of stage_table() or built_meshers().
 struct StageDef {

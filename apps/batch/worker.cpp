@@ -20,6 +20,7 @@
 #include <thread>
 
 #include "core/error.hpp"
+#include "core/stop_signals.hpp"
 #include "meshing/tetgen_backend.hpp"
 
 // AddressSanitizer reserves terabytes of address space for its shadow memory, so RLIMIT_AS would
@@ -158,8 +159,7 @@ ProcessResult run_process(const std::string& exe, const std::vector<std::string>
   }
   if (pid == 0) {
     ::setpgid(0, 0);
-    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
-    if (::getppid() != parent) ::_exit(127);
+    if (!reset_stop_signals_in_child(parent)) ::_exit(127);
     int err = 0;
     if (limit_memory && ::setrlimit(RLIMIT_AS, &as) != 0) err = errno;
     if (!err && ::chdir(cwd_s.c_str()) != 0) err = errno;
@@ -279,6 +279,12 @@ Outcome from_report(const std::string& stage, const ProcessResult& p, const nloh
     case FailureKind::NotConverged:
       o.status = RunStatus::NotConverged;
       o.meaning = "the simulation did not converge";
+      return o;
+    case FailureKind::Output:
+      o.status = RunStatus::Failed;
+      o.code = "output";
+      o.meaning =
+          "the run's folder cannot take its results (a full disk, a file-size limit, a file in the way)";
       return o;
     case FailureKind::Internal:
       break;

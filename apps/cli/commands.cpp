@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -14,7 +15,9 @@
 #include "core/histogram.hpp"
 #include "core/io/output_dir.hpp"
 #include "core/io/vtu_writer.hpp"
+#include "core/io/yaml_reader.hpp"
 #include "core/model.hpp"
+#include "core/model_writer.hpp"
 #include "meshing/curve_sampling.hpp"
 #include "meshing/curved_surface.hpp"
 #include "meshing/plc.hpp"
@@ -30,8 +33,7 @@ int check(const std::string& path, const std::string& out_dir) {
     if (out_dir.empty()) return;
     // A failed check leaves nothing of an earlier run that looks like the current model's.
     if (j.value("ok", false) != true)
-      if (auto moved = move_earlier_results_aside(out_dir); !moved.empty())
-        j["previous_results"] = {{"folder", kPreviousResultsFolder}, {"files", moved}};
+      if (auto moved = move_earlier_results_aside(out_dir); !moved.is_null()) j["previous_results"] = moved;
     OutputDir out(out_dir);
     write_text_file(out.file("report.json"), j.dump(2) + "\n");
     out.commit();
@@ -41,13 +43,14 @@ int check(const std::string& path, const std::string& out_dir) {
   r["command"] = "check";
   r["model"] = {{"file", path}};
   try {
-    const Model m = read_model(path);
+    const Model m = load_model(path);
     print_model_warnings(m);
     r["model"]["name"] = m.name;
     if (!m.warnings.empty()) r["model_warnings"] = problems_json(m.warnings);
     nlohmann::ordered_json timings;
     const SurfaceStages st = surface_stages(m, timings);
     r["valid_model"] = true;
+    r["intersections"] = intersections_json(m);
     r["plc"] = plc_json(st);
     r["geometry"] = geometry_json(st);
     r["timings"] = timings;
@@ -80,17 +83,23 @@ namespace {
 // curves.vtu: each curve a chain of line cells (cell field curve_id).
 VtuMesh curves_vtu(const Model& m, const CurveSampling& s) {
   VtuMesh cv;
-  std::vector<std::int32_t> curve_id;
+  std::vector<std::int32_t> curve_id, derived;
   for (size_t c = 0; c < m.curves.size(); ++c) {
     const auto base = static_cast<std::int64_t>(cv.points.size());
     const auto& pts = s.curves[c].points;
     cv.points.insert(cv.points.end(), pts.begin(), pts.end());
+    // 0: a curve of the model file; 1: an intersection curve sbrm computed; 2: a part of a model
+    // curve cut where an intersection curve ends on it.
+    const std::string& src = m.curves[c].source;
+    const std::int32_t kind = src == "derived:intersection" ? 1 : src == "derived:split" ? 2 : 0;
     for (size_t i = 0; i + 1 < pts.size(); ++i) {
       cv.add_cell(kVtkLine, {base + static_cast<std::int64_t>(i), base + static_cast<std::int64_t>(i) + 1});
       curve_id.push_back(static_cast<std::int32_t>(c));
+      derived.push_back(kind);
     }
   }
   cv.cell_fields.push_back(int_field("curve_id", std::move(curve_id)));
+  cv.cell_fields.push_back(int_field("derived", std::move(derived)));
   return cv;
 }
 
@@ -165,6 +174,7 @@ nlohmann::ordered_json build_report(const std::string& path, const Model& m, con
                   {"quads", grids[p].num_quads()},
                   {"max_corner_gap_m", pd.patch.orientation().max_gap()}});
   }
+  r["intersections"] = intersections_json(m);
   r["plc"] = plc_json(st);
   r["geometry"] = geometry_json(st);
   r["timings"] = timings;
@@ -198,17 +208,32 @@ void print_build_summary(const std::string& path, const std::string& out_dir, co
 
 }  // namespace
 
-int build(const std::string& path, const std::string& out_dir, const std::string& section_text) {
+int build(const std::string& path, const std::string& out_dir, const std::string& section_text,
+          const std::string& write_model) {
   return run_command("build", path, out_dir, [&] {
     const auto t_start = Clock::now();
     nlohmann::ordered_json timings;
     const auto t_parse = Clock::now();
-    const Model m = read_model(path);
+    const Model m = load_model(path);
     print_model_warnings(m);
     const SectionPlane section = parse_section(section_text, m);
     timings["parse_s"] = seconds_since(t_parse);
     const SurfaceStages st = surface_stages(m, timings);
     if (!st.check.ok()) return fail_plc_check(m, st, "build", out_dir);
+    if (!write_model.empty()) {
+      // The file the user named, written whole then renamed (never half a model), never the model itself.
+      std::error_code same;
+      if (std::filesystem::equivalent(path, write_model, same))
+        throw InvalidInput("--write-model '" + write_model +
+                           "' is the model file itself; expected another file");
+      const std::string tmp = write_model + ".sbrm-tmp";
+      write_text_file(tmp, resolved_model_yaml(m, read_input_file(path, "model file (YAML or JSON)")));
+      std::error_code ec;
+      std::filesystem::rename(tmp, write_model, ec);
+      if (ec) throw OutputError("cannot write '" + write_model + "': " + ec.message());
+      std::cout << fmt::format("sbrm build: the model with its {} crossing(s) resolved: {}\n",
+                               m.intersections.size(), write_model);
+    }
 
     const auto t_write = Clock::now();
     OutputDir out(out_dir);
@@ -292,7 +317,7 @@ int surface(const std::string& path, const std::string& patch_name, const std::s
             int gv) {
   return run_command("surface", path, out_dir, [&] {
     const auto t_start = Clock::now();
-    const Model m = read_model(path);
+    const Model m = load_model(path);
     print_model_warnings(m);
     const PatchDef& pd = find_patch(m, path, patch_name);
     CurvedSurfaceOptions o;

@@ -19,7 +19,9 @@ int check(const std::string& model_path, const std::string& out_dir);
 /// sbrm build MODEL -o OUT: curves.vtu, patches.vtu, report.json.
 /// `section`: the vertical section of the pictures (parse_section in apps/report/pictures.hpp; "" = through
 /// the wells).
-int build(const std::string& model_path, const std::string& out_dir, const std::string& section = "");
+/// `write_model`: a file for the model with its crossings resolved (core/model_writer.hpp), "" = none.
+int build(const std::string& model_path, const std::string& out_dir, const std::string& section = "",
+          const std::string& write_model = "");
 /// sbrm surface MODEL --patch NAME -o OUT: appendix A, parametric against distance coordinates.
 int surface(const std::string& model_path, const std::string& patch, const std::string& out_dir, int grid_u,
             int grid_v);

@@ -213,7 +213,7 @@ std::pair<MesherRun, ImproveStats> improved(const MesherRun& tetgen, const Plc& 
 int compare(const std::string& path, const std::string& out_dir, const std::string& section_text) {
   return run_command("compare", path, out_dir, [&] {
     const auto t_start = Clock::now();
-    Model m = read_model(path);
+    Model m = load_model(path);
     print_model_warnings(m);
     const SectionPlane section = parse_section(section_text, m);  // before the wells are dropped
     nlohmann::ordered_json timings;

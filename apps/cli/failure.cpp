@@ -18,99 +18,19 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The results of the earlier successful run in out_dir: the files its report.json lists, and the
-// names sbrm writes that a report does not list (a simulation's snapshots, compare's files).
-std::vector<std::string> earlier_results(const fs::path& dir) {
-  std::vector<std::string> names;
-  std::error_code ec;
-  const fs::path report = dir / "report.json";
-  if (!fs::is_regular_file(report, ec)) return names;
-  try {
-    const auto j = nlohmann::json::parse(read_text_file(report.string()).value_or("{}"));
-    if (!j.is_object() || j.value("ok", false) != true) return names;  // a failure report: nothing to keep
-    if (j.contains("files") && j["files"].is_array())
-      for (const auto& f : j["files"])
-        if (f.is_string() && fs::path(f.get<std::string>()).filename() == f.get<std::string>())
-          names.push_back(f.get<std::string>());
-  } catch (const std::exception&) {
-    return names;  // not a report of ours: leave the folder alone
-  }
-  static const char* known[] = {"curves.vtu",
-                                "patches.vtu",
-                                "surface.vtu",
-                                "model.poly",
-                                "mesh.vtu",
-                                "mesh.msh",
-                                "mesh.node",
-                                "mesh.ele",
-                                "mesh.face",
-                                "quality.csv",
-                                "quality.svg",
-                                "surfaces.svg",
-                                "section.svg",
-                                "saturation.svg",
-                                "index.html",
-                                "wells.csv",
-                                "solution.pvd",
-                                "profile.csv",
-                                "profile.svg",
-                                "production.csv",
-                                "production.svg",
-                                "compare.md",
-                                "compare.json",
-                                "compare.svg",
-                                "section_tetgen.svg",
-                                "section_tetgen_improved.svg",
-                                "section_cgal.svg",
-                                "tetgen.vtu",
-                                "cgal.vtu",
-                                "surface_parametric.vtu",
-                                "surface_distance.vtu",
-                                "aspect_ratio.csv",
-                                "aspect_ratio.json",
-                                "aspect_ratio.svg"};
-  for (const char* k : known) names.emplace_back(k);
-  for (const auto& e : fs::directory_iterator(dir, ec)) {
-    const std::string n = e.path().filename().string();
-    if (n.rfind("solution_", 0) == 0 && e.path().extension() == ".vtu") names.push_back(n);
-  }
-  names.push_back("report.json");
-  std::sort(names.begin(), names.end());
-  names.erase(std::unique(names.begin(), names.end()), names.end());
-  return names;
-}
-
 std::string written_note(const std::string& out_dir) {
-  const bool earlier = !earlier_results(out_dir).empty();
-  return fmt::format("no results were written; {}/report.json holds the error{}", out_dir,
-                     earlier ? fmt::format("; the earlier run's results were moved to {}/{}/", out_dir,
-                                           kPreviousResultsFolder)
-                             : "");
+  const std::string aside = results_aside_folder(out_dir);
+  return fmt::format(
+      "no results were written; {}/report.json holds the error{}", out_dir,
+      aside.empty() ? "" : fmt::format("; the earlier run's results were moved to {}/{}/", out_dir, aside));
 }
 
 }  // namespace
 
 nlohmann::ordered_json move_earlier_results_aside(const std::string& out_dir) {
-  nlohmann::ordered_json moved = nlohmann::ordered_json::array();
-  const fs::path dir(out_dir);
-  const std::vector<std::string> names = earlier_results(dir);
-  if (names.empty()) return moved;
-  const fs::path prev = dir / kPreviousResultsFolder;
-  std::error_code ec;
-  fs::remove_all(prev, ec);
-  fs::create_directories(prev, ec);
-  if (ec) throw Error("cannot create '" + prev.string() + "' for the earlier results: " + ec.message());
-  // report.json last: until it moves, the folder still says which run its files belong to.
-  for (const auto& n : names) {
-    if (n == "report.json" || !fs::exists(dir / n, ec)) continue;
-    fs::rename(dir / n, prev / n, ec);
-    if (ec) throw Error("cannot move '" + (dir / n).string() + "' aside: " + ec.message());
-    moved.push_back(n);
-  }
-  fs::rename(dir / "report.json", prev / "report.json", ec);
-  if (ec) throw Error("cannot move '" + (dir / "report.json").string() + "' aside: " + ec.message());
-  moved.push_back("report.json");
-  return moved;
+  const MovedAside moved = move_results_aside(out_dir);
+  if (moved.folder.empty()) return nullptr;
+  return {{"folder", moved.folder}, {"files", moved.files}};
 }
 
 nlohmann::ordered_json failure_json(const Failure& f) {
@@ -145,6 +65,9 @@ Failure failure_of(const std::exception_ptr& ep) {
     f.signal = e.signal();
     f.message = e.what();
     f.exit_code = 3;
+  } catch (const OutputError& e) {
+    f.kind = FailureKind::Output;
+    f.message = e.what();
   } catch (const NotConverged& e) {
     f.kind = FailureKind::NotConverged;
     f.message = e.what();
@@ -179,12 +102,13 @@ void write_failure_report(const std::string& out_dir, const std::string& command
     r["error"] = failure_json(f);
     for (const auto& [k, v] : f.details.items()) r[k] = v;
     std::filesystem::create_directories(out_dir);
-    if (auto moved = move_earlier_results_aside(out_dir); !moved.empty())
-      r["previous_results"] = {{"folder", kPreviousResultsFolder}, {"files", moved}};
+    if (auto moved = move_earlier_results_aside(out_dir); !moved.is_null()) r["previous_results"] = moved;
     OutputDir out(out_dir);
     write_text_file(out.file("report.json"), r.dump(2) + "\n");
     out.commit();
   } catch (const std::exception& e) {
+    // Nothing that looks like success may stay: an earlier successful report of ours goes.
+    withdraw_success_report(out_dir);
     std::cerr << fmt::format("error: {}: cannot write the failure report: {}\n", out_dir, e.what());
   }
 }
@@ -240,6 +164,7 @@ int run_command(const std::string& command, const std::string& input, const std:
       report_invalid(e, input, command.c_str(), written);
     } catch (...) {
       const char* what = f.kind == FailureKind::NotConverged  ? "the simulation did not converge"
+                         : f.kind == FailureKind::Output      ? "cannot write the results"
                          : f.exit_code == 3                   ? "meshing failed"
                          : f.kind == FailureKind::OutOfMemory ? "out of memory"
                                                               : "failed";

@@ -34,12 +34,11 @@ nlohmann::ordered_json failure_json(const Failure& f);
 /// details["model_problems"].
 Failure failure_of(const std::exception_ptr& e);
 
-/// The folder inside OUT that a failed run moves the earlier successful run's results to.
-inline constexpr const char* kPreviousResultsFolder = "previous";
-/// A failed run leaves no results that look like the current model's: when OUT/report.json is a
-/// successful report, its files (and every name sbrm writes, report.json last) move to
-/// OUT/previous/ (an older OUT/previous/ is replaced). Returns the names moved (empty: nothing
-/// to move). Files sbrm does not write stay where they are.
+/// A failed run leaves no results that look like the current model's: when OUT/report.json is
+/// sbrm's and a successful report, sbrm's own files of that run move to OUT/previous/ (or, where
+/// the user has a folder of that name, OUT/previous-2/, ...; core/io/output_dir.hpp). Returns
+/// {"folder", "files"} (the names moved, report.json last), or null when nothing moved. Files sbrm
+/// did not write are never moved, replaced or removed.
 nlohmann::ordered_json move_earlier_results_aside(const std::string& out_dir);
 
 /// Writes OUT/report.json = {sbrm_version, command, model: {file}, ok: false, error, details...}

@@ -18,6 +18,7 @@
 
 #include "apps/batch/driver.hpp"
 #include "apps/cli/commands.hpp"
+#include "core/stop_signals.hpp"
 
 namespace {
 
@@ -25,7 +26,7 @@ namespace {
 struct Cli {
   CLI::App app{"sbrm " SBRM_VERSION
                ": surface-based reservoir models from NURBS curves, Coons patches and tetrahedral meshes"};
-  std::string model, out, patch, mesher = "tetgen", mesh_file, bound_model, section,
+  std::string model, out, patch, mesher = "tetgen", mesh_file, bound_model, section, write_model,
                                  formats = sbrm::app::kDefaultMeshFormats;
   bool quiet = false;
   std::vector<int> grid;
@@ -52,6 +53,9 @@ Cli::Cli() {
   build->add_option("--section", section,
                     "the vertical section of the pictures: X0,Y0,X1,Y1 (a line in plan, metres), x=X or y=Y "
                     "(default: through the first injector and the first producer)");
+  build->add_option("--write-model", write_model,
+                    "also write the model with its crossing patches resolved (data/README.md, intersections) "
+                    "into FILE: the derived curves and the cut patches as explicit curves and patches");
 
   surface = app.add_subcommand(
       "surface",
@@ -137,6 +141,7 @@ Cli::Cli() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  sbrm::install_stop_signals();  // before any thread: they inherit its mask
   Cli c;
   try {
     c.app.parse(argc, argv);
@@ -145,7 +150,7 @@ int main(int argc, char** argv) {
   }
   try {
     if (*c.check) return sbrm::app::check(c.model, c.out);
-    if (*c.build) return sbrm::app::build(c.model, c.out, c.section);
+    if (*c.build) return sbrm::app::build(c.model, c.out, c.section, c.write_model);
     if (*c.quality) return sbrm::app::quality(c.mesh_file, c.out, c.bound_model);
     using sbrm::app::MeshCommand;
     if (*c.mesh || *c.run || *c.simulate) {

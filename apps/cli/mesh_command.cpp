@@ -247,6 +247,7 @@ nlohmann::ordered_json mesh_report(const std::string& path, MeshCommand command,
   r["command"] = to_string(command);
   r["model"] = {{"file", path}, {"name", m.name}};
   r["ok"] = true;
+  r["intersections"] = intersections_json(m);
   r["plc"] = plc_json(st);
   r["geometry"] = geometry_json(st);
   r["mesh"] = mesh_json(ms.run, a, m, ms.wells);
@@ -430,7 +431,7 @@ int mesh(const std::string& path, const std::string& out_dir, Mesher mesher, Mes
           "--mesher cgal: this sbrm was built without CGAL Mesh_3 (configure with "
           "-DSBRM_WITH_CGAL_MESH3=ON)");
     auto t0 = Clock::now();
-    const Model m = read_model(path);
+    const Model m = load_model(path);
     print_model_warnings(m);
     const SectionPlane section = parse_section(section_text, m);
     timings["parse_s"] = seconds_since(t0);
@@ -520,7 +521,7 @@ int quality(const std::string& mesh_path, const std::string& out_dir, const std:
     std::optional<SurfaceStages> st;
     if (!model_path.empty()) {
       nlohmann::ordered_json unused;
-      st = surface_stages(read_model(model_path), unused);
+      st = surface_stages(load_model(model_path), unused);
       r["geometry"] = geometry_json(*st);
       r["geometry"]["model"] = model_path;
     }

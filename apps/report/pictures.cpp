@@ -399,6 +399,20 @@ std::string surfaces_svg(const Model& m, const Plc& plc, const SectionPlane& sec
     o += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\" text-anchor=\"middle\" font-size=\"11\">{}</text>\n",
                      X(t), Y(t) - 6, escape(w.name));
   }
+  // The intersection curves sbrm computed (meshing/intersections.hpp), drawn on top.
+  const char* derived_style = "stroke=\"#ff7f0e\" stroke-width=\"3\"";
+  bool any_derived = false;
+  for (const auto& c : m.curves) {
+    if (c.source != "derived:intersection") continue;
+    any_derived = true;
+    std::string d;
+    for (int k = 0; k <= 64; ++k) {
+      const Vec3 p = world(c.curve.point(c.curve.u_min() + (c.curve.u_max() - c.curve.u_min()) * k / 64.0));
+      d += fmt::format("{}{:.1f} {:.1f}", k ? "L" : "M", X(p), Y(p));
+    }
+    o += fmt::format("<path d=\"{}\" fill=\"none\" {}><title>{}</title></path>\n", d, derived_style,
+                     escape(c.name));
+  }
   const Vec3 s0{section.x0, section.y0, b.min.z}, s1{section.x1, section.y1, b.min.z};
   const Vec3 s2{section.x1, section.y1, b.max.z}, s3{section.x0, section.y0, b.max.z};
   const char* dash = "stroke=\"#d62728\" stroke-width=\"1.5\" stroke-dasharray=\"6 4\"";
@@ -419,6 +433,11 @@ std::string surfaces_svg(const Model& m, const Plc& plc, const SectionPlane& sec
       "<line x1=\"{:.0f}\" y1=\"{:.0f}\" x2=\"{:.0f}\" y2=\"{:.0f}\" {}/><text x=\"{:.0f}\" "
       "y=\"{:.0f}\">section</text>\n",
       W - legend_w + 10, ly + 7, W - legend_w + 24, ly + 7, dash, W - legend_w + 30, ly + 12);
+  if (any_derived)
+    o += fmt::format(
+        "<line x1=\"{:.0f}\" y1=\"{:.0f}\" x2=\"{:.0f}\" y2=\"{:.0f}\" {}/><text x=\"{:.0f}\" "
+        "y=\"{:.0f}\">computed crossing</text>\n",
+        W - legend_w + 10, ly + 27, W - legend_w + 24, ly + 27, derived_style, W - legend_w + 30, ly + 32);
   o += "</svg>\n";
   return o;
 }

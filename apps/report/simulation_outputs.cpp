@@ -14,6 +14,7 @@
 #include <functional>
 
 #include "apps/report/pictures.hpp"
+#include "core/io/text_file.hpp"
 #include "core/io/vtu_writer.hpp"
 #include "core/units.hpp"
 #include "solver/buckley_leverett.hpp"
@@ -45,7 +46,7 @@ class SnapshotWriter {
     written_.emplace_back(s.time, name);
   }
   void write_pvd() {
-    auto pvd = fmt::output_file(out_.file("solution.pvd").string());
+    TextFile pvd(out_.file("solution.pvd"));
     pvd.print("<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n  <Collection>\n");
     for (const auto& [time, name] : written_)
       pvd.print("    <DataSet timestep=\"{}\" file=\"{}\"/>\n", time, name);
@@ -207,7 +208,7 @@ void write_profile_svg(OutputDir& out, const Model& m, const TetMesh& tm, const 
   const double W = 640, H = 400, L = 60, R = 20, T = 40, B = 50, xlen = m.box.max.x - m.box.min.x;
   auto X = [&](double x) { return L + (x - m.box.min.x) / xlen * (W - L - R); };
   auto Y = [&](double s) { return H - B - s * (H - T - B); };
-  auto svg = fmt::output_file(out.file("profile.svg").string());
+  TextFile svg(out.file("profile.svg"));
   svg.print(
       "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{}\" height=\"{}\" font-family=\"sans-serif\" "
       "font-size=\"12\">\n",

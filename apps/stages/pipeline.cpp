@@ -77,7 +77,14 @@ static void add_thin_wedges(const Model& m, SurfaceStages& st) {
   }
 }
 
+Model load_model(const std::string& path) { return resolved(read_model(path)); }
+
+Model resolved(Model m) { return m.intersections_resolved ? m : resolve_intersections(m); }
+
 SurfaceStages surface_stages(const Model& m, nlohmann::ordered_json& timings) {
+  SBRM_CHECK(
+      m.intersections_resolved || m.intersection_rules.empty(),
+      "internal: the surface stages of a model whose intersection rules are not resolved (load_model)");
   SurfaceStages st;
   auto t0 = Clock::now();
   st.sampling = sample_curves(m);
@@ -193,6 +200,21 @@ int report_plc_problems(const Model& m, const SurfaceStages& st, const char* com
                            st.check.num_problems_found + st.plc.problems.size() == 1 ? "" : "s",
                            std::string_view(command) == "check" ? std::string() : "; " + written);
   return 1;
+}
+
+nlohmann::ordered_json intersections_json(const Model& m) {
+  nlohmann::ordered_json a = nlohmann::ordered_json::array();
+  for (const DerivedIntersection& x : m.intersections)
+    a.push_back({{"surfaces", {x.surface_a, x.surface_b}},
+                 {"rule", to_string(x.rule)},
+                 {"curve", x.curve},
+                 {"length_m", x.length_m},
+                 {"from", {{"point", {x.from.x, x.from.y, x.from.z}}, {"on_curves", x.from_on}}},
+                 {"to", {{"point", {x.to.x, x.to.y, x.to.z}}, {"on_curves", x.to_on}}},
+                 {"max_distance_to_surfaces_m", x.max_distance_m},
+                 {"exact", x.exact},
+                 {"rule_at", x.where.str()}});
+  return a;
 }
 
 nlohmann::ordered_json plc_json(const SurfaceStages& st) {

@@ -14,6 +14,7 @@
 #include "core/io/tet_mesh_writers.hpp"
 #include "core/model.hpp"
 #include "meshing/curve_sampling.hpp"
+#include "meshing/intersections.hpp"
 #include "meshing/plc.hpp"
 #include "meshing/plc_check.hpp"
 #include "meshing/plc_geometry.hpp"
@@ -61,6 +62,12 @@ struct SurfaceStages {
 
 /// Sampling, surface mesh, PLC, its check and its geometry, each timed into `timings`.
 SurfaceStages surface_stages(const Model& m, nlohmann::ordered_json& timings);
+
+/// Reads and validates a model file, then resolves its crossing patches by the model's rules
+/// (meshing/intersections.hpp): the model every stage after it works on. Throws InvalidInput.
+Model load_model(const std::string& path);
+/// The same for a model read already (from text, or edited).
+Model resolved(Model m);
 /// Where a PLC problem is in the model file: a seed's problem at its region, else the first patch
 /// involved, else (box sides only) the curve that comes nearest to the problem's point, with a
 /// note naming that curve.
@@ -70,6 +77,10 @@ std::pair<SourceLocation, std::string> plc_problem_location(const Model& m, cons
 int report_plc_problems(const Model& m, const SurfaceStages& st, const char* command,
                         const std::string& written = "nothing was written");
 nlohmann::ordered_json plc_json(const SurfaceStages& st);
+/// report.json's "intersections": each crossing sbrm computed (the two surfaces, the rule, the
+/// derived curve, its length and end points with the curves they end on, its largest distance
+/// to the two surfaces, whether its ends are exact).
+nlohmann::ordered_json intersections_json(const Model& m);
 /// The summary's surface, PLC, regions, check and geometry lines.
 void print_plc_lines(const SurfaceStages& st);
 /// report.json's "geometry": the bound of the smallest dihedral angle (the smallest junction wedge),

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/io/yaml_reader.hpp"
 
 namespace sbrm {
 namespace fs = std::filesystem;
@@ -564,6 +565,7 @@ TetMesh read_mesh_vtu(const fs::path& path) {
 
 TetMesh read_tet_mesh(const fs::path& path) {
   const std::string ext = path.extension().string();
+  if (ext == ".vtu" || ext == ".msh") check_input_file(path.string(), "mesh file", kMaxInputBytes * 8);
   if (ext == ".vtu") return read_mesh_vtu(path);
   if (ext == ".msh") return read_msh41(path);
   if (ext == ".node" || ext == ".ele" || ext == ".face" || fs::exists(path.string() + ".ele"))

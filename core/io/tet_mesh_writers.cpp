@@ -7,6 +7,7 @@
 #include <cstdio>
 
 #include "core/error.hpp"
+#include "core/io/text_file.hpp"
 #include "core/io/vtu_writer.hpp"
 
 namespace sbrm {
@@ -35,48 +36,7 @@ void write_mesh_vtu(const std::filesystem::path& path, const TetMesh& m, const R
   write_vtu(path, v, encoding);
 }
 
-namespace {
-
-// A file written through a large buffer, as text or raw bytes; close() reports a failed write.
-class OutFile {
- public:
-  explicit OutFile(const std::filesystem::path& path) : path_(path), f_(std::fopen(path.c_str(), "wb")) {
-    if (!f_) throw Error("cannot write '" + path.string() + "'");
-    std::setvbuf(f_, nullptr, _IOFBF, 1 << 20);
-  }
-  OutFile(const OutFile&) = delete;
-  OutFile& operator=(const OutFile&) = delete;
-  ~OutFile() {
-    if (f_) std::fclose(f_);
-  }
-  template <class... A>
-  void print(fmt::format_string<A...> f, A&&... a) {
-    buf_.clear();
-    fmt::format_to(std::back_inserter(buf_), f, std::forward<A>(a)...);
-    bytes(buf_.data(), buf_.size());
-  }
-  void bytes(const void* p, size_t n) {
-    if (n && std::fwrite(p, 1, n, f_) != n) fail();
-  }
-  template <class T>
-  void value(const T& v) {
-    bytes(&v, sizeof v);
-  }
-  void close() {
-    std::FILE* f = f_;
-    f_ = nullptr;
-    const bool err = std::ferror(f) != 0;
-    if (std::fclose(f) != 0 || err) fail();
-  }
-
- private:
-  [[noreturn]] void fail() const { throw Error("writing '" + path_.string() + "' failed (disk full?)"); }
-  std::filesystem::path path_;
-  std::FILE* f_;
-  fmt::memory_buffer buf_;
-};
-
-}  // namespace
+// Files are written through TextFile (core/io/text_file.hpp): every failure names the file.
 
 void write_msh41(const std::filesystem::path& path, const TetMesh& m, MshEncoding encoding) {
   const bool bin = encoding == MshEncoding::Binary;
@@ -94,7 +54,7 @@ void write_msh41(const std::filesystem::path& path, const TetMesh& m, MshEncodin
     });
     return std::pair{lo, hi};
   };
-  OutFile out(path);
+  TextFile out(path);
   // Binary: sizes are size_t (8 bytes, "data-size 8"), tags int, coordinates double, as Gmsh writes.
   static_assert(sizeof(size_t) == 8 && sizeof(int) == 4);
   out.print("$MeshFormat\n4.1 {} 8\n", bin ? 1 : 0);
@@ -220,7 +180,7 @@ void write_msh41(const std::filesystem::path& path, const TetMesh& m, MshEncodin
 
 void write_tetgen_files(const std::filesystem::path& base, const TetMesh& m) {
   {
-    auto out = fmt::output_file(base.string() + ".node");
+    TextFile out(base.string() + ".node");
     out.print("# sbrm mesh: {} points; marker = well index + 1 (0: none)\n{} 3 0 1\n", m.points.size(),
               m.points.size());
     for (size_t i = 0; i < m.points.size(); ++i) {
@@ -231,7 +191,7 @@ void write_tetgen_files(const std::filesystem::path& base, const TetMesh& m) {
     out.close();
   }
   {
-    auto out = fmt::output_file(base.string() + ".ele");
+    TextFile out(base.string() + ".ele");
     out.print("# sbrm mesh: {} tets; attribute = region index + 1\n{} 4 1\n", m.tets.size(), m.tets.size());
     for (size_t t = 0; t < m.tets.size(); ++t) {
       const auto& v = m.tets[t];
@@ -241,7 +201,7 @@ void write_tetgen_files(const std::filesystem::path& base, const TetMesh& m) {
     out.close();
   }
   {
-    auto out = fmt::output_file(base.string() + ".face");
+    TextFile out(base.string() + ".face");
     out.print("# sbrm mesh: {} faces on model surfaces; marker = surface index + 1\n{} 1\n", m.faces.size(),
               m.faces.size());
     for (size_t f = 0; f < m.faces.size(); ++f) {

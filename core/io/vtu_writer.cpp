@@ -2,7 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <memory>
 
 #include "core/error.hpp"
@@ -54,7 +56,7 @@ class Writer {
  public:
   Writer(const std::filesystem::path& path, VtuEncoding enc) : path_(path), enc_(enc) {
     f_.reset(std::fopen(path.c_str(), "wb"));
-    if (!f_) throw Error("cannot write '" + path.string() + "'");
+    if (!f_) throw OutputError("cannot write '" + path.string() + "'");
     std::setvbuf(f_.get(), nullptr, _IOFBF, 1 << 20);
   }
   void text(std::string_view s) { bytes(s.data(), s.size()); }
@@ -114,7 +116,10 @@ class Writer {
   }
 
  private:
-  [[noreturn]] void fail() const { throw Error("writing '" + path_.string() + "' failed (disk full?)"); }
+  [[noreturn]] void fail() const {
+    const int err = errno ? errno : EIO;
+    throw OutputError("cannot write '" + path_.string() + "': " + std::strerror(err));
+  }
   std::filesystem::path path_;
   VtuEncoding enc_;
   std::unique_ptr<std::FILE, FileCloser> f_;

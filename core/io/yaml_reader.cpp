@@ -1,11 +1,14 @@
 #include "core/io/yaml_reader.hpp"
 
 #include <fmt/format.h>
+#include <sys/stat.h>
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -134,6 +137,53 @@ std::optional<std::string> read_text_file(const std::string& path) {
   std::ostringstream ss;
   ss << in.rdbuf();
   return ss.str();
+}
+
+void check_input_file(const std::string& path, const char* what, std::uintmax_t max_bytes) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0)
+    throw InvalidInput({{{path, 0, 0},
+                         "",
+                         fmt::format("cannot open the {}: {} (does it exist and is it readable?)", what,
+                                     std::strerror(errno))}});
+  const char* kind = S_ISDIR(st.st_mode)    ? "a directory"
+                     : S_ISFIFO(st.st_mode) ? "a FIFO (a named pipe)"
+                     : S_ISCHR(st.st_mode)  ? "a character device"
+                     : S_ISBLK(st.st_mode)  ? "a block device"
+                     : S_ISSOCK(st.st_mode) ? "a socket"
+                     : S_ISREG(st.st_mode)  ? nullptr
+                                            : "not a regular file";
+  if (kind)
+    throw InvalidInput(
+        {{{path, 0, 0}, "", fmt::format("is {}, not a {}; expected a regular file", kind, what)}});
+  if (static_cast<std::uintmax_t>(st.st_size) > max_bytes)
+    throw InvalidInput({{{path, 0, 0},
+                         "",
+                         fmt::format("is {:.1f} MiB, more than the {:.0f} MiB sbrm reads as a {}; expected a "
+                                     "smaller file",
+                                     st.st_size / 1048576.0, max_bytes / 1048576.0, what)}});
+}
+
+std::string read_input_file(const std::string& path, const char* what, std::uintmax_t max_bytes) {
+  check_input_file(path, what, max_bytes);
+  std::ifstream in(path, std::ios::binary);
+  if (!in)
+    throw InvalidInput(
+        {{{path, 0, 0},
+          "",
+          fmt::format("cannot open the {}: {} (is it readable?)", what, std::strerror(errno))}});
+  std::string s;
+  char buf[1 << 16];
+  while (in.read(buf, sizeof buf) || in.gcount() > 0) {
+    s.append(buf, static_cast<std::size_t>(in.gcount()));
+    if (s.size() > max_bytes)  // grew while it was read
+      throw InvalidInput({{{path, 0, 0},
+                           "",
+                           fmt::format("grew beyond {:.0f} MiB while sbrm read it; expected a {} that stays "
+                                       "as it is",
+                                       max_bytes / 1048576.0, what)}});
+  }
+  return s;
 }
 
 SourceLocation yaml_location(const std::string& file, const YAML::Mark& mark) {

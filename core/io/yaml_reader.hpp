@@ -9,6 +9,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <array>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -40,6 +41,17 @@ std::optional<double> parse_fraction(const std::string& text);
 
 /// The whole file, or std::nullopt when it cannot be opened.
 std::optional<std::string> read_text_file(const std::string& path);
+
+/// The largest input file sbrm reads whole (a model, a manifest, a mesh file) [bytes].
+inline constexpr std::uintmax_t kMaxInputBytes = std::uintmax_t{1} << 30;
+/// An input file of the user's, in bounded time and memory: it must be a regular file (a FIFO,
+/// a device such as /dev/zero, a directory or a socket is refused before it is opened, so nothing
+/// waits on a pipe or reads without end) of at most `max_bytes`. Throws InvalidInput naming the
+/// file, what it is and what was expected; `what` names the input ("model file", "manifest").
+void check_input_file(const std::string& path, const char* what, std::uintmax_t max_bytes = kMaxInputBytes);
+/// check_input_file, then the whole file (at most max_bytes are ever read).
+std::string read_input_file(const std::string& path, const char* what,
+                            std::uintmax_t max_bytes = kMaxInputBytes);
 
 /// file:line:column (1-based) of a yaml-cpp mark.
 SourceLocation yaml_location(const std::string& file, const YAML::Mark& mark);

@@ -65,7 +65,7 @@ add_test(NAME build.paper.meshio_readback
          COMMAND ${SBRM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/build_readback_test.py $<TARGET_FILE:sbrm>
                  ${PROJECT_SOURCE_DIR}/data/paper/model.yaml ${CMAKE_CURRENT_BINARY_DIR}/readback_paper)
 foreach(case json failed_build_leaves_nothing failed_rerun_moves_results_aside rebuild_replaces_outputs check_report
-             quality_roundtrip mesher_failure_is_reported)
+             quality_roundtrip mesher_failure_is_reported write_model)
   add_test(NAME cli.${case}
            COMMAND ${SBRM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.py $<TARGET_FILE:sbrm>
                    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_${case} ${case})
@@ -109,7 +109,8 @@ add_test(NAME surface.curved_surface.aspect_ratio
 
 # sbrm mesh on the example models of the TetGen issue, read back by meshio, gmsh and tetgen.
 find_program(SBRM_GMSH gmsh REQUIRED)
-foreach(model paper/model buckley_leverett/model buckley_leverett/model_fine examples/layered_box examples/crossing_pair)
+foreach(model paper/model buckley_leverett/model buckley_leverett/model_fine examples/layered_box examples/crossing_pair
+              examples/crossing_pair_auto)
   string(REPLACE "/" "." name ${model})
   add_test(NAME mesh.${name}.readback
            COMMAND ${SBRM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/mesh_readback_test.py $<TARGET_FILE:sbrm>
@@ -244,3 +245,27 @@ endif()
 add_test(NAME mesh.well_ends_on_surface
          COMMAND ${SBRM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/well_end_test.py $<TARGET_FILE:sbrm>
                  ${PROJECT_SOURCE_DIR}/test/data/wells/well_ends_on_top.yaml ${CMAKE_CURRENT_BINARY_DIR}/well_end)
+
+# Hostile input, second round (issue 23): the output folder shared with its user (item 2) and
+# signals with children (item 3). The full-disk case mounts a real small tmpfs (root only; it says
+# SKIP with the reason elsewhere); the signal cases look for orphans by process id.
+foreach(case users_previous_folder_survives users_file_is_never_replaced rerun_removes_its_own_stale_files
+             file_size_limit full_disk stale_staging_is_removed)
+  add_test(NAME hostile.output_folder.${case}
+           COMMAND ${SBRM_PYTHON3} ${PROJECT_SOURCE_DIR}/test/hostile/output_folder_test.py $<TARGET_FILE:sbrm>
+                   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/hostile_out_${case} ${case})
+  set_tests_properties(hostile.output_folder.${case} PROPERTIES LABELS hostile TIMEOUT 600)
+endforeach()
+add_test(NAME hostile.not_files
+         COMMAND ${SBRM_PYTHON3} ${PROJECT_SOURCE_DIR}/test/hostile/not_files_test.py $<TARGET_FILE:sbrm>
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/hostile_not_files)
+set_tests_properties(hostile.not_files PROPERTIES LABELS hostile TIMEOUT 300)
+if(SBRM_PYTHON)
+  set_tests_properties(hostile.not_files PROPERTIES ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python")
+endif()
+foreach(case mesh_TERM mesh_INT mesh_KILL batch_TERM batch_KILL)
+  add_test(NAME hostile.signals.${case}
+           COMMAND ${SBRM_PYTHON3} ${PROJECT_SOURCE_DIR}/test/hostile/signals_test.py $<TARGET_FILE:sbrm>
+                   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/hostile_sig_${case} ${case})
+  set_tests_properties(hostile.signals.${case} PROPERTIES LABELS hostile TIMEOUT 300 RUN_SERIAL TRUE)
+endforeach()

@@ -268,6 +268,22 @@ elif case == "manifest_errors":
     expect_error("needs.yaml", f"stages: [quality]\nmodels: [{good}]\n", "stages", "needs stage 'mesh'")
     expect_error("line.yaml", f"sweep:\n  model: {good}\n  perturb:\n    - curves: [t_w]\n  amplitudes: [1]\n",
                  "curves", "no interior control points")
+    # Issue 23, item 5: bounds on the work and nonsense limits refused by the reader, with the remedy
+    # (1e9 variants hung the driver; 1e10 overflowed and ran nothing; a memory limit of a byte or a
+    # MiB made the worker crash with SIGSEGV).
+    for n in ("1000000000", "1e10"):
+        expect_error(f"variants_{n}.yaml",
+                     f"sweep:\n  model: {good}\n  perturb:\n    - curves: [h_s]\n  amplitudes: [1]\n  variants: {n}\n",
+                     "variants", "more than the 100000 runs a batch takes")
+    expect_error("rows.yaml",
+                 f"sweep:\n  model: {good}\n  perturb:\n    - curves: [h_s]\n  amplitudes: [{', '.join(['1'] * 400)}]\n"
+                 f"  variants: 300\n", "  model: ", "the manifest makes 120000 runs")
+    for mb in ("0.000001", "1"):
+        expect_error(f"memory_{mb}.yaml", f"limits: {{memory: {mb}}}\nmodels: [{good}]\n", "limits",
+                     "less than the 64 MiB an sbrm worker needs to start")
+    r = batch(write("jobs.yaml", f"models: [{good}]\n"), "-o", os.path.join(work, "o_jobs"), "-j", "10000")
+    assert r.returncode != 0 and "10000" in r.stderr and "256" in r.stderr, (r.returncode, r.stderr)
+    assert not os.path.exists(os.path.join(work, "o_jobs", "summary.csv"))
 elif case == "memory_limit":
     # A run under a memory limit it cannot mesh in ends as out_of_memory, never as a crash (before
     # the fix of sbrm mesh, a bad_alloc while the writers ran was a use-after-free, SIGSEGV, and a

@@ -26,7 +26,7 @@ os.makedirs(work)
 r = subprocess.run([sbrm, "build", model_path, "-o", out], capture_output=True, text=True, timeout=120)
 assert r.returncode == 0, f"sbrm build failed ({r.returncode}):\n{r.stderr}"
 assert r.stderr == "", r.stderr
-assert sorted(os.listdir(out)) == ["curves.vtu", "index.html", "model.poly", "patches.vtu", "report.json", "surface.vtu",
+assert sorted(f for f in os.listdir(out) if f != ".sbrm-files.json") == ["curves.vtu", "index.html", "model.poly", "patches.vtu", "report.json", "surface.vtu",
                                    "surfaces.svg"], os.listdir(out)
 
 model = yaml.safe_load(open(model_path))

@@ -27,6 +27,11 @@ Loader12.add_implicit_resolver("tag:yaml.org,2002:float",
                                list("-+0123456789."))
 
 
+def listing(d):
+    """The folder's names without sbrm's record of what it wrote there (.sbrm-files.json)."""
+    return sorted(f for f in os.listdir(d) if f != ".sbrm-files.json")
+
+
 def run(*args):
     return subprocess.run([sbrm, *args], capture_output=True, text=True, timeout=120)
 
@@ -47,7 +52,7 @@ elif case == "failed_build_leaves_nothing":
     assert r.returncode == 1, (r.returncode, r.stderr)
     # The folder holds the failure report and nothing else: it never looks like a successful build.
     assert "corner (u=1,v=0)" in r.stderr and "no results were written" in r.stderr, r.stderr
-    assert os.listdir(out) == ["report.json"], os.listdir(out)
+    assert listing(out) == ["report.json"], listing(out)
     rep = json.load(open(os.path.join(out, "report.json")))
     assert rep["ok"] is False and rep["error"]["kind"] == "invalid_input", rep
     assert rep["model_problems"] and rep["model_problems"][0]["line"] > 0, rep["model_problems"]
@@ -63,7 +68,7 @@ elif case == "failed_build_leaves_nothing":
     assert rep["ok"] is False and rep["error"]["kind"] == "invalid_input", rep
     # ... and its results go to good/previous/ (issue #12: they stayed, byte for byte, beside the
     # failure report): nothing in the folder looks like a result of the current model.
-    assert sorted(os.listdir(good)) == ["previous", "report.json"], os.listdir(good)
+    assert listing(good) == ["previous", "report.json"], listing(good)
     assert "moved to" in r.stderr and "previous" in r.stderr, r.stderr
     assert json.load(open(os.path.join(good, "previous", "report.json")))["ok"] is True
     assert rep["previous_results"]["files"][-1] == "report.json", rep["previous_results"]
@@ -79,18 +84,18 @@ elif case == "failed_rerun_moves_results_aside":
     out = os.path.join(work, "out")
     model = os.path.join(src, "data/hostile/flat_layers.yaml")
     assert run("mesh", model, "-o", out).returncode == 0
-    before = {f: open(os.path.join(out, f), "rb").read() for f in os.listdir(out)}
+    before = {f: open(os.path.join(out, f), "rb").read() for f in listing(out)}
     assert "mesh.vtu" in before and json.loads(before["report.json"])["ok"] is True
     broken = os.path.join(src, "data/broken/second_document.yaml")
     r = run("mesh", broken, "-o", out)
     assert r.returncode == 1, r.stderr
-    assert sorted(os.listdir(out)) == ["previous", "report.json"], os.listdir(out)
+    assert listing(out) == ["previous", "report.json"], listing(out)
     assert json.load(open(os.path.join(out, "report.json")))["ok"] is False
     moved = {f: open(os.path.join(out, "previous", f), "rb").read() for f in os.listdir(os.path.join(out, "previous"))}
     assert moved == before, sorted(set(moved) ^ set(before))
     # A second failure keeps the last successful run in previous/ (a failure report is not a result).
     r = run("check", broken, "-o", out)
-    assert r.returncode == 1 and sorted(os.listdir(out)) == ["previous", "report.json"], os.listdir(out)
+    assert r.returncode == 1 and listing(out) == ["previous", "report.json"], listing(out)
     assert {f: open(os.path.join(out, "previous", f), "rb").read() for f in os.listdir(os.path.join(out, "previous"))} == before
     # A mesher failure after a new success: that success moves aside, the older previous/ goes.
     assert run("mesh", model, "-o", out).returncode == 0
@@ -98,7 +103,7 @@ elif case == "failed_rerun_moves_results_aside":
     open(slow, "w").write(open(model).read().replace("target_edge_length: 10", "target_edge_length: 10\n  tetgen: {time_limit: 1e-6}"))
     r = run("mesh", slow, "-o", out)
     assert r.returncode == 3, (r.returncode, r.stderr)
-    assert sorted(os.listdir(out)) == ["previous", "report.json"], os.listdir(out)
+    assert listing(out) == ["previous", "report.json"], listing(out)
     assert json.load(open(os.path.join(out, "report.json")))["error"]["kind"] == "mesher_time_limit"
     assert json.load(open(os.path.join(out, "previous", "report.json")))["ok"] is True
     assert os.path.isfile(os.path.join(out, "previous", "mesh.vtu"))
@@ -110,6 +115,41 @@ elif case == "rebuild_replaces_outputs":
     rep = json.load(open(os.path.join(out, "report.json")))
     assert rep["counts"]["curves"] == 24, rep["counts"]
     assert not [f for f in os.listdir(out) if f.startswith(".sbrm-staging")], os.listdir(out)
+elif case == "write_model":
+    # Issue 24: sbrm build --write-model F writes the model with its crossings resolved; today's
+    # hand-made path reads F and meshes it to the same regions and volumes (to 1e-9).
+    auto = os.path.join(src, "data/examples/crossing_pair_auto.yaml")
+    written = os.path.join(work, "resolved.yaml")
+    r = run("build", auto, "-o", os.path.join(work, "b"), "--write-model", written)
+    assert r.returncode == 0, r.stderr
+    text = open(written).read()
+    assert "\nintersections:" not in text and "horizon|fault" in text and "horizon:1" in text, text
+    rep = json.load(open(os.path.join(work, "b", "report.json")))
+    x = rep["intersections"]
+    assert len(x) == 1 and x[0]["surfaces"] == ["horizon", "fault"] and x[0]["rule"] == "cross", x
+    assert x[0]["from"]["point"] == [50, 0, 50] and x[0]["to"]["point"] == [50, 100, 50] and x[0]["exact"], x
+    # curves.vtu marks the derived curve (1) and the cut parts of model curves (2); meshio reads it.
+    import meshio
+    cm = meshio.read(os.path.join(work, "b", "curves.vtu"))
+    kind = cm.cell_data_dict["derived"]["line"]
+    lines = cm.cells_dict["line"]
+    on = lines[kind == 1]
+    assert len(on) >= 2 and (cm.points[on.ravel(), 0] == 50).all() and (cm.points[on.ravel(), 2] == 50).all()
+    assert (kind == 2).sum() > 0 and (kind == 0).sum() > 0
+    vols = {}
+    for name, model in (("auto", auto), ("written", written), ("hand", os.path.join(src, "data/examples/crossing_pair.yaml"))):
+        o = os.path.join(work, name)
+        r = run("mesh", model, "-o", o)
+        assert r.returncode == 0, (name, r.stderr)
+        rr = json.load(open(os.path.join(o, "report.json")))
+        vols[name] = {g["name"]: g["volume"] for g in rr["mesh"]["regions"]}
+    assert vols["auto"].keys() == vols["written"].keys() == vols["hand"].keys(), vols
+    for k, v in vols["auto"].items():
+        assert abs(v - 250000) <= 1e-9 * 250000, (k, v)
+        assert abs(vols["written"][k] - v) <= 1e-9 * v and abs(vols["hand"][k] - v) <= 1e-9 * v, (k, vols)
+    # The model file itself is never the target.
+    r = run("build", auto, "-o", os.path.join(work, "b2"), "--write-model", auto)
+    assert r.returncode == 1 and "is the model file itself" in r.stderr, r.stderr
 elif case == "check_report":
     # A failing PLC check still writes a complete report with the problems.
     out = os.path.join(work, "bad")

@@ -74,7 +74,7 @@ elif case == "parallel":
     # sbrm build stops before writing anything but its failure report.
     out = os.path.join(work, "build")
     r = run("build", model, "-o", out)
-    assert r.returncode == 1 and os.listdir(out) == ["report.json"], (r.returncode, os.listdir(out))
+    assert r.returncode == 1 and [f for f in os.listdir(out) if f != ".sbrm-files.json"] == ["report.json"], (r.returncode, os.listdir(out))
     assert report(out)["error"]["code"] == "near_contact"
     # sbrm batch: caught before meshing.
     man = os.path.join(work, "batch.yaml")

@@ -122,7 +122,17 @@ if model.get("mesh", {}).get("improve", True) is not False:
 assert msh, "this test reads mesh.msh"
 g = meshio.read(os.path.join(out, "mesh.msh"))
 assert len(g.points) == len(P) and sum(len(cb.data) for cb in g.cells if cb.type == "tetra") == len(tets)
-surfaces = [p["name"] for p in model["patches"]] + ["side_xmin", "side_xmax", "side_ymin", "side_ymax"]
+# A patch that a rule in `intersections` cuts is there as its parts NAME:1 and NAME:2 (one of them
+# for a surface that ends at another: data/README.md).
+cut = set()
+for rule in model.get("intersections") or []:
+    cut |= set(rule["cross"]) if "cross" in rule else {rule["surface"], rule["ends_at"]}
+surfaces = [p["name"] for p in model["patches"] if p["name"] not in cut] + ["side_xmin", "side_xmax", "side_ymin",
+                                                                            "side_ymax"]
+for c in sorted(cut):
+    parts = sorted(k for k in g.field_data if k.startswith(c + ":"))
+    assert 1 <= len(parts) <= 2 and set(parts) <= {c + ":1", c + ":2"}, (c, parts)
+    surfaces += parts
 assert set(names) <= set(g.field_data), (names, g.field_data.keys())
 assert set(s for s in surfaces) <= set(g.field_data), (surfaces, g.field_data.keys())
 for n in names:

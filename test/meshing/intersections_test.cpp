@@ -1,0 +1,340 @@
+#include "meshing/intersections.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "core/model_writer.hpp"
+#include "meshing/curve_sampling.hpp"
+#include "meshing/plc.hpp"
+#include "meshing/plc_check.hpp"
+#include "meshing/surface_assembly.hpp"
+
+namespace sbrm {
+namespace {
+
+using ::testing::HasSubstr;
+
+std::string source(const std::string& rel) {
+  std::ifstream in(std::string(SBRM_SOURCE_DIR) + "/" + rel);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// crossing_pair_auto.yaml with `from` replaced by `to` (each must occur).
+std::string variant(std::vector<std::pair<std::string, std::string>> edits) {
+  std::string t = source("data/examples/crossing_pair_auto.yaml");
+  for (const auto& [from, to] : edits) {
+    const auto at = t.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    if (at != std::string::npos) t.replace(at, from.size(), to);
+  }
+  return t;
+}
+
+struct Built {
+  Model model;
+  SurfaceMesh surface;
+  Plc plc;
+  PlcCheckResult check;
+};
+
+Built build(const Model& resolved) {
+  Built b;
+  b.model = resolved;
+  b.surface = build_surface_mesh(b.model, sample_curves(b.model));
+  b.plc = build_plc(b.model, b.surface);
+  b.check = check_plc(b.plc, b.model.mesh.tolerance);
+  return b;
+}
+
+const std::string kRule =
+    "  - {cross: [horizon, fault]}   # an X-junction: both surfaces continue through the other";
+
+double volume_of(const Built& b, const std::string& region) {
+  for (size_t r = 0; r < b.plc.region_names.size(); ++r)
+    if (b.plc.region_names[r] == region) return b.plc.region_volume[r];
+  ADD_FAILURE() << "no region " << region;
+  return 0;
+}
+
+// The facets on each edge of the derived curve, and the surfaces they belong to.
+std::pair<int, size_t> facets_on_first_edge(const Built& b, const std::string& curve) {
+  const Index c = b.model.find_curve(curve);
+  EXPECT_NE(c, kNone) << curve;
+  if (c == kNone) return {0, 0};
+  const auto& ids = b.surface.curve_points[c];
+  std::set<int> surfaces;
+  int facets = 0;
+  for (size_t t = 0; t < b.plc.triangles.size(); ++t) {
+    int on = 0;
+    for (Index p : b.plc.triangles[t]) on += (p == ids[0] || p == ids[1]);
+    if (on == 2) {
+      ++facets;
+      surfaces.insert(b.plc.triangle_surface[t]);
+    }
+  }
+  return {facets, surfaces.size()};
+}
+
+TEST(Intersections, PlanarXDerivedCurveIsExact) {
+  const Model m = resolve_intersections(
+      read_model(std::string(SBRM_SOURCE_DIR) + "/data/examples/crossing_pair_auto.yaml"));
+  ASSERT_EQ(m.intersections.size(), 1u);
+  const DerivedIntersection& x = m.intersections[0];
+  EXPECT_EQ(x.surface_a, "horizon");
+  EXPECT_EQ(x.surface_b, "fault");
+  EXPECT_EQ(x.rule, IntersectionRuleKind::Cross);
+  EXPECT_TRUE(x.exact);
+  EXPECT_EQ(x.from, (Vec3{50, 0, 50}));
+  EXPECT_EQ(x.to, (Vec3{50, 100, 50}));
+  EXPECT_EQ(x.length_m, 100.0);
+  EXPECT_EQ(x.from_on[0], "h_s");
+  EXPECT_EQ(x.from_on[1], "f_s");
+  // Every sample of the derived curve is exactly on x = 50, z = 50.
+  const Index c = m.find_curve("horizon|fault");
+  ASSERT_NE(c, kNone);
+  const CurveSampling s = sample_curves(m);
+  ASSERT_GE(s.curves[c].points.size(), 3u);
+  for (const Vec3& p : s.curves[c].points) {
+    EXPECT_EQ(p.x, 50.0);
+    EXPECT_EQ(p.z, 50.0);
+  }
+  // Four patches on it; the cut curves are gone, their halves are there.
+  int on = 0;
+  for (const auto& p : m.patches) on += std::count(p.curves.begin(), p.curves.end(), c) > 0;
+  EXPECT_EQ(on, 4);
+  EXPECT_EQ(m.find_curve("h_s"), kNone);
+  EXPECT_NE(m.find_curve("h_s:1"), kNone);
+  EXPECT_NE(m.find_curve("f_n:2"), kNone);
+}
+
+TEST(Intersections, CrossGivesFourRegionsAsTheHandMadeModel) {
+  const Built b = build(resolve_intersections(
+      read_model(std::string(SBRM_SOURCE_DIR) + "/data/examples/crossing_pair_auto.yaml")));
+  for (const auto& p : b.check.problems) ADD_FAILURE() << to_string(p.kind) << ": " << p.message;
+  ASSERT_EQ(b.plc.region_volume.size(), 4u);
+  for (double v : b.plc.region_volume) EXPECT_NEAR(v, 250000.0, 1e-12 * 250000);
+  EXPECT_NEAR(b.plc.enclosed_volume, 1e6, 1e-12 * 1e6);
+  EXPECT_EQ(facets_on_first_edge(b, "horizon|fault"), (std::pair<int, size_t>{4, 4}));
+  // The same PLC as the model drawn by hand.
+  Model hand = read_model(std::string(SBRM_SOURCE_DIR) + "/data/examples/crossing_pair.yaml");
+  const Built h = build(hand);
+  // The facets on the model's surfaces are the same, point for point; the box sides' Steiner
+  // points may differ (the sides' refinement depends on the order in which their curves come).
+  auto on_patches = [](const Plc& p, size_t t) {
+    return p.surfaces[p.triangle_surface[t]].name.rfind("side_", 0) != 0;
+  };
+  auto points = [&](const Plc& p) {
+    std::set<std::array<double, 3>> v;
+    for (size_t t = 0; t < p.triangles.size(); ++t)
+      if (on_patches(p, t))
+        for (Index i : p.triangles[t]) v.insert({p.points[i].x, p.points[i].y, p.points[i].z});
+    return v;
+  };
+  auto triangles = [&](const Plc& p) {
+    std::vector<std::array<std::array<double, 3>, 3>> v;
+    for (size_t tt = 0; tt < p.triangles.size(); ++tt) {
+      if (!on_patches(p, tt)) continue;
+      const auto& t = p.triangles[tt];
+      std::array<std::array<double, 3>, 3> c;
+      for (int k = 0; k < 3; ++k) c[k] = {p.points[t[k]].x, p.points[t[k]].y, p.points[t[k]].z};
+      std::sort(c.begin(), c.end());
+      v.push_back(c);
+    }
+    std::sort(v.begin(), v.end());
+    return v;
+  };
+  EXPECT_EQ(points(b.plc), points(h.plc));
+  EXPECT_EQ(triangles(b.plc), triangles(h.plc));
+}
+
+TEST(Intersections, ObliquePlanesHaveTheirAnalyticVolumes) {
+  // The horizon tilted: z = 40 + 0.2 x; the fault x = 50 meets it at z = 50.
+  const std::string t = variant({{"[[0, 0, 50], [100, 0, 50]]", "[[0, 0, 40], [100, 0, 60]]"},
+                                 {"[[0, 100, 50], [100, 100, 50]]", "[[0, 100, 40], [100, 100, 60]]"},
+                                 {"[[0, 0, 50], [0, 100, 50]]", "[[0, 0, 40], [0, 100, 40]]"},
+                                 {"[[100, 0, 50], [100, 100, 50]]", "[[100, 0, 60], [100, 100, 60]]"}});
+  const Built b = build(resolve_intersections(parse_model(t, "oblique.yaml")));
+  for (const auto& p : b.check.problems) ADD_FAILURE() << to_string(p.kind) << ": " << p.message;
+  ASSERT_EQ(b.model.intersections.size(), 1u);
+  EXPECT_EQ(b.model.intersections[0].from, (Vec3{50, 0, 50}));
+  EXPECT_NEAR(volume_of(b, "lower_west"), 225000.0, 1e-12 * 225000);
+  EXPECT_NEAR(volume_of(b, "upper_west"), 275000.0, 1e-12 * 275000);
+  EXPECT_NEAR(volume_of(b, "lower_east"), 275000.0, 1e-12 * 275000);
+  EXPECT_NEAR(volume_of(b, "upper_east"), 225000.0, 1e-12 * 225000);
+}
+
+const std::string kThreeRegions = R"(regions:
+  - {name: lower_west, seed: [25, 50, 25]}
+  - {name: upper_west, seed: [25, 50, 75]}
+  - {name: east, seed: [75, 50, 50]}
+)";
+
+std::string regions_replaced(std::string t, const std::string& regions) {
+  return t.substr(0, t.find("regions:")) + regions;
+}
+
+TEST(Intersections, HorizonEndsAtTheFaultThreeRegions) {
+  const std::string t = regions_replaced(
+      variant({{kRule, "  - {surface: horizon, ends_at: fault, keep: [25, 50, 50]}"}}), kThreeRegions);
+  const Built b = build(resolve_intersections(parse_model(t, "ends_at.yaml")));
+  for (const auto& p : b.check.problems) ADD_FAILURE() << to_string(p.kind) << ": " << p.message;
+  ASSERT_EQ(b.plc.region_volume.size(), 3u);
+  EXPECT_NEAR(volume_of(b, "lower_west"), 250000.0, 1e-12 * 250000);
+  EXPECT_NEAR(volume_of(b, "upper_west"), 250000.0, 1e-12 * 250000);
+  EXPECT_NEAR(volume_of(b, "east"), 500000.0, 1e-12 * 500000);
+  EXPECT_EQ(facets_on_first_edge(b, "horizon|fault"), (std::pair<int, size_t>{3, 3}));
+  EXPECT_EQ(b.model.find_curve("h_e"), kNone);  // only the dropped part used it
+  EXPECT_EQ(b.model.find_curve("h_s:2"), kNone);
+  EXPECT_NE(b.model.find_curve("h_s:1"), kNone);
+  EXPECT_EQ(b.model.intersections[0].rule, IntersectionRuleKind::EndsAt);
+}
+
+TEST(Intersections, FaultEndsAtTheHorizonBelowIt) {
+  const std::string t =
+      regions_replaced(variant({{kRule, "  - {surface: fault, ends_at: horizon, keep: [75, 50, 25]}"}}),
+                       R"(regions:
+  - {name: lower_west, seed: [25, 50, 25]}
+  - {name: lower_east, seed: [75, 50, 25]}
+  - {name: upper, seed: [50, 50, 75]}
+)");
+  // The top is then one surface across x = 50: its two halves still meet along t_mid, which no
+  // fault bounds any more; the PLC stays watertight.
+  const Built b = build(resolve_intersections(parse_model(t, "fault_ends.yaml")));
+  for (const auto& p : b.check.problems) ADD_FAILURE() << to_string(p.kind) << ": " << p.message;
+  EXPECT_NEAR(volume_of(b, "lower_west"), 250000.0, 1e-12 * 250000);
+  EXPECT_NEAR(volume_of(b, "lower_east"), 250000.0, 1e-12 * 250000);
+  EXPECT_NEAR(volume_of(b, "upper"), 500000.0, 1e-12 * 500000);
+}
+
+TEST(Intersections, CrossingWithoutARuleIsRefusedWithTheCurveAndTheRule) {
+  const std::string t = variant({{"intersections:\n" + kRule + "\n", ""}});
+  const Model m = parse_model(t, "no_rule.yaml");
+  try {
+    resolve_intersections(m);
+    FAIL() << "a crossing without a rule was accepted";
+  } catch (const InvalidInput& e) {
+    ASSERT_EQ(e.diagnostics().size(), 1u);
+    const Diagnostic& d = e.diagnostics()[0];
+    EXPECT_EQ(d.where.file, "no_rule.yaml");
+    EXPECT_GT(d.where.line, 0);
+    EXPECT_THAT(
+        d.message,
+        HasSubstr("'horizon' and 'fault' cross along a straight curve from (50, 0, 50) to (50, 100, 50)"));
+    EXPECT_THAT(d.message, HasSubstr("{cross: [horizon, fault]}"));
+    EXPECT_THAT(d.message, HasSubstr("ends_at: fault"));
+  }
+}
+
+TEST(Intersections, RulesThatCannotApplyAreRefused) {
+  {
+    const Model m =
+        parse_model(variant({{kRule, "  - {cross: [horizon, fault]}\n  - {cross: [bottom_west, top_east]}"}}),
+                    "never.yaml");
+    try {
+      resolve_intersections(m);
+      FAIL();
+    } catch (const InvalidInput& e) {
+      ASSERT_EQ(e.diagnostics().size(), 1u);
+      EXPECT_THAT(e.diagnostics()[0].message, HasSubstr("'bottom_west' and 'top_east' never cross"));
+    }
+  }
+  {
+    const Model m = parse_model(
+        variant({{kRule, "  - {surface: horizon, ends_at: fault, keep: [50, 20, 20]}"}}), "on.yaml");
+    try {
+      resolve_intersections(m);
+      FAIL();
+    } catch (const InvalidInput& e) {
+      EXPECT_THAT(e.diagnostics()[0].message, HasSubstr("lies on 'fault' itself"));
+    }
+  }
+}
+
+TEST(Intersections, RuleMistakesAreLocatedByTheReader) {
+  struct Case {
+    std::string rule, expected;
+  };
+  const std::vector<Case> cases = {
+      {"  - {cross: [horizn, fault]}", "patch 'horizn' does not exist (did you mean 'horizon'?)"},
+      {"  - {cross: [horizon, fault], ends_at: fault}", "not both"},
+      {"  - {surface: horizon, ends_at: fault}", "keep"},
+      {"  - {surface: horizon, ends_at: fault, keep: [500, 50, 50]}", "outside the box"},
+      {"  - {cross: [horizon, fault]}\n  - {cross: [fault, horizon]}",
+       "a second rule for 'fault' and 'horizon'"},
+      {"  - {cross: [horizon, horizon]}", "'horizon' twice"},
+      {"  - {crosss: [horizon, fault]}", "did you mean 'cross'"},
+  };
+  for (const Case& c : cases) {
+    try {
+      parse_model(variant({{kRule, c.rule}}), "rules.yaml");
+      ADD_FAILURE() << "accepted: " << c.rule;
+    } catch (const InvalidInput& e) {
+      const Diagnostic& d = e.diagnostics().front();
+      EXPECT_THAT(d.str(), HasSubstr(c.expected)) << c.rule;
+      EXPECT_GE(d.where.line, 38) << c.rule;  // on the rule's line, not the file's start
+    }
+  }
+}
+
+class ModelsWithoutCrossings : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(ModelsWithoutCrossings, ComeBackUnchangedWithABitIdenticalPlc) {
+  const Model m = read_model(std::string(SBRM_SOURCE_DIR) + "/" + GetParam());
+  const Model r = resolve_intersections(m);
+  EXPECT_TRUE(r.intersections.empty());
+  EXPECT_TRUE(r.intersections_resolved);
+  ASSERT_EQ(r.curves.size(), m.curves.size());
+  ASSERT_EQ(r.patches.size(), m.patches.size());
+  for (size_t c = 0; c < m.curves.size(); ++c) EXPECT_EQ(r.curves[c].name, m.curves[c].name);
+  for (size_t p = 0; p < m.patches.size(); ++p) EXPECT_EQ(r.patches[p].curves, m.patches[p].curves);
+  const Built a = build(m), b = build(r);
+  EXPECT_EQ(a.plc.points, b.plc.points);
+  EXPECT_EQ(a.plc.triangles, b.plc.triangles);
+}
+
+INSTANTIATE_TEST_SUITE_P(Intersections, ModelsWithoutCrossings,
+                         ::testing::Values("data/paper/model.yaml", "data/examples/layered_box.yaml",
+                                           "data/examples/crossing_pair.yaml",
+                                           "data/hostile/flat_layers.yaml",
+                                           "data/buckley_leverett/model.yaml"));
+
+}  // namespace
+}  // namespace sbrm
+
+namespace sbrm {
+namespace {
+
+// sbrm build --write-model: the resolved model written out reads back to the same curves and
+// patches, in the same order, so its PLC is the resolved model's, bit for bit.
+TEST(Intersections, TheWrittenModelReadsBackToTheSamePlc) {
+  for (const std::string& rule :
+       {kRule, std::string("  - {surface: horizon, ends_at: fault, keep: [25, 50, 50]}")}) {
+    std::string text = variant({{kRule, rule}});
+    if (rule != kRule) text = regions_replaced(text, kThreeRegions);
+    const Model derived = resolve_intersections(parse_model(text, "auto.yaml"));
+    const std::string written = resolved_model_yaml(derived, text);
+    EXPECT_EQ(written.find("\nintersections:"), std::string::npos) << written;
+    const Model again = resolve_intersections(parse_model(written, "written.yaml"));
+    EXPECT_TRUE(again.intersections.empty());
+    ASSERT_EQ(again.curves.size(), derived.curves.size());
+    for (size_t c = 0; c < derived.curves.size(); ++c) {
+      EXPECT_EQ(again.curves[c].name, derived.curves[c].name);
+      EXPECT_EQ(again.curves[c].curve.control_points(), derived.curves[c].curve.control_points());
+    }
+    const Built a = build(derived), b = build(again);
+    EXPECT_TRUE(b.check.ok());
+    EXPECT_EQ(a.plc.points, b.plc.points);
+    EXPECT_EQ(a.plc.triangles, b.plc.triangles);
+    EXPECT_EQ(a.plc.region_volume, b.plc.region_volume);
+  }
+}
+
+}  // namespace
+}  // namespace sbrm
