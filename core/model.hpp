@@ -113,6 +113,11 @@ struct WellDef {
   SourceLocation where;
 };
 
+/// Bounds of the model values a finite, bounded simulation can take (the reader refuses others).
+inline constexpr double kMaxEndTime = 3.2e12;   ///< s: 100,000 years
+inline constexpr double kMaxPressureBar = 1e5;  ///< bar: 10 GPa
+inline constexpr double kMaxRateM3Day = 1e8;    ///< m^3/day
+
 struct SimulationOptions {
   double end_time_s = 0;               ///< simulated time [s]; 0 = not set
   double viscosity_water_cp = 1.0;     ///< [cP]
@@ -139,6 +144,8 @@ struct SimulationOptions {
   double capillary_entry_bar = 0;        ///< Brooks-Corey entry pressure [bar]; 0 = no capillary pressure
   double capillary_max_bar = 0;          ///< the cap of p_c [bar] (default: p_c at S_e = 0.01)
   double breakthrough_water_cut = 0.01;  ///< the water cut that marks breakthrough
+  int max_steps = 1000000;         ///< the bound on the run's time steps (checked ahead, on the estimate)
+  SourceLocation max_steps_where;  ///< where max_steps is given (else the simulation block)
   bool transport_given = false, time_stepping_given = false;  ///< set in the file (not defaults)
   SourceLocation where;                                       ///< the simulation block in the file
 };

@@ -76,6 +76,11 @@ class ModelReader : public YamlReader {
   bool read_patch_curves(const YAML::Node& cn, const std::string& obj, PatchDef& pd,
                          std::array<std::string, 4>& names);
 
+  // A model value outside the range a finite, bounded simulation can take: refused at its place
+  // with the range and why (model_parser_options.cpp). NaN is outside every range.
+  void physical_range(const YAML::Node& n, const std::string& obj, const char* key, double v, double lo,
+                      double hi, const char* unit, const char* why);
+
   // Intersection rules (model_parser_intersections.cpp).
   void read_intersections(const YAML::Node& n, Model& m);
 

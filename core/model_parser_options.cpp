@@ -128,6 +128,14 @@ void ModelReader::read_cgal(const YAML::Node& c, CgalMeshOptions& o) {
     }
 }
 
+void ModelReader::physical_range(const YAML::Node& n, const std::string& obj, const char* key, double v,
+                                 double lo, double hi, const char* unit, const char* why) {
+  if (v >= lo && v <= hi) return;
+  error(n, obj,
+        fmt::format("{} {:g}{}{} is outside [{:g}, {:g}]{}{}: {}", key, v, *unit ? " " : "", unit, lo, hi,
+                    *unit ? " " : "", unit, why));
+}
+
 void ModelReader::read_simulation(const YAML::Node& n, SimulationOptions& s) {
   const std::string obj = "simulation options";
   if (!check_map(n, obj, "simulation options",
@@ -153,7 +161,8 @@ void ModelReader::read_simulation(const YAML::Node& n, SimulationOptions& s) {
                   "capillary",
                   "fvf_water",
                   "fvf_oil",
-                  "breakthrough_water_cut"}))
+                  "breakthrough_water_cut",
+                  "max_steps"}))
     return;
   s.where = loc(n);
   read_boundaries(n, obj, s);
@@ -169,6 +178,29 @@ void ModelReader::read_simulation(const YAML::Node& n, SimulationOptions& s) {
   positive_number(n, "end_time", obj, s.end_time_s, "s");
   positive_number(n, "viscosity_water", obj, s.viscosity_water_cp, "cP");
   positive_number(n, "viscosity_oil", obj, s.viscosity_oil_cp, "cP");
+  // Values no bounded run can follow (issue 23: 1e30 s, a CFL of 1e-12, a viscosity near 0 ran
+  // until killed). Each refused at its key with the range.
+  if (n["end_time"].IsDefined() && s.end_time_s > 0)
+    physical_range(n["end_time"], obj, "end_time", s.end_time_s, 0, kMaxEndTime, "s",
+                   "more than 100,000 years of flow; expected a production time in seconds");
+  if (n["cfl"].IsDefined() && s.cfl > 0)
+    physical_range(n["cfl"], obj, "cfl", s.cfl, 1e-4, 1, "",
+                   "below 1e-4 every step is 10,000 times smaller than a stable one; expected 0.1 to 1");
+  for (const char* key : {"viscosity_water", "viscosity_oil"})
+    if (n[key].IsDefined()) {
+      const double v = std::string(key) == "viscosity_water" ? s.viscosity_water_cp : s.viscosity_oil_cp;
+      if (v > 0)
+        physical_range(n[key], obj, key, v, 1e-3, 1e7, "cP",
+                       "fluids lie between a gas's 0.01 cP and a bitumen's 1e6 cP; a value near 0 makes the "
+                       "mobility, and the stable step, unbounded");
+    }
+  if (n["max_steps"].IsDefined())
+    if (auto v = integer(n["max_steps"], obj, "max_steps")) {
+      s.max_steps = *v;
+      s.max_steps_where = loc(n["max_steps"]);
+      physical_range(n["max_steps"], obj, "max_steps", *v, 1, 1e9, "",
+                     "the bound on the time steps of the run (default 1,000,000)");
+    }
   positive_number(n, "brooks_corey_lambda", obj, s.brooks_corey_lambda, "");
   if (auto v = optional_number(n, "swi", obj, s.swi); v && !(*v >= 0 && *v < 1))
     error(n["swi"], obj, fmt::format("swi {:g} must be in [0, 1)", *v));
@@ -196,6 +228,10 @@ void ModelReader::read_simulation(const YAML::Node& n, SimulationOptions& s) {
   if (auto v = optional_number(n, "max_saturation_change", obj, s.max_saturation_change);
       v && !(*v > 0 && *v <= 1))
     error(n["max_saturation_change"], obj, fmt::format("max_saturation_change {:g} must be in (0, 1]", *v));
+  else if (v)
+    physical_range(
+        n["max_saturation_change"], obj, "max_saturation_change", *v, 1e-4, 1, "",
+        "below 1e-4 an implicit step moves the saturation by less than rounding; expected 0.05 to 0.5");
   read_phases(n, obj, s);
 }
 
@@ -209,6 +245,12 @@ void ModelReader::read_phases(const YAML::Node& n, const std::string& obj, Simul
   }
   positive_number(n, "density_water", obj, s.density_water, "kg/m3");
   positive_number(n, "density_oil", obj, s.density_oil, "kg/m3");
+  for (const char* key : {"density_water", "density_oil"})
+    if (n[key].IsDefined()) {
+      const double v = std::string(key) == "density_water" ? s.density_water : s.density_oil;
+      if (v > 0)
+        physical_range(n[key], obj, key, v, 1, 2e4, "kg/m3", "liquids lie between 500 and 1,500 kg/m3");
+    }
   positive_number(n, "fvf_water", obj, s.fvf_water, "rm3/sm3");
   positive_number(n, "fvf_oil", obj, s.fvf_oil, "rm3/sm3");
   if (auto v = optional_number(n, "breakthrough_water_cut", obj, s.breakthrough_water_cut);
@@ -222,6 +264,10 @@ void ModelReader::read_phases(const YAML::Node& n, const std::string& obj, Simul
         s.capillary_entry_bar = *v;
         if (!(*v > 0))
           error(c["entry_pressure"], obj, fmt::format("entry_pressure {:g} bar must be positive", *v));
+        else
+          physical_range(
+              c["entry_pressure"], obj, "entry_pressure", *v, 0, kMaxPressureBar, "bar",
+              "beyond the stress of any rock; the explicit capillary step falls as 1/entry_pressure");
       }
       s.capillary_max_bar = s.capillary_entry_bar * std::pow(0.01, -1.0 / s.brooks_corey_lambda);
       if (auto v = optional_number(c, "max_pressure", obj, s.capillary_max_bar);
@@ -255,6 +301,9 @@ void ModelReader::read_boundaries(const YAML::Node& n, const std::string& obj, S
         s.inflow_velocity = *v;
         if (!(*v > 0))
           error(in["velocity"], obj, fmt::format("inflow velocity {:g} m/s must be positive", *v));
+        else
+          physical_range(in["velocity"], obj, "inflow velocity", *v, 0, 1e-1, "m/s",
+                         "Darcy velocities in a reservoir are below 1e-4 m/s (9 m/day)");
       }
     }
   }
@@ -263,8 +312,11 @@ void ModelReader::read_boundaries(const YAML::Node& n, const std::string& obj, S
       if (auto t = text(need(out, "surface", obj, "the name of the surface held at the outlet pressure"), obj,
                         "outlet surface"))
         s.outlet_surface = *t;
-      if (auto v = number(need(out, "pressure", obj, "the outlet pressure in bar"), obj, "outlet pressure"))
+      if (auto v = number(need(out, "pressure", obj, "the outlet pressure in bar"), obj, "outlet pressure")) {
         s.outlet_pressure_bar = *v;
+        physical_range(out["pressure"], obj, "outlet pressure", *v, -kMaxPressureBar, kMaxPressureBar, "bar",
+                       "beyond the stress of any rock (10 GPa)");
+      }
     }
   }
 }

@@ -66,7 +66,11 @@ void ModelReader::read_wells(const YAML::Node& n, Model& m) {
         if (w.model == WellModelKind::Dirichlet) {
           const YAML::Node pn = need(e, "pressure", obj, "the pressure of the well's nodes in bar");
           if (pn.IsDefined() && !pn.IsNull())
-            if (auto p = number(pn, obj, "pressure")) w.pressure_bar = *p;
+            if (auto p = number(pn, obj, "pressure")) {
+              w.pressure_bar = *p;
+              physical_range(pn, obj, "pressure", *p, -kMaxPressureBar, kMaxPressureBar, "bar",
+                             "beyond the stress of any rock (10 GPa)");
+            }
           for (const char* key : {"rate", "rate_basis", "radius", "skin"})
             if (e[key].IsDefined())
               error(e[key], obj,
@@ -75,7 +79,11 @@ void ModelReader::read_wells(const YAML::Node& n, Model& m) {
                         key));
         } else {
           if (e["pressure"].IsDefined())
-            if (auto p = number(e["pressure"], obj, "pressure")) w.pressure_bar = *p;
+            if (auto p = number(e["pressure"], obj, "pressure")) {
+              w.pressure_bar = *p;
+              physical_range(e["pressure"], obj, "pressure", *p, -kMaxPressureBar, kMaxPressureBar, "bar",
+                             "beyond the stress of any rock (10 GPa)");
+            }
           if (e["rate"].IsDefined())
             if (auto q = number(e["rate"], obj, "rate")) {
               w.rate_m3_day = *q;
@@ -84,6 +92,9 @@ void ModelReader::read_wells(const YAML::Node& n, Model& m) {
                     e["rate"], obj,
                     fmt::format(
                         "rate {:g} m3/day must be positive (an injector's water, a producer's liquid)", *q));
+              else
+                physical_range(e["rate"], obj, "rate", *q, 0, kMaxRateM3Day, "m3/day",
+                               "more than any field produces (the largest produce some 1e6 m3/day)");
             }
           if (!e["pressure"].IsDefined() && !e["rate"].IsDefined())
             error(e, obj,

@@ -1,5 +1,7 @@
 // sbrm.Mesh and sbrm.DualMesh: a tet mesh of a model and its median-dual control volumes.
 
+#include <mutex>
+
 #include "python/bindings.hpp"
 
 namespace sbrm::python {
@@ -17,11 +19,16 @@ std::shared_ptr<PyMesh> mesh_model(std::shared_ptr<const PyModel> model, const s
   auto s = surfaces_of(model);
   if (!s->st.check.ok()) raise_plc_problems(*s);
   auto m = std::make_shared<PyMesh>();
-  m->model = model;
+  m->model = s->model;  // the surfaces' snapshot: later changes of the Model object leave the mesh as it is
   m->surfaces = s;
   {
     py::gil_scoped_release nogil;
-    m->ms = app::mesh_stage(model->model, s->st, mesher, m->timings);
+    // One mesher run at a time in a process (the forked mesher child and the mesher libraries'
+    // global state are not made for concurrent calls); other Python threads wait here without
+    // the GIL. For meshes in parallel, use processes (sbrm batch, multiprocessing).
+    static std::mutex meshing;
+    std::lock_guard<std::mutex> lock(meshing);
+    m->ms = app::mesh_stage(m->model->model, s->st, mesher, m->timings);
   }
   return m;
 }

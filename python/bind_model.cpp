@@ -27,9 +27,36 @@ std::string emit(YAML::Node root) {
   return std::string(out.c_str()) + "\n";
 }
 
-YAML::Node to_yaml(const py::handle& v) {
+// A Python value as a YAML node: numbers, strings, lists and dicts, at most kMaxDepth levels deep
+// (a list that contains itself recursed until the stack ran out) and kMaxNodes values in all;
+// an integer beyond 64 bits is an OverflowError. `what` names the option in every message.
+constexpr int kMaxDepth = 64;
+constexpr std::size_t kMaxNodes = 10'000'000;
+
+YAML::Node to_yaml(const py::handle& v, const std::string& what, int depth, std::size_t& nodes) {
+  if (depth > kMaxDepth)
+    throw py::value_error(
+        fmt::format("{}: the value is nested deeper than {} levels (a list or dict that contains "
+                    "itself?); expected numbers, strings, lists and dicts",
+                    what, kMaxDepth));
+  if (++nodes > kMaxNodes)
+    throw py::value_error(
+        fmt::format("{}: the value has more than {} numbers, strings, lists and dicts", what, kMaxNodes));
   if (py::isinstance<py::bool_>(v)) return YAML::Node(v.cast<bool>() ? "true" : "false");
-  if (py::isinstance<py::int_>(v)) return YAML::Node(std::to_string(v.cast<long long>()));
+  if (py::isinstance<py::int_>(v)) {
+    int overflow = 0;
+    const long long x = PyLong_AsLongLongAndOverflow(v.ptr(), &overflow);
+    if (overflow != 0 || (x == -1 && PyErr_Occurred())) {
+      PyErr_Clear();
+      PyErr_SetString(
+          PyExc_OverflowError,
+          fmt::format("{}: the integer {} does not fit in 64 bits; expected a number sbrm can read", what,
+                      py::str(v).cast<std::string>().substr(0, 40))
+              .c_str());
+      throw py::error_already_set();
+    }
+    return YAML::Node(std::to_string(x));
+  }
   if (py::isinstance<py::float_>(v)) {
     std::ostringstream s;
     s.precision(17);
@@ -39,16 +66,24 @@ YAML::Node to_yaml(const py::handle& v) {
   if (py::isinstance<py::str>(v)) return YAML::Node(v.cast<std::string>());
   if (py::isinstance<py::dict>(v)) {
     YAML::Node n(YAML::NodeType::Map);
-    for (auto [k, x] : v.cast<py::dict>()) n[py::str(k).cast<std::string>()] = to_yaml(x);
+    for (auto [k, x] : v.cast<py::dict>())
+      n[py::str(k).cast<std::string>()] = to_yaml(x, what, depth + 1, nodes);
     return n;
   }
-  if (py::hasattr(v, "tolist") && !py::isinstance<py::str>(v)) return to_yaml(v.attr("tolist")());
+  if (py::hasattr(v, "tolist") && !py::isinstance<py::str>(v))
+    return to_yaml(v.attr("tolist")(), what, depth + 1, nodes);
   if (py::isinstance<py::sequence>(v)) {
     YAML::Node n(YAML::NodeType::Sequence);
-    for (auto x : v.cast<py::sequence>()) n.push_back(to_yaml(x));
+    for (auto x : v.cast<py::sequence>()) n.push_back(to_yaml(x, what, depth + 1, nodes));
     return n;
   }
-  throw py::type_error("cannot put a " + py::str(py::type::of(v)).cast<std::string>() + " into a model");
+  throw py::type_error(
+      fmt::format("{}: cannot put a {} into a model", what, py::str(py::type::of(v)).cast<std::string>()));
+}
+
+YAML::Node to_yaml(const py::handle& v, const std::string& what) {
+  std::size_t nodes = 0;
+  return to_yaml(v, what, 0, nodes);
 }
 
 // Sets a dotted key ("mesh.tetgen.min_dihedral") in the model's YAML tree, creating mappings.
@@ -83,7 +118,7 @@ void reread(PyModel& pm, YAML::Node root) {
 
 void set_option(PyModel& pm, const std::string& key, const py::handle& value) {
   YAML::Node root = YAML::Load(pm.text);
-  set_dotted(root, key, to_yaml(value));
+  set_dotted(root, key, to_yaml(value, "option '" + key + "'"));
   reread(pm, root);
 }
 
@@ -94,7 +129,7 @@ void set_control_points(PyModel& pm, const std::string& curve, const py::handle&
     if (c["name"] && c["name"].as<std::string>() == curve) {
       if (!c["control_points"])
         throw py::value_error("curve '" + curve + "' is given by fit points, not control points");
-      c["control_points"] = to_yaml(points);
+      c["control_points"] = to_yaml(points, "control points of curve '" + curve + "'");
       reread(pm, root);
       return;
     }
@@ -112,7 +147,8 @@ void apply_mesh_kwargs(PyModel& pm, const std::string& mesher, const py::kwargs&
     const std::string key = py::str(k);
     const bool is_top = std::find_if(std::begin(top), std::end(top),
                                      [&](const char* t) { return key == t; }) != std::end(top);
-    set_dotted(root, is_top ? "mesh." + key : "mesh." + mesher + "." + key, to_yaml(v));
+    const std::string dotted = is_top ? "mesh." + key : "mesh." + mesher + "." + key;
+    set_dotted(root, dotted, to_yaml(v, "option '" + dotted + "'"));
   }
   reread(pm, root);
 }

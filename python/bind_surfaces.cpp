@@ -6,7 +6,9 @@ namespace sbrm::python {
 
 std::shared_ptr<PySurfaces> surfaces_of(std::shared_ptr<const PyModel> m) {
   auto s = std::make_shared<PySurfaces>();
-  s->model = std::move(m);
+  // A snapshot of the model: the stages refer to its patches, and the user may change the
+  // Model object afterwards (set_option) without changing what these surfaces are of.
+  s->model = std::make_shared<const PyModel>(*m);
   py::gil_scoped_release nogil;
   s->st = app::surface_stages(s->model->model, s->timings);
   return s;

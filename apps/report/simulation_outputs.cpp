@@ -175,10 +175,13 @@ class ProgressLine {
     }
     last_ = now;
     shown_ = true;
-    const double left = frac > 0 ? elapsed * (1 - frac) / frac : 0;
-    std::fprintf(stderr, "%ssimulate: t = %s of %s (%3.0f%%), %zu steps, %s elapsed, about %s left%s",
-                 tty_ ? "\r" : "", days(p.time).c_str(), days(p.end_time).c_str(), 100 * frac, p.steps,
-                 clock(elapsed).c_str(), clock(left).c_str(), tty_ ? "   " : "\n");
+    // The time left at the pace so far: "unknown" until the run has gone 0.1% of its way.
+    const double left = frac >= 1e-3 ? elapsed * (1 - frac) / frac : -1;
+    const std::string left_text =
+        left >= 0 && left < 1e8 ? "about " + clock(left) + " left" : std::string("time left unknown");
+    std::fprintf(stderr, "%ssimulate: t = %s of %s (%3.0f%%), %zu steps, %s elapsed, %s%s", tty_ ? "\r" : "",
+                 days(p.time).c_str(), days(p.end_time).c_str(), 100 * frac, p.steps, clock(elapsed).c_str(),
+                 left_text.c_str(), tty_ ? "   " : "\n");
     std::fflush(stderr);
   }
   void finish() {

@@ -304,11 +304,63 @@ SimulationRun prepare_simulation(const Model& m, const TetMesh& tm,
   return run;
 }
 
+namespace {
+
+// The work of a run against simulation.max_steps, before it is done: the steps so far and the
+// steps the run needs at the pace so far (checked from the 50th step on, with a factor of 2 for
+// steps that grow). Throws InvalidInput at max_steps (or the simulation block) with the remedy.
+void check_work(const Model& m, const FlowProgress& p) {
+  const SimulationOptions& so = m.simulation;
+  const double frac = p.end_time > 0 ? p.time / p.end_time : 1.0;
+  const double projected = frac > 0 ? static_cast<double>(p.steps) / frac : HUGE_VAL;
+  const bool over = static_cast<double>(p.steps) > so.max_steps;
+  if (!over && (p.steps < 50 || projected <= 2.0 * so.max_steps)) return;
+  const SourceLocation where = !so.max_steps_where.file.empty() ? so.max_steps_where
+                               : so.where.file.empty()          ? SourceLocation{m.file, 0, 0}
+                                                                : so.where;
+  throw InvalidInput(
+      {{where, "simulation options",
+        fmt::format("the run {} {} steps to reach t = {:.6g} s of end_time {:.6g} s ({:.3g}%){}, more than "
+                    "max_steps = {}; expected a run within it: raise simulation.max_steps, shorten end_time, "
+                    "or take longer steps (cfl up to 1, time_stepping: adaptive or implicit, a coarser mesh "
+                    "where the control volumes are tiny)",
+                    over ? "took" : "needs about",
+                    over ? p.steps : static_cast<size_t>(std::min(projected, 1e18)), p.time, p.end_time,
+                    100 * frac, over ? "" : fmt::format(" ({} so far)", p.steps), so.max_steps)}});
+}
+
+// No result of a run is NaN or infinite: a value that is not finite means the run broke down.
+void check_finite(const FlowResult& fr) {
+  for (size_t i = 0; i < fr.sw.size(); ++i)
+    if (!std::isfinite(fr.sw[i]) || !std::isfinite(fr.pressure[i]))
+      throw NotConverged(fmt::format("the simulation broke down: node {} has a {} that is not finite", i,
+                                     std::isfinite(fr.sw[i]) ? "pressure" : "saturation"));
+  for (const ProductionReport& r : fr.production)
+    for (const WellReport& w : r.wells)
+      if ((w.model == WellModel::Peaceman && !std::isfinite(w.bhp)) || !std::isfinite(w.water_rate) ||
+          !std::isfinite(w.oil_rate) || !std::isfinite(w.cum_water) || !std::isfinite(w.cum_oil))
+        throw NotConverged(
+            fmt::format("the simulation broke down: well '{}' has a bottom-hole pressure or a rate "
+                        "that is not finite at t = {:.6g} s (a rate or pressure no well can hold?)",
+                        w.name, r.time));
+  if (!std::isfinite(fr.mass_balance_rel) || !std::isfinite(fr.injected) || !std::isfinite(fr.produced))
+    throw NotConverged("the simulation broke down: its water balance is not finite");
+}
+
+}  // namespace
+
 void run_simulation(SimulationRun& run, const Model& m, const TetMesh& tm, nlohmann::ordered_json& timings,
                     const std::function<void(const FlowSnapshot&)>& snapshot) {
   const auto t0 = Clock::now();
+  const std::function<void(const FlowProgress&)> shown = run.problem.progress;
+  run.problem.progress = [&m, shown](const FlowProgress& p) {
+    if (shown) shown(p);
+    check_work(m, p);
+  };
   run.result = run_impes(tm, run.dual, run.problem, snapshot);
+  run.problem.progress = shown;
   const FlowResult& fr = run.result;
+  check_finite(fr);
   timings["simulation_s"] = seconds_since(t0);
   timings["pressure_solves_s"] = fr.pressure_s;
   timings["transport_s"] = fr.transport_s;

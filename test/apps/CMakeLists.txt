@@ -256,6 +256,10 @@ foreach(case users_previous_folder_survives users_file_is_never_replaced rerun_r
                    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/hostile_out_${case} ${case})
   set_tests_properties(hostile.output_folder.${case} PROPERTIES LABELS hostile TIMEOUT 600)
 endforeach()
+add_test(NAME hostile.simulation_bounds
+         COMMAND ${SBRM_PYTHON3} ${PROJECT_SOURCE_DIR}/test/hostile/simulation_bounds_test.py $<TARGET_FILE:sbrm>
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/hostile_simulation_bounds)
+set_tests_properties(hostile.simulation_bounds PROPERTIES LABELS hostile TIMEOUT 600)
 add_test(NAME hostile.not_files
          COMMAND ${SBRM_PYTHON3} ${PROJECT_SOURCE_DIR}/test/hostile/not_files_test.py $<TARGET_FILE:sbrm>
                  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/hostile_not_files)

@@ -262,3 +262,58 @@ def test_docstrings_and_stubs():
     stub = pathlib.Path(sbrm.__file__).with_name("__init__.pyi")
     assert stub.exists() and "def mesh(" in stub.read_text()
     assert pathlib.Path(sbrm.__file__).with_name("py.typed").exists()
+
+
+# ---- hostile input from Python (issue 23, item 6): an exception naming the option, never a crash -------
+
+
+def test_set_option_refuses_values_that_crashed_the_interpreter(data):
+    model = sbrm.load_model(data / "examples/layered_box.yaml")
+    loop = [1, 2]
+    loop.append(loop)  # a list that contains itself
+    with pytest.raises(ValueError, match=r"option 'mesh.tetgen.max_volume'.*nested deeper than 64 levels"):
+        model.set_option("mesh.tetgen.max_volume", loop)
+    deep = 1.0
+    for _ in range(10000):
+        deep = [deep]
+    with pytest.raises(ValueError, match="nested deeper"):
+        model.set_option("mesh.target_edge_length", deep)
+    with pytest.raises(OverflowError, match=r"option 'mesh.max_tets'.*does not fit in 64 bits"):
+        model.set_option("mesh.max_tets", 10**400)
+    # The model is as it was, and still meshes.
+    assert sbrm.mesh(model).tets.shape[0] > 0
+
+
+def test_a_mesh_keeps_its_model_when_the_model_changes(data):
+    # The hidden corpus: simulate after the model's wells were removed crashed (the mesh's well nodes
+    # pointed at wells the edited model no longer had). A mesh is of the model as it was meshed.
+    model = sbrm.load_model(data / "examples/layered_box.yaml")
+    model.set_option("simulation", {"end_time": 1.0e5, "pressure": "fixed", "outputs": 1})
+    mesh = sbrm.mesh(model)
+    wells = len(mesh.report()["mesh"]["wells"])
+    assert wells > 0
+    model.set_option("wells", [])
+    assert len(mesh.report()["mesh"]["wells"]) == wells
+    sim = sbrm.simulate(mesh)
+    assert len(sim.report()["simulation"]["wells"]) == wells
+
+
+def test_meshing_from_two_threads(data):
+    import threading
+
+    model = sbrm.load_model(data / "examples/layered_box.yaml")
+    results, errors = [None, None], []
+
+    def work(k):
+        try:
+            results[k] = sbrm.mesh(model).tets.shape[0]
+        except Exception as e:  # noqa: BLE001 - any failure fails the test below
+            errors.append(repr(e))
+
+    threads = [threading.Thread(target=work, args=(k,)) for k in range(2)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert not errors, errors
+    assert results[0] == results[1] and results[0] > 0
