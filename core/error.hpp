@@ -105,7 +105,18 @@ class OutputError : public Error {
     }                                                                                                  \
   } while (false)
 
-/// Check of a caller's argument: throws sbrm::InvalidInput with the streamed message.
+/// An invariant checked in debug builds only (compiled out with NDEBUG): throws sbrm::Error, which a
+/// command reports as error.kind "internal" (a bug of sbrm, never a bad model).
+#ifndef NDEBUG
+#define SBRM_DEBUG_CHECK(cond, msg) SBRM_CHECK(cond, "internal: " << msg)
+#else
+#define SBRM_DEBUG_CHECK(cond, msg) \
+  do {                              \
+  } while (false)
+#endif
+
+/// Check of a model value or a user's input (not of sbrm's own invariants: SBRM_CHECK and
+/// SBRM_DEBUG_CHECK): throws sbrm::InvalidInput with the streamed message.
 #define SBRM_REQUIRE(cond, msg)                       \
   do {                                                \
     if (!(cond)) {                                    \

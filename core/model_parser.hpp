@@ -83,6 +83,10 @@ class ModelReader : public YamlReader {
 
   // Intersection rules (model_parser_intersections.cpp).
   void read_intersections(const YAML::Node& n, Model& m);
+  std::optional<std::string> rule_patch(const YAML::Node& v, const std::string& obj, const char* what,
+                                        const Model& m);
+  bool read_cross_rule(const YAML::Node& e, const std::string& obj, const Model& m, IntersectionRule& r);
+  bool read_ends_at_rule(const YAML::Node& e, const std::string& obj, const Model& m, IntersectionRule& r);
 
   // Regions and wells (model_parser_regions_wells.cpp).
   void read_regions(const YAML::Node& n, Model& m);
@@ -95,6 +99,7 @@ class ModelReader : public YamlReader {
   void read_cgal(const YAML::Node& c, CgalMeshOptions& o);
   void read_improve(const YAML::Node& mesh, ImproveOptions& o);
   void read_simulation(const YAML::Node& n, SimulationOptions& s);
+  void check_simulation_ranges(const YAML::Node& n, const std::string& obj, SimulationOptions& s);
   void read_phases(const YAML::Node& n, const std::string& obj, SimulationOptions& s);
   void read_boundaries(const YAML::Node& n, const std::string& obj, SimulationOptions& s);
 

@@ -17,6 +17,72 @@ std::vector<std::string> patch_names(const Model& m) {
 
 }  // namespace
 
+// A rule's patch name: an existing patch, else an error with the nearest name.
+std::optional<std::string> ModelReader::rule_patch(const YAML::Node& v, const std::string& obj,
+                                                   const char* what, const Model& m) {
+  auto s = text(v, obj, what);
+  if (!s) return std::nullopt;
+  const std::vector<std::string> names = patch_names(m);
+  if (std::find(names.begin(), names.end(), *s) == names.end()) {
+    const std::string near = nearest_name(*s, names);
+    error(v, obj,
+          fmt::format("patch '{}' does not exist{}; expected the name of a patch in 'patches'", *s,
+                      near.empty() ? "" : fmt::format(" (did you mean '{}'?)", near)));
+    return std::nullopt;
+  }
+  return s;
+}
+
+// {cross: [A, B]}: both continue.
+bool ModelReader::read_cross_rule(const YAML::Node& e, const std::string& obj, const Model& m,
+                                  IntersectionRule& r) {
+  r.kind = IntersectionRuleKind::Cross;
+  const YAML::Node c = e["cross"];
+  if (!c.IsSequence() || c.size() != 2) {
+    error(c, obj, fmt::format("cross: expected the names of two patches [A, B], found {}", yaml_kind(c)));
+    return false;
+  }
+  for (const char* key : {"surface", "keep"})
+    if (e[key].IsDefined())
+      error(e[key], obj, fmt::format("'{}' belongs to an ends_at rule, not to cross", key));
+  auto a = rule_patch(c[0], obj, "cross", m), b = rule_patch(c[1], obj, "cross", m);
+  if (!a || !b) return false;
+  if (*a == *b) {
+    error(c, obj, fmt::format("cross: '{}' twice; expected two different patches", *a));
+    return false;
+  }
+  r.surface = *a;
+  r.other = *b;
+  return true;
+}
+
+// {surface: A, ends_at: B, keep: [x, y, z]}: A stops at B, on the side of the point.
+bool ModelReader::read_ends_at_rule(const YAML::Node& e, const std::string& obj, const Model& m,
+                                    IntersectionRule& r) {
+  r.kind = IntersectionRuleKind::EndsAt;
+  const YAML::Node sn = need(e, "surface", obj, "the patch that ends");
+  const YAML::Node kn =
+      need(e, "keep", obj, "a point [x, y, z] on the side of the other patch where the surface stays");
+  if (!sn.IsDefined() || !kn.IsDefined()) return false;
+  auto a = rule_patch(sn, obj, "surface", m), b = rule_patch(e["ends_at"], obj, "ends_at", m);
+  auto keep = point(kn, obj, "keep");
+  if (!a || !b || !keep) return false;
+  if (*a == *b) {
+    error(e["ends_at"], obj, fmt::format("'{}' cannot end at itself; expected another patch", *a));
+    return false;
+  }
+  if (box_ok() && !m.box.contains(*keep, 0)) {
+    error(kn, obj,
+          fmt::format("keep {} is outside the box {}; expected a point inside it", fmt_point(*keep),
+                      fmt_box(m.box)));
+    return false;
+  }
+  r.surface = *a;
+  r.other = *b;
+  r.keep = *keep;
+  return true;
+}
+
 void ModelReader::read_intersections(const YAML::Node& n, Model& m) {
   if (!n.IsDefined() || n.IsNull()) return;
   if (!n.IsSequence()) {
@@ -27,20 +93,6 @@ void ModelReader::read_intersections(const YAML::Node& n, Model& m) {
               yaml_kind(n)));
     return;
   }
-  const std::vector<std::string> names = patch_names(m);
-  auto patch = [&](const YAML::Node& v, const std::string& obj,
-                   const char* what) -> std::optional<std::string> {
-    auto s = text(v, obj, what);
-    if (!s) return std::nullopt;
-    if (std::find(names.begin(), names.end(), *s) == names.end()) {
-      const std::string near = nearest_name(*s, names);
-      error(v, obj,
-            fmt::format("patch '{}' does not exist{}; expected the name of a patch in 'patches'", *s,
-                        near.empty() ? "" : fmt::format(" (did you mean '{}'?)", near)));
-      return std::nullopt;
-    }
-    return s;
-  };
   for (size_t k = 0; k < n.size(); ++k) {
     const YAML::Node e = n[k];
     const std::string obj = fmt::format("intersection rule {}", k + 1);
@@ -55,47 +107,7 @@ void ModelReader::read_intersections(const YAML::Node& n, Model& m) {
                     "ends_at: B, keep: [x, y, z]} (A ends at B and keeps its part on the side of the point)");
       continue;
     }
-    if (cross) {
-      r.kind = IntersectionRuleKind::Cross;
-      const YAML::Node c = e["cross"];
-      if (!c.IsSequence() || c.size() != 2) {
-        error(c, obj, fmt::format("cross: expected the names of two patches [A, B], found {}", yaml_kind(c)));
-        continue;
-      }
-      for (const char* key : {"surface", "keep"})
-        if (e[key].IsDefined())
-          error(e[key], obj, fmt::format("'{}' belongs to an ends_at rule, not to cross", key));
-      auto a = patch(c[0], obj, "cross"), b = patch(c[1], obj, "cross");
-      if (!a || !b) continue;
-      if (*a == *b) {
-        error(c, obj, fmt::format("cross: '{}' twice; expected two different patches", *a));
-        continue;
-      }
-      r.surface = *a;
-      r.other = *b;
-    } else {
-      r.kind = IntersectionRuleKind::EndsAt;
-      const YAML::Node sn = need(e, "surface", obj, "the patch that ends");
-      const YAML::Node kn =
-          need(e, "keep", obj, "a point [x, y, z] on the side of the other patch where the surface stays");
-      if (!sn.IsDefined() || !kn.IsDefined()) continue;
-      auto a = patch(sn, obj, "surface"), b = patch(e["ends_at"], obj, "ends_at");
-      auto keep = point(kn, obj, "keep");
-      if (!a || !b || !keep) continue;
-      if (*a == *b) {
-        error(e["ends_at"], obj, fmt::format("'{}' cannot end at itself; expected another patch", *a));
-        continue;
-      }
-      if (box_ok() && !m.box.contains(*keep, 0)) {
-        error(kn, obj,
-              fmt::format("keep {} is outside the box {}; expected a point inside it", fmt_point(*keep),
-                          fmt_box(m.box)));
-        continue;
-      }
-      r.surface = *a;
-      r.other = *b;
-      r.keep = *keep;
-    }
+    if (!(cross ? read_cross_rule(e, obj, m, r) : read_ends_at_rule(e, obj, m, r))) continue;
     // One rule per pair.
     bool dup = false;
     for (const auto& q : m.intersection_rules)

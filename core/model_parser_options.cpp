@@ -136,6 +136,32 @@ void ModelReader::physical_range(const YAML::Node& n, const std::string& obj, co
                     *unit ? " " : "", unit, why));
 }
 
+// Values no bounded run can follow (issue 23: 1e30 s, a CFL of 1e-12, a viscosity near 0 ran
+// until killed), each refused at its key with the range; and simulation.max_steps.
+void ModelReader::check_simulation_ranges(const YAML::Node& n, const std::string& obj, SimulationOptions& s) {
+  if (n["end_time"].IsDefined() && s.end_time_s > 0)
+    physical_range(n["end_time"], obj, "end_time", s.end_time_s, 0, kMaxEndTime, "s",
+                   "more than 100,000 years of flow; expected a production time in seconds");
+  if (n["cfl"].IsDefined() && s.cfl > 0)
+    physical_range(n["cfl"], obj, "cfl", s.cfl, 1e-4, 1, "",
+                   "below 1e-4 every step is 10,000 times smaller than a stable one; expected 0.1 to 1");
+  for (const char* key : {"viscosity_water", "viscosity_oil"})
+    if (n[key].IsDefined()) {
+      const double v = std::string(key) == "viscosity_water" ? s.viscosity_water_cp : s.viscosity_oil_cp;
+      if (v > 0)
+        physical_range(n[key], obj, key, v, 1e-3, 1e7, "cP",
+                       "fluids lie between a gas's 0.01 cP and a bitumen's 1e6 cP; a value near 0 makes the "
+                       "mobility, and the stable step, unbounded");
+    }
+  if (n["max_steps"].IsDefined())
+    if (auto v = integer(n["max_steps"], obj, "max_steps")) {
+      s.max_steps = *v;
+      s.max_steps_where = loc(n["max_steps"]);
+      physical_range(n["max_steps"], obj, "max_steps", *v, 1, 1e9, "",
+                     "the bound on the time steps of the run (default 1,000,000)");
+    }
+}
+
 void ModelReader::read_simulation(const YAML::Node& n, SimulationOptions& s) {
   const std::string obj = "simulation options";
   if (!check_map(n, obj, "simulation options",
@@ -178,29 +204,7 @@ void ModelReader::read_simulation(const YAML::Node& n, SimulationOptions& s) {
   positive_number(n, "end_time", obj, s.end_time_s, "s");
   positive_number(n, "viscosity_water", obj, s.viscosity_water_cp, "cP");
   positive_number(n, "viscosity_oil", obj, s.viscosity_oil_cp, "cP");
-  // Values no bounded run can follow (issue 23: 1e30 s, a CFL of 1e-12, a viscosity near 0 ran
-  // until killed). Each refused at its key with the range.
-  if (n["end_time"].IsDefined() && s.end_time_s > 0)
-    physical_range(n["end_time"], obj, "end_time", s.end_time_s, 0, kMaxEndTime, "s",
-                   "more than 100,000 years of flow; expected a production time in seconds");
-  if (n["cfl"].IsDefined() && s.cfl > 0)
-    physical_range(n["cfl"], obj, "cfl", s.cfl, 1e-4, 1, "",
-                   "below 1e-4 every step is 10,000 times smaller than a stable one; expected 0.1 to 1");
-  for (const char* key : {"viscosity_water", "viscosity_oil"})
-    if (n[key].IsDefined()) {
-      const double v = std::string(key) == "viscosity_water" ? s.viscosity_water_cp : s.viscosity_oil_cp;
-      if (v > 0)
-        physical_range(n[key], obj, key, v, 1e-3, 1e7, "cP",
-                       "fluids lie between a gas's 0.01 cP and a bitumen's 1e6 cP; a value near 0 makes the "
-                       "mobility, and the stable step, unbounded");
-    }
-  if (n["max_steps"].IsDefined())
-    if (auto v = integer(n["max_steps"], obj, "max_steps")) {
-      s.max_steps = *v;
-      s.max_steps_where = loc(n["max_steps"]);
-      physical_range(n["max_steps"], obj, "max_steps", *v, 1, 1e9, "",
-                     "the bound on the time steps of the run (default 1,000,000)");
-    }
+  check_simulation_ranges(n, obj, s);
   positive_number(n, "brooks_corey_lambda", obj, s.brooks_corey_lambda, "");
   if (auto v = optional_number(n, "swi", obj, s.swi); v && !(*v >= 0 && *v < 1))
     error(n["swi"], obj, fmt::format("swi {:g} must be in [0, 1)", *v));

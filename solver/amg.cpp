@@ -150,7 +150,7 @@ void AmgCg::set_matrix(int n, const int* row_start, const int* columns, const do
 
 void AmgCg::refresh() {
   Impl& m = *impl_;
-  SBRM_REQUIRE(m.A, "set_matrix must come before refresh");
+  SBRM_CHECK(m.A, "set_matrix must come before refresh");
   const auto t0 = std::chrono::steady_clock::now();
   if (!m.A_amg) m.A_amg = m.create();
   m.fill(m.A_amg, m.pA_amg);

@@ -412,8 +412,8 @@ class ProductionLog {
 FlowResult run_impes(const TetMesh& m, const DualMesh& d, const FlowProblem& pb,
                      const std::function<void(const FlowSnapshot&)>& snapshot) {
   const size_t np = m.points.size();
-  SBRM_REQUIRE(pb.dirichlet.size() == np && pb.inflow.size() == np, "boundary data must be given per node");
-  SBRM_REQUIRE(pb.porosity.size() == m.tets.size(), "one porosity per tet is needed");
+  SBRM_CHECK(pb.dirichlet.size() == np && pb.inflow.size() == np, "boundary data must be given per node");
+  SBRM_CHECK(pb.porosity.size() == m.tets.size(), "one porosity per tet is needed");
   SBRM_REQUIRE(pb.end_time > 0, "the simulated time must be positive (simulation.end_time)");
   SBRM_REQUIRE(pb.initial_sw_node.empty() || pb.initial_sw_node.size() == np,
                "initial saturations must be given per node");
@@ -484,7 +484,11 @@ FlowResult run_impes(const TetMesh& m, const DualMesh& d, const FlowProblem& pb,
       for (size_t round = 0;; ++round) {
         sys.solve(*ps, first, sw);
         if (!sys.switch_controls(t)) break;
-        SBRM_REQUIRE(round <= 2 * sys.wells().size(), "the well controls keep switching within one step");
+        if (round > 2 * sys.wells().size())
+          throw NotConverged(
+              fmt::format("the well controls keep switching within one step at t = {:.6g} s "
+                          "(each well's rate and pressure limits exclude each other?)",
+                          t));
         ps = std::make_unique<PressureSolver>(sys.system(), sys.dirichlet());
         ps->set_tolerance(pb.solver_tolerance);
         ps->set_method(choice.solver);
@@ -526,11 +530,9 @@ FlowResult run_impes(const TetMesh& m, const DualMesh& d, const FlowProblem& pb,
     if (scale > 0)
       r.mass_balance_rel =
           std::max(r.mass_balance_rel, std::abs(r.injected - r.produced - r.in_place_change) / scale);
-#ifndef NDEBUG
-    // Debug builds assert the balance and the bounds at every step.
-    SBRM_REQUIRE(r.mass_balance_rel <= 1e-11, "the water balance is off by more than 1e-11");
-    SBRM_REQUIRE(r.sw_min >= pb.relperm.swi - 1e-9 && r.sw_max <= 1 + 1e-9, "S_w left [S_iw, 1]");
-#endif
+    // Debug builds assert the balance and the bounds at every step (a failure is a bug: internal).
+    SBRM_DEBUG_CHECK(r.mass_balance_rel <= 1e-11, "the water balance is off by more than 1e-11");
+    SBRM_DEBUG_CHECK(r.sw_min >= pb.relperm.swi - 1e-9 && r.sw_max <= 1 + 1e-9, "S_w left [S_iw, 1]");
     r.transport_s += since(t1);
     if (t >= t_out * (1 - 1e-14)) {
       if (snapshot) snapshot({t, &p, &sw});

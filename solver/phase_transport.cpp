@@ -25,8 +25,8 @@ PhaseTransport::PhaseTransport(const TetMesh& mesh, const DualMesh& dual, const 
 }
 
 void PhaseTransport::set_flow(const std::vector<double>& flux, const std::vector<double>& ext) {
-  SBRM_REQUIRE(flux.size() == dual_.edges.size() && ext.size() == pore_.size(),
-               "fluxes per edge and per node are needed");
+  SBRM_CHECK(flux.size() == dual_.edges.size() && ext.size() == pore_.size(),
+             "fluxes per edge and per node are needed");
   flux_ = &flux;
   ext_ = &ext;
   // The total flux of an iterative or a direct solve balances each control volume only to its
@@ -88,7 +88,7 @@ void PhaseTransport::rates(const std::vector<double>& s, std::vector<double>& ds
 }
 
 TransportStep PhaseTransport::advance(std::vector<double>& sw, double dt_max) {
-  SBRM_REQUIRE(flux_ != nullptr, "set_flow must come before a transport step");
+  SBRM_CHECK(flux_ != nullptr, "set_flow must come before a transport step");
   const std::vector<double>& F = *flux_;
   const std::vector<double>& ext = *ext_;
   const size_t np = sw.size();

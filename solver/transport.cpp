@@ -87,7 +87,7 @@ SaturationTransport::SaturationTransport(const TetMesh& m, const DualMesh& d, co
 
 void SaturationTransport::set_flow(const std::vector<double>& flux, const std::vector<double>& ext) {
   const size_t np = pore_.size(), ne = dual_.edges.size();
-  SBRM_REQUIRE(flux.size() == ne && ext.size() == np, "fluxes per edge and per node are needed");
+  SBRM_CHECK(flux.size() == ne && ext.size() == np, "fluxes per edge and per node are needed");
   flux_ = &flux;
   ext_ = &ext;
   // Per node: O_i, the flow leaving (to neighbours, and produced), and W_i, water entering from
@@ -241,7 +241,7 @@ void SaturationTransport::set_flow(const std::vector<double>& flux, const std::v
 }
 
 double SaturationTransport::explicit_step(const std::vector<double>& sw) const {
-  SBRM_REQUIRE(flux_ != nullptr, "set_flow must come before a transport step");
+  SBRM_CHECK(flux_ != nullptr, "set_flow must come before a transport step");
   const std::vector<double>& ext = *ext_;
   const size_t np = sw.size();
   // The saturations the update of each explicit node mixes: its own, its upstream neighbours'
@@ -560,7 +560,7 @@ bool SaturationTransport::stage(const std::vector<double>& s, std::vector<double
 }
 
 TransportStep SaturationTransport::advance(std::vector<double>& sw, double dt_max) {
-  SBRM_REQUIRE(flux_ != nullptr, "set_flow must come before a transport step");
+  SBRM_CHECK(flux_ != nullptr, "set_flow must come before a transport step");
   const size_t np = sw.size();
   TransportStep st;
   const auto finish = [&](const std::vector<double>& next) {

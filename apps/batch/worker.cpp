@@ -56,6 +56,8 @@ const char* to_string(RunStatus s) {
       return "crashed";
     case RunStatus::NotConverged:
       return "not_converged";
+    case RunStatus::Internal:
+      return "internal_error";
     case RunStatus::Failed:
       return "failed";
     case RunStatus::Missing:
@@ -238,7 +240,13 @@ Outcome from_report(const std::string& stage, const ProcessResult& p, const nloh
     o.meaning = "the mesh file is not readable";
     return o;
   }
-  switch (kind.value_or(FailureKind::Internal)) {
+  if (!kind) {  // a report without a kind of this version's: an unexpected failure
+    o.status = RunStatus::Failed;
+    o.code = fmt::format("exit {}", p.exit_code);
+    o.meaning = "an unexpected failure of the stage";
+    return o;
+  }
+  switch (*kind) {
     case FailureKind::InvalidInput:
       o.status = RunStatus::InvalidModel;
       o.meaning = "the model file is invalid";
@@ -287,7 +295,10 @@ Outcome from_report(const std::string& stage, const ProcessResult& p, const nloh
           "the run's folder cannot take its results (a full disk, a file-size limit, a file in the way)";
       return o;
     case FailureKind::Internal:
-      break;
+      o.status = RunStatus::Internal;
+      o.code = "internal";
+      o.meaning = "a bug of sbrm: an internal check failed (please report it with the stage's report.json)";
+      return o;
   }
   o.status = RunStatus::Failed;
   o.code = fmt::format("exit {}", p.exit_code);

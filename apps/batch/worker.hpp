@@ -26,19 +26,20 @@ enum class RunStatus {
   OutOfMemory,
   Crashed,
   NotConverged,
-  Failed,   ///< any other failure (exit code 2, a bad mesh file, ...)
-  Missing,  ///< no result yet (summaries only)
+  Internal,  ///< a bug of sbrm: an internal check failed (error.kind internal)
+  Failed,    ///< any other failure (exit code 2, a bad mesh file, an unwritable folder, ...)
+  Missing,   ///< no result yet (summaries only)
 };
 /// "ok", "invalid_model", "plc_check_failed", "mesher_error", "timeout", "out_of_memory",
-/// "crashed", "not_converged", "failed", "missing".
+/// "crashed", "not_converged", "internal_error", "failed", "missing".
 const char* to_string(RunStatus s);
 /// The inverse of to_string; std::nullopt for any other text (a result.json of another version).
 std::optional<RunStatus> parse_run_status(std::string_view s);
 /// Every status, in the order the summaries list them.
 inline constexpr RunStatus kAllRunStatuses[] = {
-    RunStatus::Ok,      RunStatus::InvalidModel, RunStatus::PlcCheckFailed, RunStatus::MesherError,
-    RunStatus::Timeout, RunStatus::OutOfMemory,  RunStatus::Crashed,        RunStatus::NotConverged,
-    RunStatus::Failed,  RunStatus::Missing};
+    RunStatus::Ok,       RunStatus::InvalidModel, RunStatus::PlcCheckFailed, RunStatus::MesherError,
+    RunStatus::Timeout,  RunStatus::OutOfMemory,  RunStatus::Crashed,        RunStatus::NotConverged,
+    RunStatus::Internal, RunStatus::Failed,       RunStatus::Missing};
 
 /// The exit code a sanitizer build's runtime ends a process with when it reports a bug
 /// (apps/cli/sanitizer_options.cpp), so that the batch tells it from sbrm's own exit codes.

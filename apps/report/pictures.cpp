@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <functional>
 #include <numeric>
 
 #include "core/error.hpp"
@@ -305,6 +306,31 @@ MeshSection cut_mesh(const TetMesh& mesh, const SectionPlane& plane, const BBox3
   return out;
 }
 
+namespace {
+
+constexpr const char* kDerivedStyle = "stroke=\"#ff7f0e\" stroke-width=\"3\"";
+
+// The computed intersection curves as paths in the picture (`at` projects a point of the model);
+// false when the model has none.
+bool derived_curves_svg(const Model& m, const std::function<std::array<double, 2>(const Vec3&)>& at,
+                        std::string& o) {
+  bool any = false;
+  for (const auto& c : m.curves) {
+    if (c.source != "derived:intersection") continue;
+    any = true;
+    std::string d;
+    for (int k = 0; k <= 64; ++k) {
+      const auto q = at(c.curve.point(c.curve.u_min() + (c.curve.u_max() - c.curve.u_min()) * k / 64.0));
+      d += fmt::format("{}{:.1f} {:.1f}", k ? "L" : "M", q[0], q[1]);
+    }
+    o += fmt::format("<path d=\"{}\" fill=\"none\" {}><title>{}</title></path>\n", d, kDerivedStyle,
+                     escape(c.name));
+  }
+  return any;
+}
+
+}  // namespace
+
 std::string surfaces_svg(const Model& m, const Plc& plc, const SectionPlane& section) {
   const BBox3& b = m.box;
   const double xr = b.max.x - b.min.x, yr = b.max.y - b.min.y, zr = b.max.z - b.min.z;
@@ -400,19 +426,13 @@ std::string surfaces_svg(const Model& m, const Plc& plc, const SectionPlane& sec
                      X(t), Y(t) - 6, escape(w.name));
   }
   // The intersection curves sbrm computed (meshing/intersections.hpp), drawn on top.
-  const char* derived_style = "stroke=\"#ff7f0e\" stroke-width=\"3\"";
-  bool any_derived = false;
-  for (const auto& c : m.curves) {
-    if (c.source != "derived:intersection") continue;
-    any_derived = true;
-    std::string d;
-    for (int k = 0; k <= 64; ++k) {
-      const Vec3 p = world(c.curve.point(c.curve.u_min() + (c.curve.u_max() - c.curve.u_min()) * k / 64.0));
-      d += fmt::format("{}{:.1f} {:.1f}", k ? "L" : "M", X(p), Y(p));
-    }
-    o += fmt::format("<path d=\"{}\" fill=\"none\" {}><title>{}</title></path>\n", d, derived_style,
-                     escape(c.name));
-  }
+  const bool any_derived = derived_curves_svg(
+      m,
+      [&](const Vec3& p) {
+        const Vec3 w = world(p);
+        return std::array<double, 2>{X(w), Y(w)};
+      },
+      o);
   const Vec3 s0{section.x0, section.y0, b.min.z}, s1{section.x1, section.y1, b.min.z};
   const Vec3 s2{section.x1, section.y1, b.max.z}, s3{section.x0, section.y0, b.max.z};
   const char* dash = "stroke=\"#d62728\" stroke-width=\"1.5\" stroke-dasharray=\"6 4\"";
@@ -437,7 +457,7 @@ std::string surfaces_svg(const Model& m, const Plc& plc, const SectionPlane& sec
     o += fmt::format(
         "<line x1=\"{:.0f}\" y1=\"{:.0f}\" x2=\"{:.0f}\" y2=\"{:.0f}\" {}/><text x=\"{:.0f}\" "
         "y=\"{:.0f}\">computed crossing</text>\n",
-        W - legend_w + 10, ly + 27, W - legend_w + 24, ly + 27, derived_style, W - legend_w + 30, ly + 32);
+        W - legend_w + 10, ly + 27, W - legend_w + 24, ly + 27, kDerivedStyle, W - legend_w + 30, ly + 32);
   o += "</svg>\n";
   return o;
 }

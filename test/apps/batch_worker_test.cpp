@@ -105,8 +105,15 @@ TEST(BatchWorker, FailuresAreClassifiedByTheReportsError) {
   o = classify_stage("mesh", p, s.err(), report("out_of_memory", "", 0, "out of memory"), 10, 100);
   EXPECT_EQ(o.status, RunStatus::OutOfMemory);
   EXPECT_EQ(o.code, "");
-  EXPECT_EQ(classify_stage("mesh", p, s.err(), report("internal", "", 0, "x"), 10, 0).status,
-            RunStatus::Failed);
+  // A bug of sbrm (an internal check failed) has a status of its own, never a bad model's.
+  o = classify_stage("mesh", p, s.err(), report("internal", "", 0, "x"), 10, 0);
+  EXPECT_EQ(o.status, RunStatus::Internal);
+  EXPECT_EQ(std::string(to_string(o.status)), "internal_error");
+  EXPECT_THAT(o.meaning, HasSubstr("a bug of sbrm"));
+  o = classify_stage("mesh", p, s.err(), report("output", "", 0, "cannot write 'x': No space left on device"),
+                     10, 0);
+  EXPECT_EQ(o.status, RunStatus::Failed);
+  EXPECT_EQ(o.code, "output");
   p = s.sh("exit 4");
   EXPECT_EQ(classify_stage("simulate", p, "", report("not_converged", "", 0, "CG"), 10, 0).status,
             RunStatus::NotConverged);

@@ -9,11 +9,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <numbers>
 #include <random>
 #include <vector>
 
+#include "core/error.hpp"
 #include "solver/buckley_leverett.hpp"
 #include "solver/cvfem.hpp"
 #include "solver/dual_mesh.hpp"
@@ -95,6 +97,30 @@ double bump_error(int n, TransportScheme scheme, TimeStepping stepping) {
   double l1 = 0, area = h * h;
   for (size_t i = 0; i < s.size(); ++i) l1 += pore[i] * std::abs(s[i] - bump(m.points[i].x, c0 + t_end, w));
   return l1 / area;
+}
+
+// A broken invariant of the code (a step before the flow is set, fluxes of the wrong size) is a
+// bug: sbrm::Error, which commands report as error.kind "internal", never InvalidInput ("the
+// model is invalid", a bad-model status in a batch).
+TEST(Transport, ABrokenInvariantIsAnInternalErrorNotABadModel) {
+  const TetMesh m = box_mesh(4, 1, 1, 0.25);
+  const DualMesh d = build_dual_mesh(m);
+  const std::vector<double> inflow(m.points.size(), 0.0);
+  SaturationTransport tr(m, d, d.cv_volume, inflow, linear_flow(), TransportOptions{});
+  std::vector<double> s(m.points.size(), 0.0);
+  auto is_internal = [](const std::function<void()>& f) {
+    try {
+      f();
+    } catch (const sbrm::InvalidInput&) {
+      return false;
+    } catch (const sbrm::Error& e) {
+      return std::string(e.what()).find("failed at") != std::string::npos;
+    }
+    return false;
+  };
+  EXPECT_TRUE(is_internal([&] { tr.advance(s, 1.0); }));
+  const std::vector<double> short_flux(3, 0.0), ext(m.points.size(), 0.0);
+  EXPECT_TRUE(is_internal([&] { tr.set_flow(short_flux, ext); }));
 }
 
 TEST(Transport, SecondOrderConvergesAtSecondOrderOnASmoothBump) {
