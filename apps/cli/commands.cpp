@@ -214,7 +214,7 @@ int build(const std::string& path, const std::string& out_dir, const std::string
     const auto t_start = Clock::now();
     nlohmann::ordered_json timings;
     const auto t_parse = Clock::now();
-    const Model m = load_model(path);
+    const Model m = load_model(path, &timings);
     print_model_warnings(m);
     const SectionPlane section = parse_section(section_text, m);
     timings["parse_s"] = seconds_since(t_parse);

@@ -431,7 +431,7 @@ int mesh(const std::string& path, const std::string& out_dir, Mesher mesher, Mes
           "--mesher cgal: this sbrm was built without CGAL Mesh_3 (configure with "
           "-DSBRM_WITH_CGAL_MESH3=ON)");
     auto t0 = Clock::now();
-    const Model m = load_model(path);
+    const Model m = load_model(path, &timings);
     print_model_warnings(m);
     const SectionPlane section = parse_section(section_text, m);
     timings["parse_s"] = seconds_since(t0);

@@ -77,7 +77,13 @@ static void add_thin_wedges(const Model& m, SurfaceStages& st) {
   }
 }
 
-Model load_model(const std::string& path) { return resolved(read_model(path)); }
+Model load_model(const std::string& path, nlohmann::ordered_json* timings) {
+  Model m = read_model(path);
+  const auto t0 = Clock::now();
+  m = resolved(std::move(m));
+  if (timings) (*timings)["intersections_s"] = seconds_since(t0);
+  return m;
+}
 
 Model resolved(Model m) { return m.intersections_resolved ? m : resolve_intersections(m); }
 

@@ -65,7 +65,8 @@ SurfaceStages surface_stages(const Model& m, nlohmann::ordered_json& timings);
 
 /// Reads and validates a model file, then resolves its crossing patches by the model's rules
 /// (meshing/intersections.hpp): the model every stage after it works on. Throws InvalidInput.
-Model load_model(const std::string& path);
+/// `timings`, when given, gets "intersections_s" (the resolution; part of parse_s).
+Model load_model(const std::string& path, nlohmann::ordered_json* timings = nullptr);
 /// The same for a model read already (from text, or edited).
 Model resolved(Model m);
 /// Where a PLC problem is in the model file: a seed's problem at its region, else the first patch
