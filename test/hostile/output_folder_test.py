@@ -12,8 +12,10 @@ import subprocess
 import sys
 
 sbrm, src, work, case = sys.argv[1:5]
+# A tmpfs an interrupted full_disk run left mounted goes first (rmtree cannot remove a mount point).
+subprocess.run(["umount", os.path.join(work, "tmpfs")], capture_output=True)
 shutil.rmtree(work, ignore_errors=True)
-os.makedirs(work)
+os.makedirs(work, exist_ok=True)
 MANIFEST = ".sbrm-files.json"
 small = os.path.join(src, "data/hostile/flat_layers.yaml")       # meshes in about a second
 broken = os.path.join(src, "data/broken/second_document.yaml")   # an invalid model
@@ -134,7 +136,7 @@ elif case == "full_disk":
     # never an abort (6a2909a ended in std::terminate at 4 MB: fmt's file flushed again while the
     # exception of its first failed write unwound), and nothing that looks like success stays.
     mnt = os.path.join(work, "tmpfs")
-    os.makedirs(mnt)
+    os.makedirs(mnt, exist_ok=True)
     paper = os.path.join(src, "data/paper/model.yaml")
     for size in ("4m", "20m"):
         m = subprocess.run(["mount", "-t", "tmpfs", "-o", f"size={size}", "tmpfs", mnt], capture_output=True, text=True)
