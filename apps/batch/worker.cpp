@@ -240,13 +240,8 @@ Outcome from_report(const std::string& stage, const ProcessResult& p, const nloh
     o.meaning = "the mesh file is not readable";
     return o;
   }
-  if (!kind) {  // a report without a kind of this version's: an unexpected failure
-    o.status = RunStatus::Failed;
-    o.code = fmt::format("exit {}", p.exit_code);
-    o.meaning = "an unexpected failure of the stage";
-    return o;
-  }
-  switch (*kind) {
+  // A report without a kind of this version's falls through to an unexpected failure, below.
+  switch (kind.value_or(static_cast<FailureKind>(-1))) {
     case FailureKind::InvalidInput:
       o.status = RunStatus::InvalidModel;
       o.meaning = "the model file is invalid";
@@ -299,6 +294,8 @@ Outcome from_report(const std::string& stage, const ProcessResult& p, const nloh
       o.code = "internal";
       o.meaning = "a bug of sbrm: an internal check failed (please report it with the stage's report.json)";
       return o;
+    default:
+      break;
   }
   o.status = RunStatus::Failed;
   o.code = fmt::format("exit {}", p.exit_code);
