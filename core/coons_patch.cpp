@@ -113,6 +113,52 @@ Vec3 CoonsPatch::point(double u, double v) const {
           (1 - u) * v * corners_[kCorner01] + u * v * corners_[kCorner11]);
 }
 
+std::array<Vec3, 3> CoonsPatch::derivatives(double u, double v) const {
+  u = std::clamp(u, 0.0, 1.0);
+  v = std::clamp(v, 0.0, 1.0);
+  // Each edge curve and its derivative with respect to the patch parameter.
+  auto edge = [&](int e, double t) {
+    const NurbsCurve& c = curves_[e];
+    const auto d = c.derivatives(curve_param(e, t));
+    const double scale = (orient_.reversed[e] ? -1.0 : 1.0) * (c.u_max() - c.u_min());
+    return std::pair{d[0], scale * d[1]};
+  };
+  const auto [b, db] = edge(kEdgeV0, u);
+  const auto [t, dt] = edge(kEdgeV1, u);
+  const auto [l, dl] = edge(kEdgeU0, v);
+  const auto [r, dr] = edge(kEdgeU1, v);
+  const Vec3 &c00 = corners_[kCorner00], &c10 = corners_[kCorner10], &c01 = corners_[kCorner01],
+             &c11 = corners_[kCorner11];
+  const Vec3 fu = r - l + (1 - v) * db + v * dt - ((1 - v) * (c10 - c00) + v * (c11 - c01));
+  const Vec3 fv = (1 - u) * dl + u * dr + t - b - ((1 - u) * (c01 - c00) + u * (c11 - c10));
+  return {point(u, v), fu, fv};
+}
+
+CoonsPatch::Projection CoonsPatch::closest_point(const Vec3& p, double u0, double v0) const {
+  double u = std::clamp(u0, 0.0, 1.0), v = std::clamp(v0, 0.0, 1.0);
+  for (int it = 0; it < 50; ++it) {
+    const auto d = derivatives(u, v);
+    const Vec3 r = d[0] - p;
+    // Normal equations of the linearised problem: [fu.fu fu.fv; fu.fv fv.fv] dx = -[fu.r; fv.r].
+    const double a = dot(d[1], d[1]), b = dot(d[1], d[2]), c = dot(d[2], d[2]);
+    const double g0 = dot(d[1], r), g1 = dot(d[2], r);
+    const double det = a * c - b * b;
+    if (!(det > 0)) break;
+    const double du = -(c * g0 - b * g1) / det, dv = -(a * g1 - b * g0) / det;
+    const double nu = std::clamp(u + du, 0.0, 1.0), nv = std::clamp(v + dv, 0.0, 1.0);
+    const bool done = std::abs(nu - u) < 1e-15 && std::abs(nv - v) < 1e-15;
+    u = nu;
+    v = nv;
+    if (done) break;
+  }
+  Projection pr;
+  pr.u = u;
+  pr.v = v;
+  pr.point = point(u, v);
+  pr.distance = distance(pr.point, p);
+  return pr;
+}
+
 EdgeSamples CoonsPatch::uniform_samples(int e, int n) const {
   SBRM_REQUIRE(n >= 2, "an edge needs at least 2 samples, got " << n);
   EdgeSamples s;

@@ -67,6 +67,17 @@ class CoonsPatch {
   /// f(u, v); on the boundary it returns exactly the boundary curve's point.
   Vec3 point(double u, double v) const;
 
+  /// f(u, v) and its partial derivatives f_u, f_v (from the curves' first derivatives).
+  std::array<Vec3, 3> derivatives(double u, double v) const;
+  /// The point of the patch closest to p near (u0, v0): Gauss-Newton on |f(u,v) - p|^2 with the
+  /// parameters kept in [0, 1]^2 (a local minimum; the start decides which one).
+  struct Projection {
+    double u = 0, v = 0;
+    Vec3 point;
+    double distance = 0;
+  };
+  Projection closest_point(const Vec3& p, double u0, double v0) const;
+
   /// Uniform parameter grid (linspace(0,1,nu) x linspace(0,1,nv)), as the paper's script.
   StructuredGrid grid(int nu, int nv) const;
   /// Grid whose boundary rows are the given edge samples, bit for bit (v-edges: nu samples each,

@@ -4,6 +4,16 @@
 
 namespace sbrm {
 
+std::array<double, 2> PatchWithin::uv_at(int e, double cu) const {
+  const auto& us = curve_u[e];
+  const auto& w = uv[e];
+  if (cu <= us.front()) return w.front();
+  if (cu >= us.back()) return w.back();
+  const size_t k = static_cast<size_t>(std::upper_bound(us.begin(), us.end(), cu) - us.begin());
+  const double a = (cu - us[k - 1]) / (us[k] - us[k - 1]);
+  return {(1 - a) * w[k - 1][0] + a * w[k][0], (1 - a) * w[k - 1][1] + a * w[k][1]};
+}
+
 Index Model::find_curve(const std::string& n) const {
   for (size_t i = 0; i < curves.size(); ++i)
     if (curves[i].name == n) return static_cast<Index>(i);

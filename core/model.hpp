@@ -5,6 +5,7 @@
 
 #include <array>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -34,6 +35,22 @@ const char* to_string(PatchRole r);
 /// The inverse of to_string for the five named roles; std::nullopt for any other text.
 std::optional<PatchRole> parse_patch_role(std::string_view s);
 
+/// Where a patch cut from a curved model patch by an intersection (meshing/intersections.hpp) lies
+/// on that patch's surface. Its grid is the model patch's surface at the (u, v) that the discrete
+/// Coons patch of its edges' (u, v) gives, so the cut follows the surface it was cut from, not a
+/// new Coons patch of its own four curves.
+struct PatchWithin {
+  CoonsPatch surface;  ///< the surface of the model patch it was cut from
+  /// Per edge of this patch (PatchEdge order), along the edge's curve: curve parameters
+  /// (increasing) and the model patch's (u, v) there, linear in between; on a derived curve
+  /// (`project`) each sample is then projected onto the surface from that start.
+  std::array<std::vector<double>, 4> curve_u;
+  std::array<std::vector<std::array<double, 2>>, 4> uv;
+  std::array<bool, 4> project{};
+  /// The model patch's (u, v) at curve parameter cu of edge e.
+  std::array<double, 2> uv_at(int e, double cu) const;
+};
+
 struct PatchDef {
   std::string name;
   std::array<Index, 4> curves{};  ///< curve indices in the order (v=0, v=1, u=0, u=1)
@@ -42,6 +59,7 @@ struct PatchDef {
   CoonsPatch patch;                        ///< built and corner-checked by the parser
   SourceLocation where;
   std::string origin;  ///< the model patch this one was cut from by an intersection ("" = itself)
+  std::shared_ptr<const PatchWithin> within;  ///< set for a part of a curved patch (see above)
 };
 
 /// What happens where two patches cross with no curve drawn where they meet (the model's

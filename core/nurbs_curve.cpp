@@ -383,3 +383,45 @@ NurbsCurve NurbsCurve::reversed() const {
 }
 
 }  // namespace sbrm
+
+namespace sbrm {
+
+std::pair<NurbsCurve, NurbsCurve> NurbsCurve::split(double u) const {
+  SBRM_REQUIRE(u > u_min() && u < u_max(), "a curve is split inside its parameter range ("
+                                               << u_min() << ", " << u_max() << "), not at " << u);
+  std::vector<std::array<double, 4>> pw = hw_;
+  std::vector<double> knots = knots_;
+  const int mult = static_cast<int>(std::count(knots.begin(), knots.end(), u));
+  for (int r = mult; r < p_; ++r) {  // insert u once (Boehm), until it has multiplicity p
+    const int k = static_cast<int>(std::upper_bound(knots.begin(), knots.end(), u) - knots.begin()) - 1;
+    std::vector<std::array<double, 4>> q(pw.size() + 1);
+    for (int i = 0; i <= k - p_; ++i) q[i] = pw[i];
+    for (int i = k - p_ + 1; i <= k; ++i) {
+      const double a = (u - knots[i]) / (knots[i + p_] - knots[i]);
+      for (int c = 0; c < 4; ++c) q[i][c] = a * pw[i][c] + (1 - a) * pw[i - 1][c];
+    }
+    for (size_t i = k + 1; i < q.size(); ++i) q[i] = pw[i - 1];
+    knots.insert(knots.begin() + k + 1, u);
+    pw = std::move(q);
+  }
+  // u now has multiplicity p, at positions f .. f+p-1; the curve passes through control point f-1.
+  const int f = static_cast<int>(std::lower_bound(knots.begin(), knots.end(), u) - knots.begin());
+  auto piece = [&](int from, int to, std::vector<double> kn) {
+    std::vector<Vec3> ctrl;
+    std::vector<double> w;
+    for (int i = from; i < to; ++i) {
+      w.push_back(pw[i][3]);
+      ctrl.push_back({pw[i][0] / pw[i][3], pw[i][1] / pw[i][3], pw[i][2] / pw[i][3]});
+    }
+    if (!rational_) w.clear();
+    return NurbsCurve(p_, std::move(ctrl), std::move(w), std::move(kn));
+  };
+  std::vector<double> left(knots.begin(), knots.begin() + f), right(p_ + 1, u);
+  left.insert(left.end(), p_ + 1, u);
+  right.insert(right.end(), knots.begin() + f + p_, knots.end());
+  std::pair<NurbsCurve, NurbsCurve> halves{piece(0, f, std::move(left)),
+                                           piece(f - 1, static_cast<int>(pw.size()), std::move(right))};
+  return halves;
+}
+
+}  // namespace sbrm

@@ -7,6 +7,7 @@
 
 #include <array>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/vec3.hpp"
@@ -77,6 +78,10 @@ class NurbsCurve {
 
   /// The same curve run the other way: reversed().point(a + b - u) == point(u).
   NurbsCurve reversed() const;
+  /// The two pieces of the curve on [u_min, u] and [u, u_max], by knot insertion (The NURBS Book
+  /// A5.1, on homogeneous coordinates): the same points at the same parameters, so a piece
+  /// evaluated at t is the whole curve at t (to rounding). Requires u_min < u < u_max.
+  std::pair<NurbsCurve, NurbsCurve> split(double u) const;
 
  private:
   double span_length(int s, double u0, double u1) const;

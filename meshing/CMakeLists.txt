@@ -11,6 +11,7 @@ add_library(sbrm_meshing
   exact_predicates.cpp  # CGAL: exact predicates (Epick) and rationals for plc.cpp and wells.cpp
   box_pairs.cpp       # the broad phase: pairs of intersecting boxes, a uniform grid on every core
   intersections.cpp   # CGAL: exact rationals; crossing patches cut along their computed curve
+  intersections_curved.cpp  # CGAL: Epeck triangle soups; the crossing of curved patches
   plc_check.cpp       # CGAL: exact predicates (box_intersection_d as the fallback broad phase)
   plc_geometry.cpp    # CGAL: box_intersection_d + exact rational distances (junction wedges, near contacts)
   plc_writers.cpp

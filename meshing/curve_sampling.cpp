@@ -117,7 +117,36 @@ std::array<EdgeSamples, 4> patch_edge_samples(const Model& m, const CurveSamplin
 }
 
 StructuredGrid patch_grid(const Model& m, const CurveSampling& s, Index patch) {
-  return m.patches[patch].patch.grid(patch_edge_samples(m, s, patch));
+  const PatchDef& p = m.patches[patch];
+  const std::array<EdgeSamples, 4> edges = patch_edge_samples(m, s, patch);
+  StructuredGrid g = p.patch.grid(edges);
+  if (!p.within) return g;
+  // A part of a curved patch: the boundary stays the curves' samples, bit for bit; the interior is
+  // the parent surface at the discrete Coons patch of the boundary samples' parent (u, v).
+  const PatchWithin& w = *p.within;
+  std::array<EdgeSamples, 4> uv;
+  for (int k = 0; k < 4; ++k) {
+    const CurveSamples& cs = s.curves[p.curves[k]];
+    const size_t n = cs.u.size();
+    uv[k].t = edges[k].t;
+    uv[k].points.resize(n);
+    for (size_t i = 0; i < n; ++i) {
+      const size_t src = p.patch.reversed(k) ? n - 1 - i : i;
+      std::array<double, 2> at = w.uv_at(k, cs.u[src]);
+      if (w.project[k]) {
+        const auto pr = w.surface.closest_point(cs.points[src], at[0], at[1]);
+        at = {pr.u, pr.v};
+      }
+      uv[k].points[i] = {at[0], at[1], 0};
+    }
+  }
+  const StructuredGrid in_uv = p.patch.grid(uv);
+  for (int j = 1; j + 1 < g.nv; ++j)
+    for (int i = 1; i + 1 < g.nu; ++i) {
+      const Vec3& q = in_uv.at(i, j);
+      g.points[i + static_cast<size_t>(g.nu) * j] = w.surface.point(q.x, q.y);
+    }
+  return g;
 }
 
 }  // namespace sbrm

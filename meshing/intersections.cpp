@@ -12,6 +12,9 @@
 #include <map>
 #include <optional>
 
+#include "core/nurbs_fit.hpp"
+#include "meshing/intersections_curved.hpp"
+
 namespace sbrm {
 namespace {
 
@@ -106,12 +109,26 @@ std::optional<Cut> cut_by_plane(const Quad& a, const QK::Plane_3& plane) {
   return cut;
 }
 
-// One crossing of two patches along a segment.
+// One crossing of two patches: along a segment, exactly (two planar patches), or along a curve
+// put on both surfaces (intersections_curved.hpp).
 struct Crossing {
   Index a = kNone, b = kNone;
-  std::array<QP, 2> end;                  // the segment's ends
+  std::array<QP, 2> end;                  // planar: the segment's ends
   std::array<int, 2> edge_a{}, edge_b{};  // PatchEdge of a and of b on which each end lies
   const IntersectionRule* rule = nullptr;
+  std::optional<detail::SurfaceCrossing> curved;
+
+  Vec3 end_point(int k) const {
+    if (curved) return k == 0 ? curved->points.front() : curved->points.back();
+    return rounded(end[k]);
+  }
+  double length() const {
+    if (!curved) return distance(end_point(0), end_point(1));
+    double l = 0;
+    for (size_t i = 1; i < curved->points.size(); ++i)
+      l += distance(curved->points[i - 1], curved->points[i]);
+    return l;
+  }
 };
 
 class Resolver {
@@ -138,12 +155,45 @@ class Resolver {
   }
 
   void find_crossings() {
-    std::vector<Quad> quads;
-    for (Index p = 0; p < static_cast<Index>(in_.patches.size()); ++p)
-      if (auto qd = planar_quad(in_, p)) quads.push_back(std::move(*qd));
-    for (size_t i = 0; i < quads.size(); ++i)
-      for (size_t j = i + 1; j < quads.size(); ++j)
-        if (boxes_overlap(quads[i].box, quads[j].box)) pair(quads[i], quads[j]);
+    const Index n = static_cast<Index>(in_.patches.size());
+    std::vector<std::optional<Quad>> quads(n);
+    std::vector<BBox3> boxes(n);
+    for (Index p = 0; p < n; ++p) {
+      quads[p] = planar_quad(in_, p);
+      boxes[p] = quads[p] ? quads[p]->box : detail::sampled_box(in_, p, in_.mesh.tolerance);
+    }
+    for (Index i = 0; i < n; ++i)
+      for (Index j = i + 1; j < n; ++j) {
+        if (!boxes_overlap(boxes[i], boxes[j])) continue;
+        if (quads[i] && quads[j])
+          pair(*quads[i], *quads[j]);
+        else
+          curved_pair(i, j);
+      }
+  }
+
+  void curved_pair(Index a, Index b) {
+    for (auto& sc : detail::curved_crossings(in_, a, b, problems_)) {
+      Crossing c;
+      c.a = a;
+      c.b = b;
+      c.edge_a = sc.edge_a;
+      c.edge_b = sc.edge_b;
+      c.curved = std::move(sc);
+      bool ok = true;
+      for (const auto& [edges, p] : {std::pair{c.edge_a, a}, std::pair{c.edge_b, b}})
+        if (kOpposite[edges[0]] != edges[1]) {
+          problem(
+              in_.patches[b].where, fmt::format("patches '{}' and '{}'", name(a), name(b)),
+              fmt::format("'{}' and '{}' cross along a curve from {} to {}, which cuts a corner off '{}' "
+                          "(its ends lie on two adjacent edges); sbrm cuts patches so far only from one "
+                          "edge to the opposite one: draw the intersection curve by hand",
+                          name(a), name(b), fmt_point(c.end_point(0)), fmt_point(c.end_point(1)), name(p)));
+          ok = false;
+          break;
+        }
+      if (ok) crossings_.push_back(std::move(c));
+    }
   }
 
   void pair(const Quad& a, const Quad& b) {
@@ -215,23 +265,28 @@ class Resolver {
           used[r] = 1;
         }
       }
-      const Vec3 p0 = rounded(c.end[0]), p1 = rounded(c.end[1]);
+      const Vec3 p0 = c.end_point(0), p1 = c.end_point(1);
       if (!c.rule) {
-        problem(in_.patches[c.b].where, fmt::format("patches '{}' and '{}'", a, b),
-                fmt::format(
-                    "'{}' and '{}' cross along a straight curve from {} to {} ({:.6g} m; it ends on curves "
-                    "'{}'/'{}' and '{}'/'{}'), and no rule in 'intersections' covers the pair; expected "
-                    "`- {{cross: [{}, {}]}}` (both continue) or `- {{surface: {}, ends_at: {}, keep: "
-                    "[x, y, z]}}` (it stops there), or the crossing curve drawn by hand as in "
-                    "data/examples/crossing_pair.yaml",
-                    a, b, fmt_point(p0), fmt_point(p1), distance(p0, p1), curve_of(c.a, c.edge_a[0]),
-                    curve_of(c.b, c.edge_b[0]), curve_of(c.a, c.edge_a[1]), curve_of(c.b, c.edge_b[1]), a, b,
-                    a, b));
+        problem(
+            in_.patches[c.b].where, fmt::format("patches '{}' and '{}'", a, b),
+            fmt::format("'{}' and '{}' cross along a {} from {} to {} ({:.6g} m; it ends on curves "
+                        "'{}'/'{}' and '{}'/'{}'), and no rule in 'intersections' covers the pair; expected "
+                        "`- {{cross: [{}, {}]}}` (both continue) or `- {{surface: {}, ends_at: {}, keep: "
+                        "[x, y, z]}}` (it stops there), or the crossing curve drawn by hand as in "
+                        "data/examples/crossing_pair.yaml",
+                        a, b, c.curved ? "curve" : "straight curve", fmt_point(p0), fmt_point(p1), c.length(),
+                        curve_of(c.a, c.edge_a[0]), curve_of(c.b, c.edge_b[0]), curve_of(c.a, c.edge_a[1]),
+                        curve_of(c.b, c.edge_b[1]), a, b, a, b));
         continue;
       }
       for (Index p : {c.a, c.b}) {
         const Index other = p == c.a ? c.b : c.a;
-        if (auto it = crossed.find(p); it != crossed.end())
+        if (auto it = crossed.find(p); it != crossed.end() && it->second == other)
+          problem(c.rule->where, fmt::format("patch '{}'", name(p)),
+                  fmt::format("'{}' crosses '{}' along more than one curve; sbrm cuts a patch along one "
+                              "crossing so far: split '{}' by hand between the crossings",
+                              name(p), name(other), name(p)));
+        else if (it != crossed.end())
           problem(c.rule->where, fmt::format("patch '{}'", name(p)),
                   fmt::format(
                       "'{}' crosses both '{}' and '{}'; sbrm cuts a patch along one crossing so far: split "
@@ -243,7 +298,10 @@ class Resolver {
       if (c.rule->kind == IntersectionRuleKind::EndsAt) {
         const Index ends = c.rule->surface == a ? c.a : c.b, at = ends == c.a ? c.b : c.a;
         const auto qa = planar_quad(in_, at);
-        if (qa && qa->plane.oriented_side(q(c.rule->keep)) == CGAL::ON_ORIENTED_BOUNDARY)
+        const bool on =
+            qa ? qa->plane.oriented_side(q(c.rule->keep)) == CGAL::ON_ORIENTED_BOUNDARY
+               : detail::side_of_surface(in_.patches[at].patch, c.rule->keep, in_.mesh.tolerance) == 0;
+        if (on)
           problem(c.rule->where, fmt::format("intersection rule for '{}'", name(ends)),
                   fmt::format(
                       "keep {} lies on '{}' itself; expected a point on the side of '{}' where '{}' stays",
@@ -255,8 +313,7 @@ class Resolver {
         const IntersectionRule& rule = in_.intersection_rules[r];
         problem(rule.where, fmt::format("intersection rule for '{}' and '{}'", rule.surface, rule.other),
                 fmt::format(
-                    "'{}' and '{}' never cross (so far sbrm computes crossings of planar patches "
-                    "bounded by straight curves; patches that meet along a curve they share do not cross); "
+                    "'{}' and '{}' never cross (patches that meet along a curve they share do not cross); "
                     "expected a rule only for two patches that cross",
                     rule.surface, rule.other));
       }
@@ -285,22 +342,24 @@ class Resolver {
     std::map<Index, Split> splits;               // model curve -> its halves
     std::map<Index, std::vector<PatchDef>> cut;  // model patch -> what replaces it
     for (const Crossing& c : crossings_) {
-      const Vec3 p0 = rounded(c.end[0]), p1 = rounded(c.end[1]);
+      const Vec3 p0 = c.end_point(0), p1 = c.end_point(1);
       CurveDef d;
       d.name = name(c.a) + "|" + name(c.b);
-      d.curve = NurbsCurve(1, {p0, p1});
+      d.curve = c.curved ? derived_curve(*c.curved) : NurbsCurve(1, {p0, p1});
       d.source = "derived:intersection";
       d.where = c.rule->where;
       const Index dc = static_cast<Index>(out.curves.size());
       out.curves.push_back(d);
       for (int k = 0; k < 2; ++k) {
-        split(out, splits, in_.patches[c.a].curves[c.edge_a[k]], k == 0 ? p0 : p1);
-        split(out, splits, in_.patches[c.b].curves[c.edge_b[k]], k == 0 ? p0 : p1);
+        const double na = c.curved ? c.curved->param_a[k] : std::nan(""),
+                     nb = c.curved ? c.curved->param_b[k] : na;
+        split(out, splits, in_.patches[c.a].curves[c.edge_a[k]], k == 0 ? p0 : p1, na);
+        split(out, splits, in_.patches[c.b].curves[c.edge_b[k]], k == 0 ? p0 : p1, nb);
       }
       const bool a_ends = c.rule->kind == IntersectionRuleKind::EndsAt && c.rule->surface == name(c.a);
       const bool b_ends = c.rule->kind == IntersectionRuleKind::EndsAt && c.rule->surface == name(c.b);
-      cut[c.a] = halves(out, c.a, c.edge_a, dc, splits, a_ends ? c.b : kNone, c.rule);
-      cut[c.b] = halves(out, c.b, c.edge_b, dc, splits, b_ends ? c.a : kNone, c.rule);
+      cut[c.a] = halves(out, c, c.a, dc, splits, a_ends ? c.b : kNone);
+      cut[c.b] = halves(out, c, c.b, dc, splits, b_ends ? c.a : kNone);
       DerivedIntersection r;
       r.surface_a = name(c.a);
       r.surface_b = name(c.b);
@@ -310,9 +369,10 @@ class Resolver {
       r.to = p1;
       r.from_on = {curve_of(c.a, c.edge_a[0]), curve_of(c.b, c.edge_b[0])};
       r.to_on = {curve_of(c.a, c.edge_a[1]), curve_of(c.b, c.edge_b[1])};
-      r.length_m = distance(p0, p1);
-      r.max_distance_m = 0;  // planar patches: the straight curve lies on both
-      r.exact = exactly(c.end[0]) && exactly(c.end[1]);
+      r.length_m = c.length();
+      // Planar patches: the straight curve lies on both.
+      r.max_distance_m = c.curved ? distance_to_surfaces(c, out.curves[dc].curve) : 0;
+      r.exact = !c.curved && exactly(c.end[0]) && exactly(c.end[1]);
       r.where = c.rule->where;
       out.intersections.push_back(r);
     }
@@ -327,7 +387,34 @@ class Resolver {
     return out;
   }
 
-  void split(Model& out, std::map<Index, Split>& splits, Index c, const Vec3& at) const {
+  // The derived curve of a curved crossing: the cubic B-spline through its points (centripetal
+  // parameters, as intersections_curved.hpp's tracks assume).
+  static NurbsCurve derived_curve(const detail::SurfaceCrossing& sc) {
+    return interpolate_curve(sc.points, std::min<int>(3, static_cast<int>(sc.points.size()) - 1),
+                             Parametrisation::Centripetal);
+  }
+
+  // The largest distance of the derived curve to the two smooth surfaces: at the middle of every
+  // parameter interval between its points (where an interpolating curve is furthest from them).
+  double distance_to_surfaces(const Crossing& c, const NurbsCurve& curve) const {
+    const detail::SurfaceCrossing& sc = *c.curved;
+    const std::vector<double> t = fit_parameters(sc.points, Parametrisation::Centripetal);
+    double worst = sc.max_gap;
+    for (size_t i = 1; i < t.size(); ++i) {
+      const Vec3 p = curve.point(0.5 * (t[i - 1] + t[i]));
+      const auto mid = [](const std::array<double, 2>& x, const std::array<double, 2>& y) {
+        return std::array<double, 2>{0.5 * (x[0] + y[0]), 0.5 * (x[1] + y[1])};
+      };
+      const auto ga = mid(sc.uv_a[i - 1], sc.uv_a[i]), gb = mid(sc.uv_b[i - 1], sc.uv_b[i]);
+      worst = std::max({worst, in_.patches[c.a].patch.closest_point(p, ga[0], ga[1]).distance,
+                        in_.patches[c.b].patch.closest_point(p, gb[0], gb[1]).distance});
+    }
+    return worst;
+  }
+
+  // Cuts model curve c at `at` (curve parameter `param` on a curved curve; a straight one is cut at
+  // the point itself). The halves share `at` bit for bit.
+  void split(Model& out, std::map<Index, Split>& splits, Index c, const Vec3& at, double param) const {
     if (auto it = splits.find(c); it != splits.end()) {
       if (!(it->second.at == at))
         throw InvalidInput(
@@ -340,10 +427,24 @@ class Resolver {
     const auto& cp = cd.curve.control_points();
     Split s;
     s.at = at;
+    const bool straight = cd.curve.degree() == 1 && cp.size() == 2;
+    std::pair<NurbsCurve, NurbsCurve> pieces;
+    if (!straight) {
+      pieces = cd.curve.split(param);
+      auto with_end = [&](const NurbsCurve& k, bool first) {
+        std::vector<Vec3> ctrl = k.control_points();
+        (first ? ctrl.front() : ctrl.back()) = at;
+        return NurbsCurve(k.degree(), ctrl, k.is_rational() ? k.weights() : std::vector<double>{}, k.knots());
+      };
+      pieces = {with_end(pieces.first, false), with_end(pieces.second, true)};
+    }
     for (int h = 0; h < 2; ++h) {
       CurveDef half;
       half.name = cd.name + (h == 0 ? ":1" : ":2");
-      half.curve = NurbsCurve(1, h == 0 ? std::vector<Vec3>{cp[0], at} : std::vector<Vec3>{at, cp[1]});
+      if (straight)
+        half.curve = NurbsCurve(1, h == 0 ? std::vector<Vec3>{cp[0], at} : std::vector<Vec3>{at, cp[1]});
+      else
+        half.curve = h == 0 ? pieces.first : pieces.second;
       half.source = "derived:split";
       half.where = cd.where;
       (h == 0 ? s.first : s.second) = static_cast<Index>(out.curves.size());
@@ -363,33 +464,40 @@ class Resolver {
     return distance(k, cp0) <= distance(k, cp1) ? s.first : s.second;
   }
 
-  // The two patches `patch` becomes when cut along the derived curve dc from edge e[0] to edge e[1]
-  // (opposite edges); only the part on `keep`'s side of `ends_at` when that is set.
-  std::vector<PatchDef> halves(const Model& out, Index patch, const std::array<int, 2>& e, Index dc,
-                               const std::map<Index, Split>& splits, Index ends_at,
-                               const IntersectionRule* rule) const {
+  // The two patches `patch` (c.a or c.b) becomes when cut along the derived curve dc from one edge
+  // to the opposite one; only the part on the rule's keep side of `ends_at` when that is set.
+  std::vector<PatchDef> halves(const Model& out, const Crossing& c, Index patch, Index dc,
+                               const std::map<Index, Split>& splits, Index ends_at) const {
     const PatchDef& pd = in_.patches[patch];
+    const std::array<int, 2>& e = patch == c.a ? c.edge_a : c.edge_b;
     std::array<std::array<Index, 4>, 2> curves;
+    std::array<std::array<int, 4>, 2> parent_edge;  // the model patch's edge each curve lies on (-1: dc)
     // Corners (u,v): 0 (0,0), 1 (1,0), 2 (0,1), 3 (1,1). Edges: 0 v=0 (0-1), 1 v=1 (2-3), 2 u=0 (0-2), 3 u=1
     // (1-3).
     std::array<int, 2> corner_of_half;  // a corner of each half, off the cut
     if (e[0] <= 1) {                    // cut across u: from the v=0 edge to the v=1 edge
       curves[0] = {half_at(out, splits, patch, 0, 0), half_at(out, splits, patch, 1, 2), pd.curves[2], dc};
       curves[1] = {half_at(out, splits, patch, 0, 1), half_at(out, splits, patch, 1, 3), dc, pd.curves[3]};
+      parent_edge[0] = {0, 1, 2, -1};
+      parent_edge[1] = {0, 1, -1, 3};
       corner_of_half = {0, 1};
     } else {  // cut across v: from the u=0 edge to the u=1 edge
       curves[0] = {pd.curves[0], dc, half_at(out, splits, patch, 2, 0), half_at(out, splits, patch, 3, 1)};
       curves[1] = {dc, pd.curves[1], half_at(out, splits, patch, 2, 2), half_at(out, splits, patch, 3, 3)};
+      parent_edge[0] = {0, -1, 2, 3};
+      parent_edge[1] = {-1, 1, 2, 3};
       corner_of_half = {0, 2};
     }
     std::vector<PatchDef> result;
     std::optional<Quad> at;
     if (ends_at != kNone) at = planar_quad(in_, ends_at);
+    auto side = [&](const Vec3& p) {
+      if (at) return static_cast<int>(at->plane.oriented_side(q(p)));
+      return detail::side_of_surface(in_.patches[ends_at].patch, p, in_.mesh.tolerance);
+    };
+    const bool curved_patch = c.curved && !planar_quad(in_, patch);
     for (int h = 0; h < 2; ++h) {
-      if (at) {
-        const auto keep_side = at->plane.oriented_side(q(rule->keep));
-        if (at->plane.oriented_side(q(pd.patch.corner(corner_of_half[h]))) != keep_side) continue;
-      }
+      if (ends_at != kNone && side(pd.patch.corner(corner_of_half[h])) != side(c.rule->keep)) continue;
       PatchDef sub;
       sub.name = pd.name + (h == 0 ? ":1" : ":2");
       sub.curves = curves[h];
@@ -401,9 +509,42 @@ class Resolver {
       sub.patch = CoonsPatch({out.curves[sub.curves[0]].curve, out.curves[sub.curves[1]].curve,
                               out.curves[sub.curves[2]].curve, out.curves[sub.curves[3]].curve},
                              in_.mesh.tolerance, names);
+      if (curved_patch) sub.within = within(out, c, patch, sub, parent_edge[h]);
       result.push_back(std::move(sub));
     }
     return result;
+  }
+
+  // Where the part `sub` of curved model patch `patch` lies on its surface (core/model.hpp
+  // PatchWithin): each edge's curve parameters mapped to the model patch's (u, v).
+  std::shared_ptr<const PatchWithin> within(const Model& out, const Crossing& c, Index patch,
+                                            const PatchDef& sub,
+                                            const std::array<int, 4>& parent_edge) const {
+    const PatchDef& pd = in_.patches[patch];
+    auto w = std::make_shared<PatchWithin>();
+    w->surface = pd.patch;
+    for (int k = 0; k < 4; ++k) {
+      const NurbsCurve& curve = out.curves[sub.curves[k]].curve;
+      const int pe = parent_edge[k];
+      if (pe < 0) {  // the derived curve: its points' parameters on this patch, then projected
+        w->curve_u[k] = fit_parameters(c.curved->points, Parametrisation::Centripetal);
+        w->uv[k] = patch == c.a ? c.curved->uv_a : c.curved->uv_b;
+        w->project[k] = true;
+        continue;
+      }
+      // A model edge or a piece of one: its ends located on the model edge's curve; the pieces keep
+      // the curve's parametrisation (knot insertion), a straight piece is linear in it.
+      const NurbsCurve& whole = pd.patch.curve(pe);
+      w->curve_u[k] = {curve.u_min(), curve.u_max()};
+      for (const Vec3& end : {curve.start(), curve.end()}) {
+        const double t = pd.patch.patch_param(pe, whole.closest_point(end).u);
+        w->uv[k].push_back(pe == kEdgeV0   ? std::array<double, 2>{t, 0}
+                           : pe == kEdgeV1 ? std::array<double, 2>{t, 1}
+                           : pe == kEdgeU0 ? std::array<double, 2>{0, t}
+                                           : std::array<double, 2>{1, t});
+      }
+    }
+    return w;
   }
 
   // Removes the curves that were split (their halves replace them) and those that only a part

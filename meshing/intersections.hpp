@@ -16,11 +16,15 @@
 /// constrained Delaunay triangulation, never Steiner points on a curve. Cut patches are named
 /// `A:1` (the part with A's corner (u=0, v=0)) and `A:2`; each keeps A's name in `origin`.
 ///
-/// So far (the first slice of the capability) the crossing is computed for planar patches bounded
-/// by straight curves (degree 1, two control points, the four corners in one plane, exactly),
-/// crossing along a segment whose two ends lie inside opposite edges of both patches, each patch
-/// crossing at most one other. Any other crossing of such patches is refused with its place and
-/// the reason; a crossing that involves a curved patch is left to the exact PLC check, as before.
+/// Two planar patches bounded by straight curves (degree 1, two control points, the four corners
+/// in one plane, exactly) are crossed exactly, as above. Any other pair whose sampled boxes
+/// overlap is crossed on its smooth surfaces (intersections_curved.hpp: an exact intersection of
+/// the two sampled triangle soups for the topology, Newton's method for the points); the derived
+/// curve is the cubic B-spline through points on both surfaces a quarter edge length apart, and
+/// the parts of a curved patch keep its surface (core/model.hpp PatchWithin). So far a crossing
+/// runs from one edge of both patches to the opposite edge, its ends where the two patches' edge
+/// curves meet, each patch crossing at most one other; other crossings are refused with their
+/// place and the reason.
 /// A pair that meets only along a curve both share (c12, c15 of the paper's model) is no crossing.
 
 #include "core/model.hpp"

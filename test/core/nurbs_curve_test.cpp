@@ -26,6 +26,33 @@ NurbsCurve paper_c1() {
                     {0, 0, 0, 1.0 / 3, 0.5, 2.0 / 3, 1, 1, 1});
 }
 
+TEST(NurbsCurve, SplitPiecesAreTheCurveOnTheirRanges) {
+  // A rational quadratic (a quarter circle, weights 1, 1/sqrt 2, 1) and the paper's c1 (degree 2,
+  // interior knots 1/3, 1/2, 2/3), split inside a span and at a knot.
+  const double w = std::sqrt(0.5);
+  const NurbsCurve arc(2, {{1, 0, 0}, {1, 1, 0}, {0, 1, 0}}, {1, w, 1});
+  const NurbsCurve c1(2, {{0, 0, 10}, {200, 0, 20}, {400, 0, 50}, {600, 0, 40}, {800, 0, 70}, {1000, 0, 0}},
+                      {}, {0, 0, 0, 1.0 / 3, 0.5, 2.0 / 3, 1, 1, 1});
+  for (const auto& [curve, u] : {std::pair{&arc, 0.3}, std::pair{&c1, 0.41}, std::pair{&c1, 0.5}}) {
+    const auto [left, right] = curve->split(u);
+    EXPECT_EQ(left.u_min(), curve->u_min());
+    EXPECT_EQ(left.u_max(), u);
+    EXPECT_EQ(right.u_min(), u);
+    EXPECT_EQ(right.u_max(), curve->u_max());
+    EXPECT_EQ(left.start(), curve->start());
+    EXPECT_EQ(right.end(), curve->end());
+    EXPECT_NEAR(distance(left.end(), curve->point(u)), 0, 1e-12);
+    EXPECT_EQ(left.end(), right.start());
+    for (int k = 0; k <= 20; ++k) {
+      const double a = curve->u_min() + (u - curve->u_min()) * k / 20, b = u + (curve->u_max() - u) * k / 20;
+      EXPECT_NEAR(distance(left.point(a), curve->point(a)), 0, 1e-9);
+      EXPECT_NEAR(distance(right.point(b), curve->point(b)), 0, 1e-9);
+    }
+    EXPECT_NEAR(left.length() + right.length(), curve->length(), 1e-9 * curve->length());
+  }
+  EXPECT_THROW(c1.split(0.0), Error);
+}
+
 TEST(NurbsCurve, QuarterCircleLiesOnCircle) {
   for (double R : {1e-3, 1.0, 250.0, 1e5}) {
     // Centre offset in proportion to R: a centre far away would measure the rounding of its

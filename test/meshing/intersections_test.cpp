@@ -1,12 +1,15 @@
 #include "meshing/intersections.hpp"
 
+#include <fmt/format.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <tuple>
 
 #include "core/model_writer.hpp"
 #include "meshing/curve_sampling.hpp"
@@ -334,6 +337,168 @@ TEST(Intersections, TheWrittenModelReadsBackToTheSamePlc) {
     EXPECT_EQ(a.plc.triangles, b.plc.triangles);
     EXPECT_EQ(a.plc.region_volume, b.plc.region_volume);
   }
+}
+
+}  // namespace
+}  // namespace sbrm
+
+namespace sbrm {
+namespace {
+
+// ---- curved patches (meshing/intersections_curved.hpp) ----------------------------------------
+
+// data/examples/twisted_fault_auto.yaml: the crossing of the bilinear fault and the plane
+// z = 40 + 0.2 y is the parabola x = 48 + 8 s (1 - s), y = 100 s, z = 40 + 20 s.
+Vec3 parabola(double s) { return {48 + 8 * s * (1 - s), 100 * s, 40 + 20 * s}; }
+double twisted_x(double y, double z) { return 40 + 0.2 * z + 0.2 * y - 0.004 * y * z; }
+
+std::string twisted(double edge_length) {
+  std::string t = source("data/examples/twisted_fault_auto.yaml");
+  const std::string from = "target_edge_length: 12.5";
+  t.replace(t.find(from), from.size(), fmt::format("target_edge_length: {}", edge_length));
+  return t;
+}
+
+double point_segment(const Vec3& p, const Vec3& a, const Vec3& b) {
+  const Vec3 d = b - a;
+  const double t = std::clamp(dot(p - a, d) / dot(d, d), 0.0, 1.0);
+  return distance(p, a + t * d);
+}
+
+// Hausdorff distance between the derived curve's samples (the mesh edges along it) and the
+// analytic parabola.
+double hausdorff_to_parabola(const Model& m, const std::string& curve) {
+  const CurveSampling s = sample_curves(m);
+  const auto& pts = s.curves[m.find_curve(curve)].points;
+  double h = 0;
+  constexpr int kDense = 4000;
+  for (int k = 0; k <= kDense; ++k) {  // the parabola to the polyline
+    const Vec3 q = parabola(static_cast<double>(k) / kDense);
+    double d = 1e300;
+    for (size_t i = 1; i < pts.size(); ++i) d = std::min(d, point_segment(q, pts[i - 1], pts[i]));
+    h = std::max(h, d);
+  }
+  for (const Vec3& p : pts) {  // the polyline's vertices to the parabola (they should lie on it)
+    const double s0 = p.y / 100;
+    h = std::max(h, distance(p, parabola(s0)));
+  }
+  return h;
+}
+
+TEST(IntersectionsCurved, TwistedFaultAndPlaneCrossOnTheAnalyticParabola) {
+  const Model m = resolve_intersections(parse_model(twisted(12.5), "twisted.yaml"));
+  ASSERT_EQ(m.intersections.size(), 1u);
+  const DerivedIntersection& x = m.intersections[0];
+  EXPECT_FALSE(x.exact);
+  EXPECT_EQ(x.curve, "horizon|fault");
+  EXPECT_NEAR(distance(x.from, parabola(0)), 0, 1e-9);
+  EXPECT_NEAR(distance(x.to, parabola(1)), 0, 1e-9);
+  EXPECT_EQ(x.from.y, 0.0);  // on the box side y = 0, exactly
+  EXPECT_EQ(x.to.y, 100.0);
+  EXPECT_LT(x.max_distance_m, 1e-6);
+  // Every sample of the derived curve lies on both surfaces: the curve is the cubic B-spline
+  // through points found on both a quarter edge length apart, so between them it leaves the
+  // surfaces by its interpolation error (max_distance_m above).
+  const CurveSampling s = sample_curves(m);
+  const auto& pts = s.curves[m.find_curve("horizon|fault")].points;
+  ASSERT_GE(pts.size(), 9u);
+  for (const Vec3& p : pts) {
+    EXPECT_NEAR(p.z, 40 + 0.2 * p.y, 1e-8);
+    EXPECT_NEAR(p.x, twisted_x(p.y, p.z), 1e-8);
+  }
+  // Four patches on it: the fault's two parts follow the twisted surface, not a new Coons patch.
+  int on = 0;
+  for (const auto& p : m.patches) {
+    on += std::count(p.curves.begin(), p.curves.end(), m.find_curve("horizon|fault")) > 0;
+    if (p.origin == "fault") {
+      ASSERT_TRUE(p.within) << p.name;
+      const StructuredGrid g = patch_grid(m, s, static_cast<Index>(&p - m.patches.data()));
+      for (const Vec3& q : g.points) EXPECT_NEAR(q.x, twisted_x(q.y, q.z), 1e-8) << p.name;
+    }
+  }
+  EXPECT_EQ(on, 4);
+}
+
+TEST(IntersectionsCurved, DerivedCurveConvergesAtSecondOrderInTheEdgeLength) {
+  // The mesh edges along the curve are chords of the parabola: their distance to it is of order
+  // h^2 (h^2 |x''| / 8), so halving h divides it by 4.
+  std::vector<double> d;
+  for (double h : {12.5, 6.25, 3.125}) {
+    const Model m = resolve_intersections(parse_model(twisted(h), "twisted.yaml"));
+    d.push_back(hausdorff_to_parabola(m, "horizon|fault"));
+  }
+  for (size_t k = 1; k < d.size(); ++k) {
+    const double order = std::log2(d[k - 1] / d[k]);
+    EXPECT_GE(order, 1.8) << d[k - 1] << " -> " << d[k];
+  }
+  EXPECT_GT(d.back(), 0.0);
+}
+
+TEST(IntersectionsCurved, TwistedFaultPlcIsWatertightWithExactVolumesBelowThePlane) {
+  const Built b = build(resolve_intersections(parse_model(twisted(12.5), "twisted.yaml")));
+  for (const auto& p : b.check.problems) ADD_FAILURE() << to_string(p.kind) << ": " << p.message;
+  ASSERT_EQ(b.plc.region_volume.size(), 4u);
+  // The horizon is a plane: what lies below it is 100 * (40 + 60) / 2 * 100 m^3, whatever the fault.
+  EXPECT_NEAR(volume_of(b, "lower_west") + volume_of(b, "lower_east"), 500000.0, 1e-12 * 500000);
+  EXPECT_NEAR(b.plc.enclosed_volume, 1e6, 1e-12 * 1e6);
+  // West of the fault below the plane: the integral of x_f(y, z) over y in [0, 100], z in
+  // [0, 40 + 0.2 y]; the PLC's fault is a triangulated saddle, so this holds to its chord error.
+  double west = 0;
+  constexpr int n = 400;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const double y = 100.0 * (i + 0.5) / n, zt = 40 + 0.2 * y, z = zt * (j + 0.5) / n;
+      west += twisted_x(y, z) * (100.0 / n) * (zt / n);
+    }
+  EXPECT_NEAR(volume_of(b, "lower_west"), west, 1e-3 * west);
+  EXPECT_EQ(facets_on_first_edge(b, "horizon|fault"), (std::pair<int, size_t>{4, 4}));
+}
+
+TEST(IntersectionsCurved, TwistedFaultEndsAtTheHorizon) {
+  std::string t = twisted(12.5);
+  t.replace(t.find("{cross: [horizon, fault]}"), std::string("{cross: [horizon, fault]}").size(),
+            "{surface: fault, ends_at: horizon, keep: [50, 50, 10]}");
+  t = regions_replaced(t,
+                       "regions:\n  - {name: lower_west, seed: [10, 50, 10]}\n"
+                       "  - {name: lower_east, seed: [90, 50, 10]}\n  - {name: upper, seed: [50, 50, 90]}\n");
+  const Built b = build(resolve_intersections(parse_model(t, "twisted_ends.yaml")));
+  for (const auto& p : b.check.problems) ADD_FAILURE() << to_string(p.kind) << ": " << p.message;
+  ASSERT_EQ(b.plc.region_volume.size(), 3u);
+  EXPECT_NEAR(volume_of(b, "upper"), 500000.0, 1e-12 * 500000);
+  EXPECT_EQ(facets_on_first_edge(b, "horizon|fault"), (std::pair<int, size_t>{3, 3}));
+}
+
+TEST(IntersectionsCurved, TheTwoOrdersOfAPairGiveTheSamePlc) {
+  // The fault listed before the horizon: the same crossing, the same PLC points.
+  std::string t = twisted(12.5);
+  const std::string h = "  - {name: horizon, role: horizon, curves: [h_s, h_n, h_w, h_e]}\n";
+  const std::string f = "  - {name: fault, role: fault, curves: [f_s, f_n, b_mid, t_mid]}\n";
+  std::string swapped = t;
+  swapped.erase(swapped.find(h), h.size());
+  swapped.insert(swapped.find(f) + f.size(), h);
+  const Built a = build(resolve_intersections(parse_model(t, "a.yaml")));
+  const Built b = build(resolve_intersections(parse_model(swapped, "b.yaml")));
+  // The facets of the model's surfaces, point for point (the box sides' Steiner points depend on
+  // the order in which their curves come, as in CrossGivesFourRegionsAsTheHandMadeModel).
+  auto facets = [](const Plc& p) {
+    std::vector<std::array<std::array<double, 3>, 3>> v;
+    for (size_t t = 0; t < p.triangles.size(); ++t) {
+      if (p.surfaces[p.triangle_surface[t]].name.rfind("side_", 0) == 0) continue;
+      std::array<std::array<double, 3>, 3> c;
+      for (int k = 0; k < 3; ++k) {
+        const Vec3& q = p.points[p.triangles[t][k]];
+        c[k] = {q.x, q.y, q.z};
+      }
+      std::sort(c.begin(), c.end());
+      v.push_back(c);
+    }
+    std::sort(v.begin(), v.end());
+    return v;
+  };
+  EXPECT_EQ(facets(a.plc), facets(b.plc));
+  EXPECT_EQ(a.model.intersections[0].curve, "horizon|fault");
+  EXPECT_EQ(b.model.intersections[0].curve, "fault|horizon");
+  EXPECT_EQ(a.model.intersections[0].from, b.model.intersections[0].from);
 }
 
 }  // namespace
