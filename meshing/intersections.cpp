@@ -172,8 +172,21 @@ class Resolver {
       }
   }
 
+  // A crossing of curved patches that cannot be cut (it closes, branches, cuts a corner off or ends
+  // inside a patch) is refused here only when a rule names the pair; otherwise it is left to the
+  // exact PLC check, which reports it on the facets that are meshed, as without this stage.
   void curved_pair(Index a, Index b) {
-    for (auto& sc : detail::curved_crossings(in_, a, b, problems_)) {
+    std::vector<Diagnostic> found;
+    auto crossings = detail::curved_crossings(in_, a, b, found);
+    const bool ruled =
+        std::any_of(in_.intersection_rules.begin(), in_.intersection_rules.end(), [&](const auto& r) {
+          return (r.surface == name(a) && r.other == name(b)) || (r.surface == name(b) && r.other == name(a));
+        });
+    if (!found.empty()) {
+      if (ruled) problems_.insert(problems_.end(), found.begin(), found.end());
+      return;
+    }
+    for (auto& sc : crossings) {
       Crossing c;
       c.a = a;
       c.b = b;
@@ -183,13 +196,14 @@ class Resolver {
       bool ok = true;
       for (const auto& [edges, p] : {std::pair{c.edge_a, a}, std::pair{c.edge_b, b}})
         if (kOpposite[edges[0]] != edges[1]) {
+          ok = false;
+          if (!ruled) break;
           problem(
               in_.patches[b].where, fmt::format("patches '{}' and '{}'", name(a), name(b)),
               fmt::format("'{}' and '{}' cross along a curve from {} to {}, which cuts a corner off '{}' "
                           "(its ends lie on two adjacent edges); sbrm cuts patches so far only from one "
                           "edge to the opposite one: draw the intersection curve by hand",
                           name(a), name(b), fmt_point(c.end_point(0)), fmt_point(c.end_point(1)), name(p)));
-          ok = false;
           break;
         }
       if (ok) crossings_.push_back(std::move(c));
@@ -497,7 +511,7 @@ class Resolver {
     };
     const bool curved_patch = c.curved && !planar_quad(in_, patch);
     for (int h = 0; h < 2; ++h) {
-      if (ends_at != kNone && side(pd.patch.corner(corner_of_half[h])) != side(c.rule->keep)) continue;
+      if (ends_at != kNone && side(probe(c, patch, corner_of_half[h], side)) != side(c.rule->keep)) continue;
       PatchDef sub;
       sub.name = pd.name + (h == 0 ? ":1" : ":2");
       sub.curves = curves[h];
@@ -513,6 +527,25 @@ class Resolver {
       result.push_back(std::move(sub));
     }
     return result;
+  }
+
+  // A point of the half of `patch` that holds `corner`, to tell which side of the other patch the
+  // half lies on. Planar crossings: the corner itself (the plane's side is exact everywhere).
+  // Curved ones: a point just off the middle of the derived curve towards the corner, where the
+  // other surface's closest point and normal are those of the crossing, not of a far edge.
+  template <class Side>
+  Vec3 probe(const Crossing& c, Index patch, int corner, const Side& side) const {
+    const CoonsPatch& s = in_.patches[patch].patch;
+    if (!c.curved) return s.corner(corner);
+    const auto& track = patch == c.a ? c.curved->uv_a : c.curved->uv_b;
+    const std::array<double, 2> mid = track[track.size() / 2];
+    const std::array<double, 2> to = {corner & 1 ? 1.0 : 0.0, corner & 2 ? 1.0 : 0.0};
+    Vec3 p = s.corner(corner);
+    for (double f = 0.02; f < 1; f *= 2) {
+      p = s.point(mid[0] + f * (to[0] - mid[0]), mid[1] + f * (to[1] - mid[1]));
+      if (side(p) != 0) break;
+    }
+    return p;
   }
 
   // Where the part `sub` of curved model patch `patch` lies on its surface (core/model.hpp

@@ -21,6 +21,12 @@ using EPoint = K::Point_3;
 using ETriangle = K::Triangle_3;
 using Box = CGAL::Box_intersection_d::Box_with_info_d<double, 3, Index>;
 
+// The points of a derived curve are this fraction of the edge length apart: the cubic through them
+// then stays within about 1e-5 of the edge length of both surfaces on the paper's quadratic
+// patches (whose crossings bend at the knot lines), and a 500 m curve at 50 m costs 160 Newton
+// solves.
+constexpr double kFitSpacing = 1.0 / 16;
+
 std::string fmt_point(const Vec3& p) { return fmt::format("({:.6g}, {:.6g}, {:.6g})", p.x, p.y, p.z); }
 
 // A patch sampled on a uniform parameter grid, as triangles.
@@ -159,10 +165,14 @@ bool refine_point(const CoonsPatch& A, const CoonsPatch& B, const Vec3& p0, cons
 double along(int e, const std::array<double, 2>& uv) { return e < 2 ? uv[0] : uv[1]; }
 std::array<double, 2> on_edge(int e, double t) {
   switch (e) {
-    case kEdgeV0: return {t, 0};
-    case kEdgeV1: return {t, 1};
-    case kEdgeU0: return {0, t};
-    default: return {1, t};
+    case kEdgeV0:
+      return {t, 0};
+    case kEdgeV1:
+      return {t, 1};
+    case kEdgeU0:
+      return {0, t};
+    default:
+      return {1, t};
   }
 }
 
@@ -244,8 +254,9 @@ class Crosser {
     };
     std::vector<Box> ba = boxes(sa_), bb = boxes(sb_);
     std::vector<std::pair<Index, Index>> candidates;
-    CGAL::box_intersection_d(ba.begin(), ba.end(), bb.begin(), bb.end(),
-                             [&](const Box& x, const Box& y) { candidates.emplace_back(x.info(), y.info()); });
+    CGAL::box_intersection_d(ba.begin(), ba.end(), bb.begin(), bb.end(), [&](const Box& x, const Box& y) {
+      candidates.emplace_back(x.info(), y.info());
+    });
     std::sort(candidates.begin(), candidates.end());  // the same order whatever the box order
     std::map<std::pair<Index, Index>, size_t> seen;
     for (const auto& [ta, tb] : candidates) {
@@ -324,7 +335,8 @@ class Crosser {
   std::optional<SurfaceCrossing> crossing(std::vector<Index> chain) {
     const double tol = m_.mesh.tolerance;
     // One direction whatever the order in which the segments came: from the smaller end (x, y, z).
-    if (K::Less_xyz_3()(points_[chain.back()], points_[chain.front()])) std::reverse(chain.begin(), chain.end());
+    if (K::Less_xyz_3()(points_[chain.back()], points_[chain.front()]))
+      std::reverse(chain.begin(), chain.end());
     std::vector<Vec3> poly;
     std::vector<std::array<double, 2>> ua, ub;
     for (Index p : chain) {
@@ -342,10 +354,11 @@ class Crosser {
       const size_t i = k == 0 ? 0 : poly.size() - 1;
       const int ea = edge_at(ua[i]), eb = edge_at(ub[i]);
       if (ea == -2 || eb == -2) {
-        problem(fmt::format("'{}' and '{}' cross through a corner of '{}' near {}; draw the intersection "
-                            "curve by hand and split the patches along it (data/examples/crossing_pair.yaml)",
-                            m_.patches[a_].name, m_.patches[b_].name, m_.patches[ea == -2 ? a_ : b_].name,
-                            fmt_point(poly[i])));
+        problem(
+            fmt::format("'{}' and '{}' cross through a corner of '{}' near {}; draw the intersection "
+                        "curve by hand and split the patches along it (data/examples/crossing_pair.yaml)",
+                        m_.patches[a_].name, m_.patches[b_].name, m_.patches[ea == -2 ? a_ : b_].name,
+                        fmt_point(poly[i])));
         return std::nullopt;
       }
       if (ea < 0 || eb < 0) {
@@ -382,13 +395,13 @@ class Crosser {
     return c;
   }
 
-  // Points about a quarter edge length apart along the polyline, each put on both surfaces.
+  // Points kFitSpacing edge lengths apart along the polyline, each put on both surfaces.
   bool resample(const std::vector<Vec3>& poly, const std::vector<std::array<double, 2>>& ua,
                 const std::vector<std::array<double, 2>>& ub, SurfaceCrossing& c) {
     std::vector<double> at(poly.size(), 0);
     for (size_t i = 1; i < poly.size(); ++i) at[i] = at[i - 1] + distance(poly[i - 1], poly[i]);
     const double len = at.back();
-    const int n = std::max(4, static_cast<int>(std::ceil(len / (0.25 * m_.edge_length())))) + 1;
+    const int n = std::max(4, static_cast<int>(std::ceil(len / (kFitSpacing * m_.edge_length())))) + 1;
     const double tol = 1e-9 * std::max(1.0, len);
     c.points = {poly.front()};
     c.uv_a = {ua.front()};
@@ -400,8 +413,10 @@ class Crosser {
       const double w = at[seg + 1] > at[seg] ? (s - at[seg]) / (at[seg + 1] - at[seg]) : 0;
       const Vec3 p0 = (1 - w) * poly[seg] + w * poly[seg + 1];
       const Vec3 d = poly[seg + 1] - poly[seg];
-      std::array<double, 2> pa = {(1 - w) * ua[seg][0] + w * ua[seg + 1][0], (1 - w) * ua[seg][1] + w * ua[seg + 1][1]};
-      std::array<double, 2> pb = {(1 - w) * ub[seg][0] + w * ub[seg + 1][0], (1 - w) * ub[seg][1] + w * ub[seg + 1][1]};
+      std::array<double, 2> pa = {(1 - w) * ua[seg][0] + w * ua[seg + 1][0],
+                                  (1 - w) * ua[seg][1] + w * ua[seg + 1][1]};
+      std::array<double, 2> pb = {(1 - w) * ub[seg][0] + w * ub[seg + 1][0],
+                                  (1 - w) * ub[seg][1] + w * ub[seg + 1][1]};
       if (!refine_point(A_, B_, p0, d, pa, pb, tol)) {
         problem(fmt::format(
             "'{}' and '{}' meet near {} but no point there lies on both (Newton's method does not "
@@ -424,7 +439,8 @@ class Crosser {
 
 }  // namespace
 
-std::vector<SurfaceCrossing> curved_crossings(const Model& m, Index a, Index b, std::vector<Diagnostic>& problems) {
+std::vector<SurfaceCrossing> curved_crossings(const Model& m, Index a, Index b,
+                                              std::vector<Diagnostic>& problems) {
   // Computed with the patches in the order of their names, so that the order of the model's list
   // does not change a bit of the result.
   if (m.patches[b].name >= m.patches[a].name) return Crosser(m, a, b, problems).run();

@@ -23,20 +23,21 @@ namespace sbrm::detail {
 /// A crossing of two patches from one edge of both to another edge of both.
 struct SurfaceCrossing {
   Index a = kNone, b = kNone;
-  /// Points on both smooth surfaces, about a quarter of the edge length apart, from end to end.
+  /// Points on both smooth surfaces, a sixteenth of the edge length apart, from end to end.
   std::vector<Vec3> points;
-  std::vector<std::array<double, 2>> uv_a, uv_b;  ///< the points' parameters on a and on b
+  std::vector<std::array<double, 2>> uv_a, uv_b;      ///< the points' parameters on a and on b
   std::array<int, 2> edge_a{-1, -1}, edge_b{-1, -1};  ///< PatchEdge of a and of b at each end
   std::array<double, 2> param_a{}, param_b{};         ///< the parameters of those edges' curves there
-  double max_gap = 0;  ///< largest |A(uv_a) - B(uv_b)| over the points [m]
+  double max_gap = 0;                                 ///< largest |A(uv_a) - B(uv_b)| over the points [m]
 };
 
 /// The crossings of patches a and b, each from its end with the smaller (x, y, z) to the other,
-/// the same bit for bit whichever of the two comes first in the model. Appends a located message to `problems` for what cannot be
-/// cut yet or is no crossing a model can have: a closed loop, a branch, an end inside a patch,
-/// a crossing through a corner, overlapping (coplanar) surfaces, a point Newton's method cannot
-/// put on both surfaces (tangent surfaces).
-std::vector<SurfaceCrossing> curved_crossings(const Model& m, Index a, Index b, std::vector<Diagnostic>& problems);
+/// the same bit for bit whichever of the two comes first in the model. Appends a located message to
+/// `problems` for what cannot be cut yet or is no crossing a model can have: a closed loop, a branch, an end
+/// inside a patch, a crossing through a corner, overlapping (coplanar) surfaces, a point Newton's method
+/// cannot put on both surfaces (tangent surfaces).
+std::vector<SurfaceCrossing> curved_crossings(const Model& m, Index a, Index b,
+                                              std::vector<Diagnostic>& problems);
 
 /// The box of the patch's sampled surface (not of its curves' control points: a Coons patch may
 /// leave their hull), grown by `grow`.

@@ -397,7 +397,7 @@ TEST(IntersectionsCurved, TwistedFaultAndPlaneCrossOnTheAnalyticParabola) {
   EXPECT_EQ(x.to.y, 100.0);
   EXPECT_LT(x.max_distance_m, 1e-6);
   // Every sample of the derived curve lies on both surfaces: the curve is the cubic B-spline
-  // through points found on both a quarter edge length apart, so between them it leaves the
+  // through points found on both a sixteenth of the edge length apart, so between them it leaves the
   // surfaces by its interpolation error (max_distance_m above).
   const CurveSampling s = sample_curves(m);
   const auto& pts = s.curves[m.find_curve("horizon|fault")].points;
@@ -499,6 +499,46 @@ TEST(IntersectionsCurved, TheTwoOrdersOfAPairGiveTheSamePlc) {
   EXPECT_EQ(a.model.intersections[0].curve, "horizon|fault");
   EXPECT_EQ(b.model.intersections[0].curve, "fault|horizon");
   EXPECT_EQ(a.model.intersections[0].from, b.model.intersections[0].from);
+}
+
+}  // namespace
+}  // namespace sbrm
+
+namespace sbrm {
+namespace {
+
+// data/paper/model_auto.yaml: the paper's pinch-outs computed instead of drawn.
+std::set<std::pair<std::string, std::string>> neighbours(const Built& b) {
+  std::set<std::pair<std::string, std::string>> n;
+  for (const auto& r : b.plc.triangle_regions)
+    if (r[0] >= 0 && r[1] >= 0 && r[0] != r[1]) {
+      auto a = b.plc.region_names[r[0]], c = b.plc.region_names[r[1]];
+      if (c < a) std::swap(a, c);
+      n.insert({a, c});
+    }
+  return n;
+}
+
+TEST(IntersectionsCurved, PaperAutoHasThePapersRegionsAndNeighbours) {
+  const Built a =
+      build(resolve_intersections(read_model(std::string(SBRM_SOURCE_DIR) + "/data/paper/model_auto.yaml")));
+  for (const auto& p : a.check.problems) ADD_FAILURE() << to_string(p.kind) << ": " << p.message;
+  const Built h = build(read_model(std::string(SBRM_SOURCE_DIR) + "/data/paper/model.yaml"));
+  ASSERT_EQ(a.model.intersections.size(), 2u);
+  for (const DerivedIntersection& x : a.model.intersections) {
+    EXPECT_EQ(x.rule, IntersectionRuleKind::EndsAt);
+    // Within a ten-thousandth of the edge length of both smooth surfaces (1.3 and 2.4 mm at 50 m,
+    // from the cubic's interpolation error where the crossing bends at the patches' knot lines).
+    EXPECT_LT(x.max_distance_m, 1e-4 * a.model.edge_length()) << x.curve;
+    // From side y = 0 to side y = 500 (in the order of their (x, y, z)), on the model's curves.
+    EXPECT_EQ(std::min(x.from.y, x.to.y), 0.0) << x.curve;
+    EXPECT_EQ(std::max(x.from.y, x.to.y), 500.0) << x.curve;
+  }
+  EXPECT_EQ(a.model.intersections[0].curve, "s3|s6");
+  EXPECT_EQ(a.model.intersections[1].curve, "s4|s7");
+  EXPECT_EQ(a.plc.region_names, h.plc.region_names);
+  EXPECT_EQ(neighbours(a), neighbours(h));
+  EXPECT_NEAR(a.plc.enclosed_volume, h.plc.enclosed_volume, 1e-9 * h.plc.enclosed_volume);
 }
 
 }  // namespace
