@@ -150,6 +150,13 @@ elif case == "write_model":
     # The model file itself is never the target.
     r = run("build", auto, "-o", os.path.join(work, "b2"), "--write-model", auto)
     assert r.returncode == 1 and "is the model file itself" in r.stderr, r.stderr
+    # A part of a curved patch lies on its parent's surface, which a model file cannot say yet:
+    # refused, located, and nothing written (never a file that meshes another surface).
+    twisted = os.path.join(src, "data/examples/twisted_fault_auto.yaml")
+    target = os.path.join(work, "twisted_written.yaml")
+    r = run("build", twisted, "-o", os.path.join(work, "b3"), "--write-model", target)
+    assert r.returncode == 1 and "patch 'fault:1'" in r.stderr and "twisted_fault_auto.yaml:" in r.stderr, r.stderr
+    assert not os.path.exists(target) and not os.path.exists(target + ".sbrm-tmp")
 elif case == "check_report":
     # A failing PLC check still writes a complete report with the problems.
     out = os.path.join(work, "bad")
