@@ -482,11 +482,11 @@ TEST(IntersectionsCurved, TheTwoOrdersOfAPairGiveTheSamePlc) {
   // the order in which their curves come, as in CrossGivesFourRegionsAsTheHandMadeModel).
   auto facets = [](const Plc& p) {
     std::vector<std::array<std::array<double, 3>, 3>> v;
-    for (size_t t = 0; t < p.triangles.size(); ++t) {
-      if (p.surfaces[p.triangle_surface[t]].name.rfind("side_", 0) == 0) continue;
+    for (size_t tri = 0; tri < p.triangles.size(); ++tri) {
+      if (p.surfaces[p.triangle_surface[tri]].name.rfind("side_", 0) == 0) continue;
       std::array<std::array<double, 3>, 3> c;
       for (int k = 0; k < 3; ++k) {
-        const Vec3& q = p.points[p.triangles[t][k]];
+        const Vec3& q = p.points[p.triangles[tri][k]];
         c[k] = {q.x, q.y, q.z};
       }
       std::sort(c.begin(), c.end());
