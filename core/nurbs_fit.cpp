@@ -78,12 +78,20 @@ void basis_triplets(const NurbsCurve& shape, double u, int r, int shift, int nco
 }  // namespace
 
 NurbsCurve interpolate_curve(const std::vector<Vec3>& q, int p, Parametrisation kind) {
+  SBRM_REQUIRE(q.size() >= 2, "interpolation needs at least 2 points, got " << q.size());
+  return interpolate_curve(q, p, fit_parameters(q, kind));
+}
+
+NurbsCurve interpolate_curve(const std::vector<Vec3>& q, int p, const std::vector<double>& t) {
   const int m = static_cast<int>(q.size());
   SBRM_REQUIRE(p >= 1 && p <= NurbsCurve::kMaxDegree,
                "fit degree " << p << " not in 1.." << NurbsCurve::kMaxDegree);
   SBRM_REQUIRE(m >= p + 1,
                "interpolation of degree " << p << " needs at least " << p + 1 << " points, got " << m);
-  const std::vector<double> t = fit_parameters(q, kind);
+  SBRM_REQUIRE(t.size() == q.size() && t.front() == 0 && t.back() == 1,
+               "interpolation parameters: one per point, from 0 to 1");
+  for (size_t i = 1; i < t.size(); ++i)
+    SBRM_REQUIRE(t[i] > t[i - 1], "interpolation parameters must increase, at " << i);
   std::vector<double> U = averaged_knots(t, p);
   // A curve with the right knots (control points are placeholders) gives the basis functions.
   const NurbsCurve shape(p, std::vector<Vec3>(m), {}, U);

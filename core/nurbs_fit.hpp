@@ -29,6 +29,10 @@ std::vector<double> fit_parameters(const std::vector<Vec3>& points, Parametrisat
 NurbsCurve interpolate_curve(const std::vector<Vec3>& points, int degree,
                              Parametrisation kind = Parametrisation::Centripetal);
 
+/// The same through the points at the given parameters (increasing, from 0 to 1), for a
+/// parametrisation the caller knows better (a crossing's parameter on a patch it lies on).
+NurbsCurve interpolate_curve(const std::vector<Vec3>& points, int degree, const std::vector<double>& params);
+
 /// The degree-p B-spline with num_control_points control points closest to the points in the
 /// least-squares sense; it passes exactly through the first and the last point.
 NurbsCurve approximate_curve(const std::vector<Vec3>& points, int degree, int num_control_points,

@@ -401,18 +401,17 @@ class Resolver {
     return out;
   }
 
-  // The derived curve of a curved crossing: the cubic B-spline through its points (centripetal
-  // parameters, as intersections_curved.hpp's tracks assume).
+  // The derived curve of a curved crossing: the cubic B-spline through its points at their
+  // parameters t (intersections_curved.hpp).
   static NurbsCurve derived_curve(const detail::SurfaceCrossing& sc) {
-    return interpolate_curve(sc.points, std::min<int>(3, static_cast<int>(sc.points.size()) - 1),
-                             Parametrisation::Centripetal);
+    return interpolate_curve(sc.points, std::min<int>(3, static_cast<int>(sc.points.size()) - 1), sc.t);
   }
 
   // The largest distance of the derived curve to the two smooth surfaces: at the middle of every
   // parameter interval between its points (where an interpolating curve is furthest from them).
   double distance_to_surfaces(const Crossing& c, const NurbsCurve& curve) const {
     const detail::SurfaceCrossing& sc = *c.curved;
-    const std::vector<double> t = fit_parameters(sc.points, Parametrisation::Centripetal);
+    const std::vector<double>& t = sc.t;
     double worst = sc.max_gap;
     for (size_t i = 1; i < t.size(); ++i) {
       const Vec3 p = curve.point(0.5 * (t[i - 1] + t[i]));
@@ -560,7 +559,7 @@ class Resolver {
       const NurbsCurve& curve = out.curves[sub.curves[k]].curve;
       const int pe = parent_edge[k];
       if (pe < 0) {  // the derived curve: its points' parameters on this patch, then projected
-        w->curve_u[k] = fit_parameters(c.curved->points, Parametrisation::Centripetal);
+        w->curve_u[k] = c.curved->t;
         w->uv[k] = patch == c.a ? c.curved->uv_a : c.curved->uv_b;
         w->project[k] = true;
         continue;

@@ -13,6 +13,8 @@
 #include <map>
 #include <optional>
 
+#include "core/nurbs_fit.hpp"
+
 namespace sbrm::detail {
 namespace {
 
@@ -113,6 +115,18 @@ int edge_at(const std::array<double, 2>& uv) {
   if (u0) return kEdgeU0;
   if (u1) return kEdgeU1;
   return -1;
+}
+
+// p with each coordinate in which all the curve's control points agree set to that value: a curve
+// on a box side lies on its plane, but its points, sums of basis functions times the control
+// points, miss x = 1000 by an ulp (sum N_i = 1 up to rounding); a crossing's end on that curve is
+// put on the plane exactly.
+Vec3 on_planes_of(const NurbsCurve& c, Vec3 p) {
+  const auto& cp = c.control_points();
+  for (int k = 0; k < 3; ++k)
+    if (std::all_of(cp.begin(), cp.end(), [&](const Vec3& q) { return q[k] == cp.front()[k]; }))
+      p[k] = cp.front()[k];
+  return p;
 }
 
 // Solves the n x n system a x = b (n <= 4) by Gaussian elimination with partial pivoting; false
@@ -389,7 +403,7 @@ class Crosser {
       c.param_b[k] = B_.curve_param(eb, t);
       ua[i] = on_edge(ea, s);
       ub[i] = on_edge(eb, t);
-      poly[i] = A_.edge_point(ea, s);
+      poly[i] = on_planes_of(A_.curve(ea), on_planes_of(B_.curve(eb), A_.edge_point(ea, s)));
     }
     if (!resample(poly, ua, ub, c)) return std::nullopt;
     return c;
@@ -433,7 +447,21 @@ class Crosser {
     c.points.push_back(poly.back());
     c.uv_a.push_back(ua.back());
     c.uv_b.push_back(ub.back());
+    curve_parameters(c);
     return true;
+  }
+
+  // SurfaceCrossing::t, from A (the patch with the smaller name: curved_crossings orders them).
+  static void curve_parameters(SurfaceCrossing& c) {
+    const int k = c.edge_a[0] <= kEdgeV1 ? 1 : 0;  // cut from a v-edge to the other: along v
+    const double w0 = c.uv_a.front()[k], w1 = c.uv_a.back()[k];
+    c.t.resize(c.points.size());
+    bool increasing = w1 != w0;
+    for (size_t i = 0; i < c.points.size() && increasing; ++i) {
+      c.t[i] = i == 0 ? 0.0 : (i + 1 == c.points.size() ? 1.0 : (c.uv_a[i][k] - w0) / (w1 - w0));
+      increasing = i == 0 || c.t[i] > c.t[i - 1];
+    }
+    if (!increasing) c.t = fit_parameters(c.points, Parametrisation::Centripetal);
   }
 };
 

@@ -25,7 +25,13 @@ struct SurfaceCrossing {
   Index a = kNone, b = kNone;
   /// Points on both smooth surfaces, a sixteenth of the edge length apart, from end to end.
   std::vector<Vec3> points;
-  std::vector<std::array<double, 2>> uv_a, uv_b;      ///< the points' parameters on a and on b
+  std::vector<std::array<double, 2>> uv_a, uv_b;  ///< the points' parameters on a and on b
+  /// The derived curve's parameter at each point, in [0, 1]: the coordinate across which the
+  /// patch with the smaller name is cut (its v for a cut from its v=0 edge to its v=1 edge), so a
+  /// curve sampled uniformly in its parameter is sampled as that patch's opposite edge is, and the
+  /// cells between them are not sheared; the centripetal parameters where that coordinate does not
+  /// increase along the curve.
+  std::vector<double> t;
   std::array<int, 2> edge_a{-1, -1}, edge_b{-1, -1};  ///< PatchEdge of a and of b at each end
   std::array<double, 2> param_a{}, param_b{};         ///< the parameters of those edges' curves there
   double max_gap = 0;                                 ///< largest |A(uv_a) - B(uv_b)| over the points [m]

@@ -1,13 +1,13 @@
-# The paper's model (data/paper/model.yaml) with its pinch-outs computed instead of drawn: the lower
+# The paper's model (data/paper/model.yaml) with its pinch-outs computed instead of drawn. The lower
 # branch s6 and the middle branch s7 no longer end on the hand-made curves c12 (x = 300) and c15
-# (x = 700). s6 is extended west to x = 250 (new west edge c25), where it lies above the west
-# horizon s3, and s7 to x = 600 (c26), where it lies above the upper branch s4; both pass 10-20 m
-# below c12 and c15. The rules below make each end where it crosses the upper horizon, keeping its
-# part below, so sbrm computes the two crossings (s3|s6 near x = 270-300, s4|s7 near x = 630-660)
-# on the smooth surfaces and cuts s3, s4, s6 and s7 along them (meshing/intersections.hpp). The
-# upper horizon s3-s4-s5 keeps its given joins c12 and c15. The regions are the paper's four, with
-# the same neighbours; R2 and R3 now reach west to the computed curves instead of to c12 and c15.
-# The other curves, patches, regions and wells are the paper's.
+# (x = 700): their west edges are c12 and c15 raised by 4 m (c25, c26), and the first control
+# point of each of their curves on the box sides (c19, c20, c22, c23) by the same 4 m. Each then
+# lies above the upper horizon next to its west edge and crosses it a few metres to a few tens of
+# metres east (s6 crosses s4, s7 crosses s5); the rules below make each branch end there and keep
+# its part below. sbrm computes both crossings on the smooth surfaces and cuts s4, s5, s6 and s7
+# along them (meshing/intersections.hpp); the upper horizon s3-s4-s5 keeps its given joins c12
+# and c15. The regions are the paper's four with the same neighbours; the other curves, patches,
+# regions and wells are the paper's.
 name: paper_auto
 description: The paper's model with the lower and middle branches ending where they cross the upper horizon (computed, not drawn)
 
@@ -97,38 +97,38 @@ curves:
     degree: 2
     knots: [0, 0, 0, 1/3, 1/2, 2/3, 1, 1, 1]
     control_points: [[1000, 0, 300], [1000, 100, 350], [1000, 200, 250], [1000, 300, 350], [1000, 400, 250], [1000, 500, 300]]
-  - name: c19      # extended west past c15 (x = 700) to x = 600, where it lies above s4
+  - name: c19
     degree: 2
-    knots: [0, 0, 0, 1/3, 2/3, 1, 1, 1]
-    control_points: [[600, 0, 270], [700, 0, 282], [800, 0, 278], [900, 0, 210], [1000, 0, 200]]
+    knots: [0, 0, 0, 1/2, 1, 1, 1]
+    control_points: [[700, 0, 304], [800, 0, 280], [900, 0, 210], [1000, 0, 200]]
   - name: c20
     degree: 2
-    knots: [0, 0, 0, 1/3, 2/3, 1, 1, 1]
-    control_points: [[600, 500, 322], [700, 500, 285], [800, 500, 230], [900, 500, 220], [1000, 500, 200]]
+    knots: [0, 0, 0, 1/2, 1, 1, 1]
+    control_points: [[700, 500, 304], [800, 500, 230], [900, 500, 220], [1000, 500, 200]]
   - name: c21
     degree: 2
     knots: [0, 0, 0, 1/2, 1, 1, 1]
     control_points: [[1000, 0, 200], [1000, 200, 220], [1000, 350, 180], [1000, 500, 200]]
-  - name: c22      # extended west past c12 (x = 300) to x = 250, where it lies above s3
+  - name: c22
     degree: 2
-    knots: [0, 0, 0, 1/3, 2/3, 1, 1, 1]
-    control_points: [[250, 0, 330], [300, 0, 282], [500, 0, 150], [800, 0, 125], [1000, 0, 100]]
+    knots: [0, 0, 0, 1/2, 1, 1, 1]
+    control_points: [[300, 0, 304], [500, 0, 150], [800, 0, 125], [1000, 0, 100]]
   - name: c23
     degree: 2
-    knots: [0, 0, 0, 1/3, 2/3, 1, 1, 1]
-    control_points: [[250, 500, 334], [300, 500, 280], [500, 500, 290], [800, 500, 230], [1000, 500, 100]]
+    knots: [0, 0, 0, 1/2, 1, 1, 1]
+    control_points: [[300, 500, 304], [500, 500, 290], [800, 500, 230], [1000, 500, 100]]
   - name: c24
     degree: 2
     knots: [0, 0, 0, 1/2, 1, 1, 1]
     control_points: [[1000, 0, 100], [1000, 200, 90], [1000, 400, 120], [1000, 500, 100]]
-  - name: c25      # the lower branch's new west edge (x = 250), in place of c12
-    degree: 2
-    knots: [0, 0, 0, 1/4, 1/2, 3/4, 1, 1, 1]
-    control_points: [[250, 0, 330], [250, 100, 345], [250, 200, 368], [250, 300, 350], [250, 400, 329], [250, 500, 334]]
-  - name: c26      # the middle branch's new west edge (x = 600), in place of c15
+  - name: c25      # the lower branch's west edge: c12 raised by 4 m, so s6 no longer ends on c12
     degree: 2
     knots: [0, 0, 0, 1/2, 1, 1, 1]
-    control_points: [[600, 0, 270], [600, 250, 318], [600, 350, 318], [600, 500, 322]]
+    control_points: [[300, 0, 304], [300, 200, 354], [300, 400, 304], [300, 500, 304]]
+  - name: c26      # the middle branch's west edge: c15 raised by 4 m, so s7 no longer ends on c15
+    degree: 2
+    knots: [0, 0, 0, 1/2, 1, 1, 1]
+    control_points: [[700, 0, 304], [700, 250, 324], [700, 350, 324], [700, 500, 304]]
 
 # coons(v=0, v=1, u=0, u=1), the NURBS Toolbox order; grid = points along u and along v,
 # as sampled by the paper's script.
@@ -162,15 +162,17 @@ patches:
     description: lower branch (x 300..1000)
     role: horizon
     curves: [c22, c23, c25, c24]
+    grid: [20, 20]
   - name: s7
     description: middle branch (x 700..1000)
     role: horizon
     curves: [c19, c20, c26, c21]
+    grid: [10, 20]
 
 # Region seeds of the script. Properties: kh differs between regions, kv/kh = 0.1, porosity 0.2.
-intersections:   # the lower and middle branches end where they meet the upper horizon
-  - {surface: s6, ends_at: s3, keep: [100, 100, 100]}   # s6 keeps its part below s3
-  - {surface: s7, ends_at: s4, keep: [500, 100, 100]}   # s7 keeps its part below s4
+intersections:   # the lower and middle branches end where they cross the upper horizon
+  - {surface: s6, ends_at: s4, keep: [500, 100, 100]}   # s6 keeps its part below s4
+  - {surface: s7, ends_at: s5, keep: [950, 100, 150]}   # s7 keeps its part below s5
 
 regions:
   - name: R0

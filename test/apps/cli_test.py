@@ -157,6 +157,36 @@ elif case == "write_model":
     r = run("build", twisted, "-o", os.path.join(work, "b3"), "--write-model", target)
     assert r.returncode == 1 and "patch 'fault:1'" in r.stderr and "twisted_fault_auto.yaml:" in r.stderr, r.stderr
     assert not os.path.exists(target) and not os.path.exists(target + ".sbrm-tmp")
+elif case == "paper_auto":
+    # Issue 24: data/paper/model_auto.yaml, the paper's pinch-outs computed instead of drawn, meshed
+    # as the hand-made model is: the same regions, volumes within 2%, and mesh quality within 10%
+    # (tets above aspect ratio 6, wrong-sign edges: at most 10% more; the smallest dihedral angle at
+    # least 90% of the hand-made mesh's).
+    reports = {}
+    for name in ("model", "model_auto"):
+        o = os.path.join(work, name)
+        r = run("mesh", os.path.join(src, "data/paper", name + ".yaml"), "-o", o)
+        assert r.returncode == 0, (name, r.stderr)
+        reports[name] = json.load(open(os.path.join(o, "report.json")))
+    hand, auto = reports["model"], reports["model_auto"]
+    assert not hand.get("intersections") and len(auto["intersections"]) == 2, auto.get("intersections")
+    assert [x["curve"] for x in auto["intersections"]] == ["s4|s6", "s5|s7"], auto["intersections"]
+    for x in auto["intersections"]:
+        assert x["rule"] == "ends_at" and sorted([x["from"]["point"][1], x["to"]["point"][1]]) == [0, 500], x
+    vh = {g["name"]: g["volume"] for g in hand["mesh"]["regions"]}
+    va = {g["name"]: g["volume"] for g in auto["mesh"]["regions"]}
+    assert vh.keys() == va.keys(), (vh, va)
+    for k in vh:
+        assert abs(va[k] - vh[k]) <= 0.02 * vh[k], (k, va[k], vh[k])
+    qh, qa = hand["quality"], auto["quality"]
+    assert qa["aspect_ratio"]["fraction_above_6"] <= 1.1 * qh["aspect_ratio"]["fraction_above_6"], (qa, qh)
+    assert qa["dihedral_deg"]["min"] >= 0.9 * qh["dihedral_deg"]["min"], (qa, qh)
+    wh, wa = hand["mesh_dual"]["wrong_sign_fraction"], auto["mesh_dual"]["wrong_sign_fraction"]
+    assert wa <= 1.1 * wh, (wa, wh)
+    print("paper_auto: volumes", {k: round(va[k] / vh[k] - 1, 5) for k in vh},
+          "above 6", qa["aspect_ratio"]["fraction_above_6"], "vs", qh["aspect_ratio"]["fraction_above_6"],
+          "min dihedral", qa["dihedral_deg"]["min"], "vs", qh["dihedral_deg"]["min"], "wrong-sign", wa, "vs", wh,
+          "intersections_s", auto["timings"]["intersections_s"], "tetgen_s", auto["timings"]["tetgen_s"])
 elif case == "check_report":
     # A failing PLC check still writes a complete report with the problems.
     out = os.path.join(work, "bad")

@@ -519,7 +519,7 @@ std::set<std::pair<std::string, std::string>> neighbours(const Built& b) {
   return n;
 }
 
-TEST(IntersectionsCurved, PaperAutoHasThePapersRegionsAndNeighbours) {
+TEST(IntersectionsCurved, PaperAutoHasThePapersRegionsNeighboursAndVolumes) {
   const Built a =
       build(resolve_intersections(read_model(std::string(SBRM_SOURCE_DIR) + "/data/paper/model_auto.yaml")));
   for (const auto& p : a.check.problems) ADD_FAILURE() << to_string(p.kind) << ": " << p.message;
@@ -534,10 +534,16 @@ TEST(IntersectionsCurved, PaperAutoHasThePapersRegionsAndNeighbours) {
     EXPECT_EQ(std::min(x.from.y, x.to.y), 0.0) << x.curve;
     EXPECT_EQ(std::max(x.from.y, x.to.y), 500.0) << x.curve;
   }
-  EXPECT_EQ(a.model.intersections[0].curve, "s3|s6");
-  EXPECT_EQ(a.model.intersections[1].curve, "s4|s7");
+  EXPECT_EQ(a.model.intersections[0].curve, "s4|s6");
+  EXPECT_EQ(a.model.intersections[1].curve, "s5|s7");
   EXPECT_EQ(a.plc.region_names, h.plc.region_names);
   EXPECT_EQ(neighbours(a), neighbours(h));
+  for (size_t r = 0; r < h.plc.region_volume.size(); ++r)
+    EXPECT_NEAR(a.plc.region_volume[r], h.plc.region_volume[r], 0.02 * h.plc.region_volume[r])
+        << h.plc.region_names[r];
+  // The upper horizon and everything above it are the paper's: R1 to rounding of the facets that
+  // the cut adds to s4 and s5 (1e-4 relative).
+  EXPECT_NEAR(a.plc.region_volume[1], h.plc.region_volume[1], 1e-4 * h.plc.region_volume[1]);
   EXPECT_NEAR(a.plc.enclosed_volume, h.plc.enclosed_volume, 1e-9 * h.plc.enclosed_volume);
 }
 
