@@ -49,6 +49,15 @@ struct PatchWithin {
   std::array<bool, 4> project{};
   /// The model patch's (u, v) at curve parameter cu of edge e.
   std::array<double, 2> uv_at(int e, double cu) const;
+
+  /// The map of a patch whose four edge curves lie on `surface` (a model file's `on_surface`,
+  /// as sbrm build --write-model writes it), found by projection: an edge on one of the surface's
+  /// edges is located there, any other edge is sampled and projected onto the surface. Throws
+  /// InvalidInput (unlocated: the reader adds where) when an edge lies further than `tolerance`
+  /// from the surface.
+  static std::shared_ptr<const PatchWithin> by_projection(const CoonsPatch& surface,
+                                                          const std::array<const NurbsCurve*, 4>& edges,
+                                                          double tolerance);
 };
 
 struct PatchDef {

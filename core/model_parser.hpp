@@ -73,6 +73,7 @@ class ModelReader : public YamlReader {
   void read_patches(const YAML::Node& n, Model& m);
   void read_patch(const YAML::Node& e, const std::string& name, const std::string& obj, Model& m);
   bool read_patch_grid(const YAML::Node& g, const std::string& obj, PatchDef& pd);
+  bool read_on_surface(const YAML::Node& n, const std::string& obj, const Model& m, PatchDef& pd);
   bool read_patch_curves(const YAML::Node& cn, const std::string& obj, PatchDef& pd,
                          std::array<std::string, 4>& names);
 

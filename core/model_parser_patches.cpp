@@ -14,7 +14,7 @@ void ModelReader::read_patches(const YAML::Node& n, Model& m) {
 }
 
 void ModelReader::read_patch(const YAML::Node& e, const std::string& name, const std::string& obj, Model& m) {
-  if (!check_map(e, obj, "a patch", {"name", "description", "curves", "role", "grid"})) return;
+  if (!check_map(e, obj, "a patch", {"name", "description", "curves", "role", "grid", "on_surface"})) return;
   PatchDef pd;
   pd.name = name;
   pd.where = loc(e);
@@ -45,7 +45,46 @@ void ModelReader::read_patch(const YAML::Node& e, const std::string& name, const
     error(cn, obj, ex.what());
     return;
   }
+  if (e["on_surface"].IsDefined() && !read_on_surface(e["on_surface"], obj, m, pd)) return;
   m.patches.push_back(std::move(pd));
+}
+
+// on_surface: the four curves (v=0, v=1, u=0, u=1) of the surface the patch lies on, as sbrm build
+// --write-model writes a part of a curved patch cut along an intersection (core/model.hpp
+// PatchWithin): the patch's grid is then that surface's, not a Coons patch of its own curves.
+bool ModelReader::read_on_surface(const YAML::Node& n, const std::string& obj, const Model& m, PatchDef& pd) {
+  if (!n.IsSequence() || n.size() != 4) {
+    error(
+        n, obj,
+        fmt::format("on_surface: expected the four curves [v=0, v=1, u=0, u=1] of the surface the patch lies "
+                    "on, each {{degree, control_points, knots, weights}}, found {}",
+                    yaml_kind(n)));
+    return false;
+  }
+  std::array<NurbsCurve, 4> curves;
+  for (int k = 0; k < 4; ++k) {
+    const std::string what = fmt::format("{}, on_surface curve {}", obj, k + 1);
+    if (!n[k].IsMap()) {
+      error(n[k], what,
+            fmt::format("expected a curve {{degree, control_points, ...}}, found {}", yaml_kind(n[k])));
+      return false;
+    }
+    if (!check_map(n[k], what, "a curve", {"degree", "control_points", "weights", "knots"})) return false;
+    std::string source;
+    auto c = read_curve_body(n[k], what, source);
+    if (!c) return false;
+    curves[k] = *c;
+  }
+  try {
+    const CoonsPatch surface(curves, m.mesh.tolerance);
+    std::array<const NurbsCurve*, 4> edges;
+    for (int k = 0; k < 4; ++k) edges[k] = &m.curves[pd.curves[k]].curve;
+    pd.within = PatchWithin::by_projection(surface, edges, m.mesh.tolerance);
+  } catch (const InvalidInput& ex) {
+    error(n, obj, fmt::format("on_surface: {}", ex.what()));
+    return false;
+  }
+  return true;
 }
 
 bool ModelReader::read_patch_grid(const YAML::Node& g, const std::string& obj, PatchDef& pd) {

@@ -26,22 +26,33 @@ std::map<std::string, YAML::Node> by_name(const YAML::Node& list) {
   return out;
 }
 
+// degree, control_points, and the knots and weights where they are not the defaults.
+void write_curve_body(const NurbsCurve& c, YAML::Node& n) {
+  n["degree"] = c.degree();
+  YAML::Node cps(YAML::NodeType::Sequence);
+  for (const Vec3& p : c.control_points()) cps.push_back(point(p));
+  n["control_points"] = cps;
+  if (c.is_rational()) {
+    YAML::Node w(YAML::NodeType::Sequence);
+    for (double x : c.weights()) w.push_back(number(x));
+    w.SetStyle(YAML::EmitterStyle::Flow);
+    n["weights"] = w;
+  }
+  if (c.knots() != NurbsCurve::clamped_uniform_knots(c.degree(), c.num_control_points())) {
+    YAML::Node k(YAML::NodeType::Sequence);
+    for (double u : c.knots()) k.push_back(number(u));
+    k.SetStyle(YAML::EmitterStyle::Flow);
+    n["knots"] = k;
+  }
+}
+
 YAML::Node curve_node(const CurveDef& c) {
   YAML::Node n(YAML::NodeType::Map);
   n["name"] = c.name;
   n["description"] = c.source == "derived:intersection"
                          ? "derived by sbrm: where two patches cross (intersections)"
                          : "derived by sbrm: a part of a model curve, cut where an intersection curve ends";
-  n["degree"] = c.curve.degree();
-  YAML::Node cps(YAML::NodeType::Sequence);
-  for (const Vec3& p : c.curve.control_points()) cps.push_back(point(p));
-  n["control_points"] = cps;
-  if (c.curve.degree() + 1 != c.curve.num_control_points()) {  // not a single span: the knots too
-    YAML::Node k(YAML::NodeType::Sequence);
-    for (double u : c.curve.knots()) k.push_back(number(u));
-    k.SetStyle(YAML::EmitterStyle::Flow);
-    n["knots"] = k;
-  }
+  write_curve_body(c.curve, n);
   return n;
 }
 
@@ -54,6 +65,15 @@ YAML::Node patch_node(const Model& m, const PatchDef& p) {
   cs.SetStyle(YAML::EmitterStyle::Flow);
   n["curves"] = cs;
   n["description"] = "cut by sbrm from patch '" + p.origin + "' along an intersection curve";
+  if (p.within) {  // a part of a curved patch: the surface it lies on, as that patch's four curves
+    YAML::Node s(YAML::NodeType::Sequence);
+    for (int e = 0; e < 4; ++e) {
+      YAML::Node c(YAML::NodeType::Map);
+      write_curve_body(p.within->surface.curve(e), c);
+      s.push_back(c);
+    }
+    n["on_surface"] = s;
+  }
   return n;
 }
 

@@ -359,7 +359,7 @@ class Resolver {
       const Vec3 p0 = c.end_point(0), p1 = c.end_point(1);
       CurveDef d;
       d.name = name(c.a) + "|" + name(c.b);
-      d.curve = c.curved ? derived_curve(*c.curved) : NurbsCurve(1, {p0, p1});
+      d.curve = c.curved ? c.curved->curve : NurbsCurve(1, {p0, p1});
       d.source = "derived:intersection";
       d.where = c.rule->where;
       const Index dc = static_cast<Index>(out.curves.size());
@@ -385,7 +385,7 @@ class Resolver {
       r.to_on = {curve_of(c.a, c.edge_a[1]), curve_of(c.b, c.edge_b[1])};
       r.length_m = c.length();
       // Planar patches: the straight curve lies on both.
-      r.max_distance_m = c.curved ? distance_to_surfaces(c, out.curves[dc].curve) : 0;
+      r.max_distance_m = c.curved ? std::max(c.curved->max_gap, c.curved->fit_error) : 0;
       r.exact = !c.curved && exactly(c.end[0]) && exactly(c.end[1]);
       r.where = c.rule->where;
       out.intersections.push_back(r);
@@ -399,30 +399,6 @@ class Resolver {
     for (const auto& [c, s] : splits) split_curve[c] = 1;
     drop_curves(out, split_curve);
     return out;
-  }
-
-  // The derived curve of a curved crossing: the cubic B-spline through its points at their
-  // parameters t (intersections_curved.hpp).
-  static NurbsCurve derived_curve(const detail::SurfaceCrossing& sc) {
-    return interpolate_curve(sc.points, std::min<int>(3, static_cast<int>(sc.points.size()) - 1), sc.t);
-  }
-
-  // The largest distance of the derived curve to the two smooth surfaces: at the middle of every
-  // parameter interval between its points (where an interpolating curve is furthest from them).
-  double distance_to_surfaces(const Crossing& c, const NurbsCurve& curve) const {
-    const detail::SurfaceCrossing& sc = *c.curved;
-    const std::vector<double>& t = sc.t;
-    double worst = sc.max_gap;
-    for (size_t i = 1; i < t.size(); ++i) {
-      const Vec3 p = curve.point(0.5 * (t[i - 1] + t[i]));
-      const auto mid = [](const std::array<double, 2>& x, const std::array<double, 2>& y) {
-        return std::array<double, 2>{0.5 * (x[0] + y[0]), 0.5 * (x[1] + y[1])};
-      };
-      const auto ga = mid(sc.uv_a[i - 1], sc.uv_a[i]), gb = mid(sc.uv_b[i - 1], sc.uv_b[i]);
-      worst = std::max({worst, in_.patches[c.a].patch.closest_point(p, ga[0], ga[1]).distance,
-                        in_.patches[c.b].patch.closest_point(p, gb[0], gb[1]).distance});
-    }
-    return worst;
   }
 
   // Cuts model curve c at `at` (curve parameter `param` on a curved curve; a straight one is cut at

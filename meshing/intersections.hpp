@@ -20,7 +20,8 @@
 /// in one plane, exactly) are crossed exactly, as above. Any other pair whose sampled boxes
 /// overlap is crossed on its smooth surfaces (intersections_curved.hpp: an exact intersection of
 /// the two sampled triangle soups for the topology, Newton's method for the points); the derived
-/// curve is the cubic B-spline through points on both surfaces a sixteenth of the edge length apart, and
+/// curve is the cubic B-spline through points on both surfaces a sixteenth of the edge length apart
+/// (closer where it needs them to stay within a hundredth of mesh.tolerance of both), and
 /// the parts of a curved patch keep its surface (core/model.hpp PatchWithin). So far a crossing
 /// runs from one edge of both patches to the opposite edge, its ends where the two patches' edge
 /// curves meet, each patch crossing at most one other; other crossings are refused with their

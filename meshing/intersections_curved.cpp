@@ -23,10 +23,9 @@ using EPoint = K::Point_3;
 using ETriangle = K::Triangle_3;
 using Box = CGAL::Box_intersection_d::Box_with_info_d<double, 3, Index>;
 
-// The points of a derived curve are this fraction of the edge length apart: the cubic through them
-// then stays within about 1e-5 of the edge length of both surfaces on the paper's quadratic
-// patches (whose crossings bend at the knot lines), and a 500 m curve at 50 m costs 160 Newton
-// solves.
+// The points of a derived curve start this fraction of the edge length apart (a 500 m curve at
+// 50 m: 160 Newton solves) and are halved until the cubic through them is within a hundredth of
+// mesh.tolerance of both surfaces.
 constexpr double kFitSpacing = 1.0 / 16;
 
 std::string fmt_point(const Vec3& p) { return fmt::format("({:.6g}, {:.6g}, {:.6g})", p.x, p.y, p.z); }
@@ -405,17 +404,25 @@ class Crosser {
       ub[i] = on_edge(eb, t);
       poly[i] = on_planes_of(A_.curve(ea), on_planes_of(B_.curve(eb), A_.edge_point(ea, s)));
     }
-    if (!resample(poly, ua, ub, c)) return std::nullopt;
-    return c;
+    // The derived curve: the cubic through points kFitSpacing edge lengths apart, halved until it
+    // stays within a hundredth of mesh.tolerance of both surfaces (where the crossing bends at a
+    // knot line of either patch, the cubic needs its points closer).
+    const double h = m_.edge_length();
+    for (double spacing = kFitSpacing * h;; spacing /= 2) {
+      SurfaceCrossing trial = c;
+      if (!resample(poly, ua, ub, trial, spacing)) return std::nullopt;
+      fit(trial);
+      if (trial.fit_error <= 0.01 * tol || spacing <= h / 1024) return trial;
+    }
   }
 
   // Points kFitSpacing edge lengths apart along the polyline, each put on both surfaces.
   bool resample(const std::vector<Vec3>& poly, const std::vector<std::array<double, 2>>& ua,
-                const std::vector<std::array<double, 2>>& ub, SurfaceCrossing& c) {
+                const std::vector<std::array<double, 2>>& ub, SurfaceCrossing& c, double spacing) {
     std::vector<double> at(poly.size(), 0);
     for (size_t i = 1; i < poly.size(); ++i) at[i] = at[i - 1] + distance(poly[i - 1], poly[i]);
     const double len = at.back();
-    const int n = std::max(4, static_cast<int>(std::ceil(len / (kFitSpacing * m_.edge_length())))) + 1;
+    const int n = std::max(4, static_cast<int>(std::ceil(len / spacing))) + 1;
     const double tol = 1e-9 * std::max(1.0, len);
     c.points = {poly.front()};
     c.uv_a = {ua.front()};
@@ -449,6 +456,22 @@ class Crosser {
     c.uv_b.push_back(ub.back());
     curve_parameters(c);
     return true;
+  }
+
+  // SurfaceCrossing::curve through the points at t, and its fit_error: the largest distance to the
+  // two surfaces at the middle of every parameter interval (where an interpolant strays most).
+  void fit(SurfaceCrossing& c) const {
+    c.curve = interpolate_curve(c.points, std::min<int>(3, static_cast<int>(c.points.size()) - 1), c.t);
+    c.fit_error = 0;
+    for (size_t i = 1; i < c.t.size(); ++i) {
+      const Vec3 p = c.curve.point(0.5 * (c.t[i - 1] + c.t[i]));
+      const auto mid = [](const std::array<double, 2>& x, const std::array<double, 2>& y) {
+        return std::array<double, 2>{0.5 * (x[0] + y[0]), 0.5 * (x[1] + y[1])};
+      };
+      const auto ga = mid(c.uv_a[i - 1], c.uv_a[i]), gb = mid(c.uv_b[i - 1], c.uv_b[i]);
+      c.fit_error = std::max({c.fit_error, A_.closest_point(p, ga[0], ga[1]).distance,
+                              B_.closest_point(p, gb[0], gb[1]).distance});
+    }
   }
 
   // SurfaceCrossing::t, from A (the patch with the smaller name: curved_crossings orders them).

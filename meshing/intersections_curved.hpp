@@ -23,7 +23,8 @@ namespace sbrm::detail {
 /// A crossing of two patches from one edge of both to another edge of both.
 struct SurfaceCrossing {
   Index a = kNone, b = kNone;
-  /// Points on both smooth surfaces, a sixteenth of the edge length apart, from end to end.
+  /// Points on both smooth surfaces, from end to end: a sixteenth of the edge length apart, or
+  /// closer where the curve needs them to stay within a hundredth of mesh.tolerance of both.
   std::vector<Vec3> points;
   std::vector<std::array<double, 2>> uv_a, uv_b;  ///< the points' parameters on a and on b
   /// The derived curve's parameter at each point, in [0, 1]: the coordinate across which the
@@ -32,6 +33,8 @@ struct SurfaceCrossing {
   /// cells between them are not sheared; the centripetal parameters where that coordinate does not
   /// increase along the curve.
   std::vector<double> t;
+  NurbsCurve curve;      ///< the derived curve: the cubic B-spline through the points at t
+  double fit_error = 0;  ///< its largest distance to the two surfaces between the points [m]
   std::array<int, 2> edge_a{-1, -1}, edge_b{-1, -1};  ///< PatchEdge of a and of b at each end
   std::array<double, 2> param_a{}, param_b{};         ///< the parameters of those edges' curves there
   double max_gap = 0;                                 ///< largest |A(uv_a) - B(uv_b)| over the points [m]

@@ -226,19 +226,6 @@ int build(const std::string& path, const std::string& out_dir, const std::string
       if (std::filesystem::equivalent(path, write_model, same))
         throw InvalidInput("--write-model '" + write_model +
                            "' is the model file itself; expected another file");
-      // A part of a curved patch lies on its parent's surface (PatchWithin), which the model format
-      // cannot say yet: written as a plain Coons patch of its four curves it would mesh another
-      // surface, so it is refused rather than written wrong.
-      for (const PatchDef& p : m.patches)
-        if (p.within)
-          throw InvalidInput(
-              {{p.where, fmt::format("patch '{}'", p.name),
-                fmt::format("--write-model writes crossings of planar patches only so far: '{}' is "
-                            "a part of the curved patch '{}' cut along a computed curve, and a "
-                            "model file cannot yet say that a patch lies on another's surface "
-                            "(written as a Coons patch of its own curves it would mesh a "
-                            "different surface); nothing was written",
-                            p.name, p.origin)}});
       const std::string tmp = write_model + ".sbrm-tmp";
       write_text_file(tmp, resolved_model_yaml(m, read_input_file(path, "model file (YAML or JSON)")));
       std::error_code ec;

@@ -150,24 +150,43 @@ elif case == "write_model":
     # The model file itself is never the target.
     r = run("build", auto, "-o", os.path.join(work, "b2"), "--write-model", auto)
     assert r.returncode == 1 and "is the model file itself" in r.stderr, r.stderr
-    # A part of a curved patch lies on its parent's surface, which a model file cannot say yet:
-    # refused, located, and nothing written (never a file that meshes another surface).
+    # A part of a curved patch lies on its parent's surface: written with `on_surface` (the parent's
+    # four curves), it reads back to the same surface, so the written model meshes to the same
+    # regions and volumes (to 1e-9).
     twisted = os.path.join(src, "data/examples/twisted_fault_auto.yaml")
     target = os.path.join(work, "twisted_written.yaml")
     r = run("build", twisted, "-o", os.path.join(work, "b3"), "--write-model", target)
-    assert r.returncode == 1 and "patch 'fault:1'" in r.stderr and "twisted_fault_auto.yaml:" in r.stderr, r.stderr
-    assert not os.path.exists(target) and not os.path.exists(target + ".sbrm-tmp")
+    assert r.returncode == 0, r.stderr
+    assert "on_surface" in open(target).read()
+    vols = {}
+    for name, model in (("twisted", twisted), ("twisted_written", target)):
+        o = os.path.join(work, name)
+        r = run("mesh", model, "-o", o)
+        assert r.returncode == 0, (name, r.stderr)
+        vols[name] = {g["name"]: g["volume"] for g in json.load(open(os.path.join(o, "report.json")))["mesh"]["regions"]}
+    assert vols["twisted"].keys() == vols["twisted_written"].keys(), vols
+    for k, v in vols["twisted"].items():
+        assert abs(vols["twisted_written"][k] - v) <= 1e-9 * v, (k, vols)
 elif case == "paper_auto":
     # Issue 24: data/paper/model_auto.yaml, the paper's pinch-outs computed instead of drawn, meshed
     # as the hand-made model is: the same regions, volumes within 2%, and mesh quality within 10%
     # (tets above aspect ratio 6, wrong-sign edges: at most 10% more; the smallest dihedral angle at
     # least 90% of the hand-made mesh's).
+    # Then written out (sbrm build --write-model) and meshed again: the same regions and volumes
+    # to 1e-9.
+    written = os.path.join(work, "model_auto_written.yaml")
+    r = run("build", os.path.join(src, "data/paper/model_auto.yaml"), "-o", os.path.join(work, "b"), "--write-model", written)
+    assert r.returncode == 0, r.stderr
     reports = {}
-    for name in ("model", "model_auto"):
+    for name, path in (("model", os.path.join(src, "data/paper/model.yaml")),
+                       ("model_auto", os.path.join(src, "data/paper/model_auto.yaml")), ("written", written)):
         o = os.path.join(work, name)
-        r = run("mesh", os.path.join(src, "data/paper", name + ".yaml"), "-o", o)
+        r = run("mesh", path, "-o", o)
         assert r.returncode == 0, (name, r.stderr)
         reports[name] = json.load(open(os.path.join(o, "report.json")))
+    vw = {g["name"]: g["volume"] for g in reports["written"]["mesh"]["regions"]}
+    for g in reports["model_auto"]["mesh"]["regions"]:
+        assert abs(vw[g["name"]] - g["volume"]) <= 1e-9 * g["volume"], (g, vw)
     hand, auto = reports["model"], reports["model_auto"]
     assert not hand.get("intersections") and len(auto["intersections"]) == 2, auto.get("intersections")
     assert [x["curve"] for x in auto["intersections"]] == ["s4|s6", "s5|s7"], auto["intersections"]

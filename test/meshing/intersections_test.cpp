@@ -395,16 +395,16 @@ TEST(IntersectionsCurved, TwistedFaultAndPlaneCrossOnTheAnalyticParabola) {
   EXPECT_NEAR(distance(x.to, parabola(1)), 0, 1e-9);
   EXPECT_EQ(x.from.y, 0.0);  // on the box side y = 0, exactly
   EXPECT_EQ(x.to.y, 100.0);
-  EXPECT_LT(x.max_distance_m, 1e-6);
-  // Every sample of the derived curve lies on both surfaces: the curve is the cubic B-spline
-  // through points found on both a sixteenth of the edge length apart, so between them it leaves the
-  // surfaces by its interpolation error (max_distance_m above).
+  EXPECT_LT(x.max_distance_m, 1e-9);
+  // Every sample of the derived curve lies on both surfaces: the curve is the cubic through points
+  // on both, parametrised by the fault's v, in which this crossing is a quadratic; the cubic
+  // reproduces it to rounding.
   const CurveSampling s = sample_curves(m);
   const auto& pts = s.curves[m.find_curve("horizon|fault")].points;
   ASSERT_GE(pts.size(), 9u);
   for (const Vec3& p : pts) {
-    EXPECT_NEAR(p.z, 40 + 0.2 * p.y, 1e-8);
-    EXPECT_NEAR(p.x, twisted_x(p.y, p.z), 1e-8);
+    EXPECT_NEAR(p.z, 40 + 0.2 * p.y, 1e-9);
+    EXPECT_NEAR(p.x, twisted_x(p.y, p.z), 1e-9);
   }
   // Four patches on it: the fault's two parts follow the twisted surface, not a new Coons patch.
   int on = 0;
@@ -413,7 +413,7 @@ TEST(IntersectionsCurved, TwistedFaultAndPlaneCrossOnTheAnalyticParabola) {
     if (p.origin == "fault") {
       ASSERT_TRUE(p.within) << p.name;
       const StructuredGrid g = patch_grid(m, s, static_cast<Index>(&p - m.patches.data()));
-      for (const Vec3& q : g.points) EXPECT_NEAR(q.x, twisted_x(q.y, q.z), 1e-8) << p.name;
+      for (const Vec3& q : g.points) EXPECT_NEAR(q.x, twisted_x(q.y, q.z), 1e-9) << p.name;
     }
   }
   EXPECT_EQ(on, 4);
@@ -527,9 +527,9 @@ TEST(IntersectionsCurved, PaperAutoHasThePapersRegionsNeighboursAndVolumes) {
   ASSERT_EQ(a.model.intersections.size(), 2u);
   for (const DerivedIntersection& x : a.model.intersections) {
     EXPECT_EQ(x.rule, IntersectionRuleKind::EndsAt);
-    // Within a ten-thousandth of the edge length of both smooth surfaces (1.3 and 2.4 mm at 50 m,
-    // from the cubic's interpolation error where the crossing bends at the patches' knot lines).
-    EXPECT_LT(x.max_distance_m, 1e-4 * a.model.edge_length()) << x.curve;
+    // Within a hundredth of mesh.tolerance of both smooth surfaces, as the fit guarantees (it puts
+    // its points closer where the crossing bends at the patches' knot lines).
+    EXPECT_LE(x.max_distance_m, 0.01 * a.model.mesh.tolerance) << x.curve;
     // From side y = 0 to side y = 500 (in the order of their (x, y, z)), on the model's curves.
     EXPECT_EQ(std::min(x.from.y, x.to.y), 0.0) << x.curve;
     EXPECT_EQ(std::max(x.from.y, x.to.y), 500.0) << x.curve;
