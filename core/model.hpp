@@ -77,10 +77,17 @@ struct PatchDef {
 /// a T-junction: a horizon ending at a fault).
 enum class IntersectionRuleKind { Cross, EndsAt };
 const char* to_string(IntersectionRuleKind k);  ///< "cross", "ends_at"
+/// Which side of `other` an ends_at rule keeps: the side of the point `keep`, or the side below or
+/// above `other` at the crossing (the erosion rules: `{surface: U, removes: above, of: [...]}` and
+/// `{stratigraphic: [oldest, ..., youngest]}`, which the reader turns into one ends_at rule per pair).
+enum class KeepSide { Point, Below, Above };
 struct IntersectionRule {
   IntersectionRuleKind kind = IntersectionRuleKind::Cross;
   std::string surface, other;  ///< patch names: cross [surface, other]; surface ends_at other
   Vec3 keep{};                 ///< ends_at: a point on the side of `other` where `surface` stays
+  KeepSide keep_side = KeepSide::Point;
+  /// Made by an erosion rule for a pair it lists: no error when the pair never crosses.
+  bool implied = false;
   SourceLocation where;
 };
 

@@ -88,6 +88,10 @@ class ModelReader : public YamlReader {
                                         const Model& m);
   bool read_cross_rule(const YAML::Node& e, const std::string& obj, const Model& m, IntersectionRule& r);
   bool read_ends_at_rule(const YAML::Node& e, const std::string& obj, const Model& m, IntersectionRule& r);
+  bool read_erosion_rule(const YAML::Node& e, const std::string& obj, const Model& m,
+                         std::vector<IntersectionRule>& implied);
+  bool read_stratigraphic_rule(const YAML::Node& e, const std::string& obj, const Model& m,
+                               std::vector<IntersectionRule>& implied);
 
   // Regions and wells (model_parser_regions_wells.cpp).
   void read_regions(const YAML::Node& n, Model& m);

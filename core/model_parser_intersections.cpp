@@ -3,6 +3,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+
 #include "core/model_parser.hpp"
 
 namespace sbrm::detail {
@@ -83,6 +85,89 @@ bool ModelReader::read_ends_at_rule(const YAML::Node& e, const std::string& obj,
   return true;
 }
 
+// {surface: U, removes: above|below, of: [A, ...]}: each listed patch that crosses U ends there and
+// keeps its part on the other side of U (an erosion surface: `removes: above`).
+bool ModelReader::read_erosion_rule(const YAML::Node& e, const std::string& obj, const Model& m,
+                                    std::vector<IntersectionRule>& implied) {
+  const YAML::Node sn = need(e, "surface", obj, "the eroding patch");
+  const YAML::Node of = need(e, "of", obj, "the list of patches it removes a part of");
+  if (!sn.IsDefined() || !of.IsDefined()) return false;
+  auto u = rule_patch(sn, obj, "surface", m);
+  auto side = choice(e["removes"], obj, "removes", {"above", "below"});
+  if (!u || !side) return false;
+  if (!of.IsSequence() || of.size() == 0) {
+    error(of, obj, fmt::format("of: expected a list of patch names, found {}", yaml_kind(of)));
+    return false;
+  }
+  bool ok = true;
+  for (const auto& v : of) {
+    auto a = rule_patch(v, obj, "of", m);
+    if (!a) {
+      ok = false;
+      continue;
+    }
+    if (*a == *u) {
+      error(v, obj, fmt::format("'{}' cannot remove a part of itself", *a));
+      ok = false;
+      continue;
+    }
+    IntersectionRule r;
+    r.kind = IntersectionRuleKind::EndsAt;
+    r.surface = *a;
+    r.other = *u;
+    r.keep_side = *side == "above" ? KeepSide::Below : KeepSide::Above;
+    r.implied = true;
+    r.where = loc(e);
+    implied.push_back(r);
+  }
+  return ok;
+}
+
+// {stratigraphic: [oldest, ..., youngest]}: where two of them cross, the younger erodes the older
+// (the older ends at the younger and keeps its part below it), unless the pair has a rule of its own.
+bool ModelReader::read_stratigraphic_rule(const YAML::Node& e, const std::string& obj, const Model& m,
+                                          std::vector<IntersectionRule>& implied) {
+  const YAML::Node list = e["stratigraphic"];
+  if (!list.IsSequence() || list.size() < 2) {
+    error(list, obj,
+          fmt::format("stratigraphic: expected the names of at least two patches, oldest first, found {}",
+                      yaml_kind(list)));
+    return false;
+  }
+  for (const char* key : {"surface", "keep", "ends_at", "cross", "removes", "of"})
+    if (e[key].IsDefined()) {
+      error(e[key], obj, fmt::format("'{}' does not belong to a stratigraphic rule", key));
+      return false;
+    }
+  std::vector<std::string> names;
+  bool ok = true;
+  for (const auto& v : list) {
+    auto a = rule_patch(v, obj, "stratigraphic", m);
+    if (!a) {
+      ok = false;
+      continue;
+    }
+    if (std::find(names.begin(), names.end(), *a) != names.end()) {
+      error(v, obj, fmt::format("stratigraphic: '{}' twice; expected each patch once, oldest first", *a));
+      ok = false;
+      continue;
+    }
+    names.push_back(*a);
+  }
+  for (size_t i = 0; i < names.size(); ++i)
+    for (size_t j = i + 1; j < names.size(); ++j) {
+      IntersectionRule r;
+      r.kind = IntersectionRuleKind::EndsAt;
+      r.surface = names[i];  // the older
+      r.other = names[j];    // the younger, which erodes it
+      r.keep_side = KeepSide::Below;
+      r.implied = true;
+      r.where = loc(e);
+      implied.push_back(r);
+    }
+  return ok;
+}
+
 void ModelReader::read_intersections(const YAML::Node& n, Model& m) {
   if (!n.IsDefined() || n.IsNull()) return;
   if (!n.IsSequence()) {
@@ -93,10 +178,24 @@ void ModelReader::read_intersections(const YAML::Node& n, Model& m) {
               yaml_kind(n)));
     return;
   }
+  std::vector<IntersectionRule> implied;
   for (size_t k = 0; k < n.size(); ++k) {
     const YAML::Node e = n[k];
     const std::string obj = fmt::format("intersection rule {}", k + 1);
-    if (!check_map(e, obj, "a rule", {"cross", "surface", "ends_at", "keep", "description"})) continue;
+    if (!check_map(e, obj, "a rule",
+                   {"cross", "surface", "ends_at", "keep", "removes", "of", "stratigraphic", "description"}))
+      continue;
+    if (e["stratigraphic"].IsDefined()) {
+      read_stratigraphic_rule(e, obj, m, implied);
+      continue;
+    }
+    if (e["removes"].IsDefined() || e["of"].IsDefined()) {
+      for (const char* key : {"cross", "ends_at", "keep"})
+        if (e[key].IsDefined())
+          error(e[key], obj, fmt::format("'{}' does not belong to a removes rule", key));
+      read_erosion_rule(e, obj, m, implied);
+      continue;
+    }
     IntersectionRule r;
     r.where = loc(e);
     const bool cross = e["cross"].IsDefined(), ends = e["ends_at"].IsDefined();
@@ -119,6 +218,15 @@ void ModelReader::read_intersections(const YAML::Node& n, Model& m) {
         dup = true;
       }
     if (!dup) m.intersection_rules.push_back(r);
+  }
+  // The erosion rules' pairs, where no rule of its own (or an earlier erosion rule) names the pair.
+  for (const IntersectionRule& r : implied) {
+    const bool named =
+        std::any_of(m.intersection_rules.begin(), m.intersection_rules.end(), [&](const auto& q) {
+          return (q.surface == r.surface && q.other == r.other) ||
+                 (q.surface == r.other && q.other == r.surface);
+        });
+    if (!named) m.intersection_rules.push_back(r);
   }
 }
 

@@ -311,10 +311,17 @@ class Resolver {
       }
       if (c.rule->kind == IntersectionRuleKind::EndsAt) {
         const Index ends = c.rule->surface == a ? c.a : c.b, at = ends == c.a ? c.b : c.a;
-        const auto qa = planar_quad(in_, at);
-        const bool on =
-            qa ? qa->plane.oriented_side(q(c.rule->keep)) == CGAL::ON_ORIENTED_BOUNDARY
-               : detail::side_of_surface(in_.patches[at].patch, c.rule->keep, in_.mesh.tolerance) == 0;
+        if (c.rule->keep_side != KeepSide::Point) {
+          // Below or above `at` at the crossing: the two points there must be on its two sides.
+          if (side_of(at, keep_point(c, KeepSide::Below)) == side_of(at, keep_point(c, KeepSide::Above)))
+            problem(c.rule->where, fmt::format("intersection rule for '{}'", name(ends)),
+                    fmt::format("'{}' is vertical where '{}' crosses it, near {}, so it has no side below or "
+                                "above there; expected a rule with a keep point: `- {{surface: {}, ends_at: "
+                                "{}, keep: [x, y, z]}}`",
+                                name(at), name(ends), fmt_point(mid_point(c)), name(ends), name(at)));
+          continue;
+        }
+        const bool on = side_of(at, c.rule->keep) == 0;
         if (on)
           problem(c.rule->where, fmt::format("intersection rule for '{}'", name(ends)),
                   fmt::format(
@@ -323,7 +330,7 @@ class Resolver {
       }
     }
     for (size_t r = 0; r < in_.intersection_rules.size(); ++r)
-      if (!used[r]) {
+      if (!used[r] && !in_.intersection_rules[r].implied) {
         const IntersectionRule& rule = in_.intersection_rules[r];
         problem(rule.where, fmt::format("intersection rule for '{}' and '{}'", rule.surface, rule.other),
                 fmt::format(
@@ -331,6 +338,23 @@ class Resolver {
                     "expected a rule only for two patches that cross",
                     rule.surface, rule.other));
       }
+  }
+
+  // The middle of a crossing, and the point a little below or above it that stands for the kept
+  // side of an erosion rule (a tenth of the edge length away, far beyond mesh.tolerance).
+  static Vec3 mid_point(const Crossing& c) {
+    if (c.curved) return c.curved->points[c.curved->points.size() / 2];
+    return 0.5 * (c.end_point(0) + c.end_point(1));
+  }
+  Vec3 keep_point(const Crossing& c, KeepSide side) const {
+    if (side == KeepSide::Point) return c.rule->keep;
+    const double dz = (side == KeepSide::Below ? -0.1 : 0.1) * in_.edge_length();
+    return mid_point(c) + Vec3{0, 0, dz};
+  }
+  // The side of patch p a point lies on (-1, 0, 1): exact for a planar patch.
+  int side_of(Index p, const Vec3& x) const {
+    if (auto qd = planar_quad(in_, p)) return static_cast<int>(qd->plane.oriented_side(q(x)));
+    return detail::side_of_surface(in_.patches[p].patch, x, in_.mesh.tolerance);
   }
 
   std::string curve_of(Index patch, int edge) const {
@@ -478,15 +502,12 @@ class Resolver {
       corner_of_half = {0, 2};
     }
     std::vector<PatchDef> result;
-    std::optional<Quad> at;
-    if (ends_at != kNone) at = planar_quad(in_, ends_at);
-    auto side = [&](const Vec3& p) {
-      if (at) return static_cast<int>(at->plane.oriented_side(q(p)));
-      return detail::side_of_surface(in_.patches[ends_at].patch, p, in_.mesh.tolerance);
-    };
+    auto side = [&](const Vec3& p) { return side_of(ends_at, p); };
     const bool curved_patch = c.curved && !planar_quad(in_, patch);
     for (int h = 0; h < 2; ++h) {
-      if (ends_at != kNone && side(probe(c, patch, corner_of_half[h], side)) != side(c.rule->keep)) continue;
+      if (ends_at != kNone &&
+          side(probe(c, patch, corner_of_half[h], side)) != side(keep_point(c, c.rule->keep_side)))
+        continue;
       PatchDef sub;
       sub.name = pd.name + (h == 0 ? ":1" : ":2");
       sub.curves = curves[h];

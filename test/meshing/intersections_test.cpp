@@ -549,3 +549,145 @@ TEST(IntersectionsCurved, PaperAutoHasThePapersRegionsNeighboursAndVolumes) {
 
 }  // namespace
 }  // namespace sbrm
+
+namespace sbrm {
+namespace {
+
+// ---- erosion rules: {surface: U, removes: above|below, of: [...]}, {stratigraphic: [...]} -------
+
+// Two planar horizons in a 100 m box: h1 z = 30 + 0.4 x (older) and h2 z = 50, crossing exactly
+// along x = 50, z = 50.
+std::string two_horizons(const std::string& rules, const std::string& regions) {
+  return R"(name: two_horizons
+box: {x: [0, 100], y: [0, 100], z: [0, 100]}
+mesh: {target_edge_length: 12.5}
+curves:
+  - {name: b_s, degree: 1, control_points: [[0, 0, 0], [100, 0, 0]]}
+  - {name: b_n, degree: 1, control_points: [[0, 100, 0], [100, 100, 0]]}
+  - {name: b_w, degree: 1, control_points: [[0, 0, 0], [0, 100, 0]]}
+  - {name: b_e, degree: 1, control_points: [[100, 0, 0], [100, 100, 0]]}
+  - {name: t_s, degree: 1, control_points: [[0, 0, 100], [100, 0, 100]]}
+  - {name: t_n, degree: 1, control_points: [[0, 100, 100], [100, 100, 100]]}
+  - {name: t_w, degree: 1, control_points: [[0, 0, 100], [0, 100, 100]]}
+  - {name: t_e, degree: 1, control_points: [[100, 0, 100], [100, 100, 100]]}
+  - {name: h1_s, degree: 1, control_points: [[0, 0, 30], [100, 0, 70]]}
+  - {name: h1_n, degree: 1, control_points: [[0, 100, 30], [100, 100, 70]]}
+  - {name: h1_w, degree: 1, control_points: [[0, 0, 30], [0, 100, 30]]}
+  - {name: h1_e, degree: 1, control_points: [[100, 0, 70], [100, 100, 70]]}
+  - {name: h2_s, degree: 1, control_points: [[0, 0, 50], [100, 0, 50]]}
+  - {name: h2_n, degree: 1, control_points: [[0, 100, 50], [100, 100, 50]]}
+  - {name: h2_w, degree: 1, control_points: [[0, 0, 50], [0, 100, 50]]}
+  - {name: h2_e, degree: 1, control_points: [[100, 0, 50], [100, 100, 50]]}
+patches:
+  - {name: bottom, role: bottom, curves: [b_s, b_n, b_w, b_e]}
+  - {name: h1, role: horizon, curves: [h1_s, h1_n, h1_w, h1_e]}
+  - {name: h2, role: horizon, curves: [h2_s, h2_n, h2_w, h2_e]}
+  - {name: top, role: top, curves: [t_s, t_n, t_w, t_e]}
+intersections:
+)" + rules +
+         "\nregions:\n" + regions;
+}
+
+TEST(IntersectionsErosion, YoungerErodesOlderInTheStratigraphicOrder) {
+  // h2 younger: h1 ends at h2 and keeps its part below it (x < 50).
+  const std::string regions =
+      "  - {name: below, seed: [80, 50, 20]}\n  - {name: wedge, seed: [10, 50, 45]}\n  - {name: above, seed: "
+      "[50, 50, 80]}\n";
+  for (const std::string rule :
+       {"  - {stratigraphic: [h1, h2]}", "  - {surface: h2, removes: above, of: [h1]}"}) {
+    const Built b = build(resolve_intersections(parse_model(two_horizons(rule, regions), "erosion.yaml")));
+    for (const auto& p : b.check.problems) ADD_FAILURE() << to_string(p.kind) << ": " << p.message;
+    ASSERT_EQ(b.model.intersections.size(), 1u) << rule;
+    EXPECT_EQ(b.model.intersections[0].surface_a, "h1");
+    EXPECT_EQ(b.model.intersections[0].rule, IntersectionRuleKind::EndsAt);
+    EXPECT_EQ(b.model.intersections[0].from, (Vec3{50, 0, 50}));
+    // below: under h1 west of 50 and under h2 east of it; wedge: between them west of 50.
+    EXPECT_NEAR(volume_of(b, "below"), 450000.0, 1e-12 * 450000) << rule;
+    EXPECT_NEAR(volume_of(b, "wedge"), 50000.0, 1e-12 * 50000) << rule;
+    EXPECT_NEAR(volume_of(b, "above"), 500000.0, 1e-12 * 500000) << rule;
+  }
+}
+
+TEST(IntersectionsErosion, RemovesBelowKeepsThePartAbove) {
+  const std::string regions =
+      "  - {name: below, seed: [50, 50, 20]}\n  - {name: wedge, seed: [90, 50, 55]}\n  - {name: above, seed: "
+      "[20, 50, 80]}\n";
+  const Built b = build(resolve_intersections(parse_model(
+      two_horizons("  - {surface: h2, removes: below, of: [h1, bottom, top]}", regions), "below.yaml")));
+  for (const auto& p : b.check.problems) ADD_FAILURE() << to_string(p.kind) << ": " << p.message;
+  EXPECT_NEAR(volume_of(b, "below"), 500000.0, 1e-12 * 500000);
+  EXPECT_NEAR(volume_of(b, "wedge"), 50000.0, 1e-12 * 50000);
+  EXPECT_NEAR(volume_of(b, "above"), 450000.0, 1e-12 * 450000);
+  // bottom and top are listed but never cross h2: no error for an erosion rule's pair.
+  EXPECT_EQ(b.model.intersections.size(), 1u);
+}
+
+TEST(IntersectionsErosion, AnOwnRuleWinsOverTheStratigraphicDefault) {
+  const std::string regions =
+      "  - {name: below, seed: [50, 50, 10]}\n  - {name: above, seed: [50, 50, 90]}\n"
+      "  - {name: west, seed: [10, 50, 45]}\n  - {name: east, seed: [90, 50, 55]}\n";
+  const Model m = resolve_intersections(
+      parse_model(two_horizons("  - {stratigraphic: [h1, h2]}\n  - {cross: [h1, h2]}", regions), "own.yaml"));
+  ASSERT_EQ(m.intersections.size(), 1u);
+  EXPECT_EQ(m.intersections[0].rule, IntersectionRuleKind::Cross);
+}
+
+TEST(IntersectionsErosion, AVerticalSurfaceHasNoBelowAndIsRefused) {
+  // crossing_pair_auto.yaml: the fault x = 50 is vertical; "the horizon ends at the fault, below it"
+  // means nothing.
+  const Model m = parse_model(variant({{kRule, "  - {stratigraphic: [horizon, fault]}"}}), "vertical.yaml");
+  try {
+    resolve_intersections(m);
+    FAIL() << "accepted";
+  } catch (const InvalidInput& e) {
+    ASSERT_EQ(e.diagnostics().size(), 1u);
+    EXPECT_THAT(e.diagnostics()[0].message, HasSubstr("'fault' is vertical where 'horizon' crosses it"));
+    EXPECT_THAT(e.diagnostics()[0].message, HasSubstr("keep: [x, y, z]"));
+    EXPECT_EQ(e.diagnostics()[0].where.file, "vertical.yaml");
+  }
+}
+
+TEST(IntersectionsErosion, PaperAutoByTheStratigraphicOrderIsTheSameModel) {
+  // model_auto.yaml's two ends_at rules are what "s4 and s5 erode s6 and s7" says.
+  std::string t = source("data/paper/model_auto.yaml");
+  const std::string a = "  - {surface: s6, ends_at: s4, keep: [500, 100, 100]}";
+  const std::string b = "  - {surface: s7, ends_at: s5, keep: [950, 100, 150]}";
+  ASSERT_NE(t.find(a), std::string::npos);
+  ASSERT_NE(t.find(b), std::string::npos);
+  std::string strat = t;
+  strat.replace(strat.find(a), a.size(), "  - {stratigraphic: [s6, s7, s3, s4, s5]}");
+  strat.erase(strat.find(b), b.size());
+  const Built x = build(resolve_intersections(parse_model(t, "explicit.yaml")));
+  const Built y = build(resolve_intersections(parse_model(strat, "strat.yaml")));
+  for (const auto& p : y.check.problems) ADD_FAILURE() << to_string(p.kind) << ": " << p.message;
+  EXPECT_EQ(x.plc.points, y.plc.points);
+  EXPECT_EQ(x.plc.triangles, y.plc.triangles);
+  EXPECT_EQ(x.plc.region_volume, y.plc.region_volume);
+}
+
+TEST(IntersectionsErosion, RuleMistakesAreLocated) {
+  const std::string regions = "  - {name: r, seed: [50, 50, 10]}\n";
+  struct Case {
+    std::string rule, expected;
+  };
+  for (const Case& c : std::vector<Case>{
+           {"  - {stratigraphic: [h1]}", "at least two patches"},
+           {"  - {stratigraphic: [h1, h1]}", "'h1' twice"},
+           {"  - {stratigraphic: [h1, h3]}", "patch 'h3' does not exist"},
+           {"  - {surface: h2, removes: sideways, of: [h1]}", "removes"},
+           {"  - {surface: h2, removes: above}", "of"},
+           {"  - {surface: h2, removes: above, of: [h2]}", "cannot remove a part of itself"},
+           {"  - {stratigraphic: [h1, h2], keep: [1, 1, 1]}", "does not belong to a stratigraphic rule"},
+       }) {
+    try {
+      parse_model(two_horizons(c.rule, regions), "rules.yaml");
+      ADD_FAILURE() << "accepted: " << c.rule;
+    } catch (const InvalidInput& e) {
+      EXPECT_THAT(e.diagnostics().front().str(), HasSubstr(c.expected)) << c.rule;
+      EXPECT_GE(e.diagnostics().front().where.line, 24) << c.rule;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace sbrm
