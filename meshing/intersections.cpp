@@ -527,18 +527,24 @@ class Resolver {
 
   // A point of the half of `patch` that holds `corner`, to tell which side of the other patch the
   // half lies on. Planar crossings: the corner itself (the plane's side is exact everywhere).
-  // Curved ones: a point just off the middle of the derived curve towards the corner, where the
-  // other surface's closest point and normal are those of the crossing, not of a far edge.
+  // Curved ones: a point just across the middle of the derived curve, straight across the cut in
+  // the patch's parameters (a tenth of the half's width, more while it is within mesh.tolerance of
+  // the other patch), where the other surface's closest point and normal are those of the crossing,
+  // not of a far edge.
   template <class Side>
   Vec3 probe(const Crossing& c, Index patch, int corner, const Side& side) const {
     const CoonsPatch& s = in_.patches[patch].patch;
     if (!c.curved) return s.corner(corner);
     const auto& track = patch == c.a ? c.curved->uv_a : c.curved->uv_b;
+    const std::array<int, 2>& e = patch == c.a ? c.edge_a : c.edge_b;
     const std::array<double, 2> mid = track[track.size() / 2];
-    const std::array<double, 2> to = {corner & 1 ? 1.0 : 0.0, corner & 2 ? 1.0 : 0.0};
+    const int k = e[0] <= kEdgeV1 ? 0 : 1;  // a cut from a v-edge to the other runs along v: cross in u
+    const double to = (corner >> k) & 1 ? 1.0 : 0.0;
     Vec3 p = s.corner(corner);
-    for (double f = 0.02; f < 1; f *= 2) {
-      p = s.point(mid[0] + f * (to[0] - mid[0]), mid[1] + f * (to[1] - mid[1]));
+    for (double f = 0.1; f <= 1; f *= 2) {
+      std::array<double, 2> at = mid;
+      at[k] = mid[k] + f * (to - mid[k]);
+      p = s.point(at[0], at[1]);
       if (side(p) != 0) break;
     }
     return p;

@@ -691,3 +691,22 @@ TEST(IntersectionsErosion, RuleMistakesAreLocated) {
 
 }  // namespace
 }  // namespace sbrm
+
+namespace sbrm {
+namespace {
+
+TEST(IntersectionsCurved, TheHalfKeptIsJudgedAtTheCrossingNotAtAFarEdge) {
+  // data/sweeps/regressions/auto_a10_v2_kept_stub.yaml: s6's west stub must go (it lies above s4).
+  const Built b = build(resolve_intersections(
+      read_model(std::string(SBRM_SOURCE_DIR) + "/data/sweeps/regressions/auto_a10_v2_kept_stub.yaml")));
+  for (const auto& p : b.check.problems) ADD_FAILURE() << to_string(p.kind) << ": " << p.message;
+  std::set<std::string> names;
+  for (const auto& p : b.model.patches) names.insert(p.name);
+  EXPECT_EQ(names.count("s6:1"), 0u);
+  EXPECT_EQ(names.count("s6:2"), 1u);
+  EXPECT_EQ(names.count("s7:1"), 0u);
+  EXPECT_EQ(b.plc.region_volume.size(), 4u);
+}
+
+}  // namespace
+}  // namespace sbrm
