@@ -47,7 +47,7 @@ endif()
 
 # The fuzz targets (test/fuzz) replayed without libFuzzer on the crash inputs they found (kept as
 # regressions once fixed) and on the example models: any compiler, part of make test.
-foreach(target model_parser plc_check)
+foreach(target model_parser plc_check intersections)
   add_executable(sbrm_fuzz_replay_${target} fuzz/${target}_fuzz.cpp fuzz/replay_main.cpp)
   target_link_libraries(sbrm_fuzz_replay_${target} PRIVATE sbrm::core sbrm::meshing sbrm_warnings)
   target_include_directories(sbrm_fuzz_replay_${target} PRIVATE ${PROJECT_SOURCE_DIR})
@@ -56,6 +56,8 @@ endforeach()
 find_package(CGAL REQUIRED)
 target_link_libraries(sbrm_fuzz_replay_plc_check PRIVATE CGAL::CGAL)
 set_source_files_properties(fuzz/plc_check_fuzz.cpp PROPERTIES COMPILE_OPTIONS "-Wno-shadow;-Wno-pedantic")
+target_link_libraries(sbrm_fuzz_replay_intersections PRIVATE CGAL::CGAL)
+set_source_files_properties(fuzz/intersections_fuzz.cpp PROPERTIES COMPILE_OPTIONS "-Wno-shadow;-Wno-pedantic")
 add_test(NAME fuzz_regression.model_parser
          COMMAND sbrm_fuzz_replay_model_parser ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions/model_parser
                  ${PROJECT_SOURCE_DIR}/data)
@@ -64,6 +66,13 @@ add_test(NAME fuzz_regression.plc_check
 # The PLC check against the fuzz target's brute-force exact oracle on 1,000 random inputs (fixed
 # seeds): every broad phase and quick exact test of the check must agree with it on each.
 add_test(NAME fuzz_random.plc_check COMMAND sbrm_fuzz_replay_plc_check --random 1000 17)
+# The crossing of two curved patches against a brute-force exact oracle and the closed-form
+# surfaces on 300 random pairs of twisted bilinear patches (fixed seed).
+# It prints how many resolved; a run that resolves none checks nothing (abort prints no count).
+add_test(NAME fuzz_random.intersections COMMAND sbrm_fuzz_replay_intersections --random 300 24)
+set_tests_properties(fuzz_random.intersections PROPERTIES
+                     PASS_REGULAR_EXPRESSION "intersections: [1-9][0-9]* inputs resolved and checked"
+                     FAIL_REGULAR_EXPRESSION "intersections oracle:")
 
 # The layer order of the includes (scripts/check-layers.py, also in .ci/run), and that a planted
 # upward include of each kind is caught.
