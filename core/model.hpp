@@ -95,6 +95,7 @@ struct IntersectionRule {
 struct DerivedIntersection {
   std::string surface_a, surface_b;  ///< the two model patches
   IntersectionRuleKind rule = IntersectionRuleKind::Cross;
+  std::string ends;                           ///< ends_at: the patch that ends ("" for cross)
   std::string curve;                          ///< the derived curve's name in the model
   Vec3 from{}, to{};                          ///< its end points [m]
   std::array<std::string, 2> from_on, to_on;  ///< the model curves each end lies on (of a, of b)

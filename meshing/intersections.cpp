@@ -402,6 +402,7 @@ class Resolver {
       r.surface_a = name(c.a);
       r.surface_b = name(c.b);
       r.rule = c.rule->kind;
+      if (c.rule->kind == IntersectionRuleKind::EndsAt) r.ends = c.rule->surface;
       r.curve = d.name;
       r.from = p0;
       r.to = p1;

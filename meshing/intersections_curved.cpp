@@ -408,15 +408,11 @@ class Crosser {
     // stays within a hundredth of mesh.tolerance of both surfaces (where the crossing bends at a
     // knot line of either patch, the cubic needs its points closer).
     const double h = m_.edge_length();
-    // The next spacing from the error's order in it: 2 where the crossing bends at a knot line
-    // (the cubic's error there goes as the spacing squared), with a margin, and at least halved.
-    const double target = 0.01 * tol;
-    for (double spacing = kFitSpacing * h;;) {
+    for (double spacing = kFitSpacing * h;; spacing /= 2) {
       SurfaceCrossing trial = c;
       if (!resample(poly, ua, ub, trial, spacing)) return std::nullopt;
       fit(trial);
-      if (trial.fit_error <= target || spacing <= h / 1024) return trial;
-      spacing *= std::clamp(0.8 * std::sqrt(target / trial.fit_error), 1.0 / 64, 0.5);
+      if (trial.fit_error <= 0.01 * tol || spacing <= h / 1024) return trial;
     }
   }
 

@@ -37,6 +37,15 @@ void print_model_line(const Model& m) {
   std::cout << fmt::format("  model     {}: {} curves, {} patches, {} regions, {} wells; box {}\n",
                            m.name.empty() ? "(unnamed)" : m.name, m.curves.size(), m.patches.size(),
                            m.regions.size(), m.wells.size(), box_text(m.box));
+  // The crossings sbrm computed (meshing/intersections.hpp), one line each.
+  for (const DerivedIntersection& x : m.intersections)
+    std::cout << fmt::format(
+        "  crossing  {}: {} from ({:.6g}, {:.6g}, {:.6g}) to ({:.6g}, {:.6g}, {:.6g}), {:.6g} m; {}\n", x.curve,
+        x.rule == IntersectionRuleKind::Cross
+            ? fmt::format("'{}' and '{}' cross", x.surface_a, x.surface_b)
+            : fmt::format("'{}' ends at '{}'", x.ends, x.ends == x.surface_a ? x.surface_b : x.surface_a),
+        x.from.x, x.from.y, x.from.z, x.to.x, x.to.y, x.to.z, x.length_m,
+        x.exact ? "exact" : fmt::format("within {:.2g} m of both surfaces", x.max_distance_m));
 }
 
 RegionProperties region_properties(const Model& m) {
@@ -213,6 +222,7 @@ nlohmann::ordered_json intersections_json(const Model& m) {
   for (const DerivedIntersection& x : m.intersections)
     a.push_back({{"surfaces", {x.surface_a, x.surface_b}},
                  {"rule", to_string(x.rule)},
+                 {"ends", x.ends.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(x.ends)},
                  {"curve", x.curve},
                  {"length_m", x.length_m},
                  {"from", {{"point", {x.from.x, x.from.y, x.from.z}}, {"on_curves", x.from_on}}},

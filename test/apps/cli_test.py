@@ -190,8 +190,9 @@ elif case == "paper_auto":
     hand, auto = reports["model"], reports["model_auto"]
     assert not hand.get("intersections") and len(auto["intersections"]) == 2, auto.get("intersections")
     assert [x["curve"] for x in auto["intersections"]] == ["s4|s6", "s5|s7"], auto["intersections"]
-    for x in auto["intersections"]:
-        assert x["rule"] == "ends_at" and sorted([x["from"]["point"][1], x["to"]["point"][1]]) == [0, 500], x
+    for x, ends in zip(auto["intersections"], ("s6", "s7")):
+        assert x["rule"] == "ends_at" and x["ends"] == ends and sorted([x["from"]["point"][1], x["to"]["point"][1]]) == [0, 500], x
+        assert x["max_distance_to_surfaces_m"] <= 1e-5 and not x["exact"], x
     vh = {g["name"]: g["volume"] for g in hand["mesh"]["regions"]}
     va = {g["name"]: g["volume"] for g in auto["mesh"]["regions"]}
     assert vh.keys() == va.keys(), (vh, va)
