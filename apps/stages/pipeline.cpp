@@ -40,7 +40,8 @@ void print_model_line(const Model& m) {
   // The crossings sbrm computed (meshing/intersections.hpp), one line each.
   for (const DerivedIntersection& x : m.intersections)
     std::cout << fmt::format(
-        "  crossing  {}: {} from ({:.6g}, {:.6g}, {:.6g}) to ({:.6g}, {:.6g}, {:.6g}), {:.6g} m; {}\n", x.curve,
+        "  crossing  {}: {} from ({:.6g}, {:.6g}, {:.6g}) to ({:.6g}, {:.6g}, {:.6g}), {:.6g} m; {}\n",
+        x.curve,
         x.rule == IntersectionRuleKind::Cross
             ? fmt::format("'{}' and '{}' cross", x.surface_a, x.surface_b)
             : fmt::format("'{}' ends at '{}'", x.ends, x.ends == x.surface_a ? x.surface_b : x.surface_a),

@@ -6,10 +6,11 @@
 // resolve_intersections must return or refuse with a message, never crash. When it resolves,
 // against oracles that do not use its code:
 // - a brute-force exact one: the two patches sampled on 9 x 9 parameter grids of its own, every
-//   pair of triangles intersected with exact constructions (Epeck), no broad phase: the segments must chain into exactly one curve, whose two ends are where the
-//   patches' straight edges cross (exact, since the grids' boundary edges are those straight
-//   curves): the derived curve's ends must be those points to 1e-9 m, and every point of the
-//   derived curve must lie within the soups' chord error (1 m here) of the oracle's polyline;
+//   pair of triangles intersected with exact constructions (Epeck), no broad phase: the segments must chain
+//   into exactly one curve, whose two ends are where the patches' straight edges cross (exact, since the
+//   grids' boundary edges are those straight curves): the derived curve's ends must be those points to 1e-9
+//   m, and every point of the derived curve must lie within the soups' chord error (1 m here) of the oracle's
+//   polyline;
 // - the smooth surfaces: every sample of the derived curve on both patches (each bilinear patch is
 //   its own closed form, z or x = a + b s + c t + d s t) within a hundredth of mesh.tolerance, the
 //   fit's contract (meshing/intersections_curved.hpp);
@@ -59,7 +60,8 @@ std::string p3(double x, double y, double z) { return fmt::format("[{}, {}, {}]"
 // bilinear patches. h[c]: horizon heights at corners (x, y) = (0,0), (100,0), (0,100), (100,100);
 // f[c]: fault x at corners (y, z) = (0,0), (0,100), (100,0), (100,100).
 std::string model_text(const std::array<double, 4>& h, const std::array<double, 4>& f) {
-  std::string t = "name: fuzz\nbox: {x: [0, 100], y: [0, 100], z: [0, 100]}\nmesh: {target_edge_length: 50}\ncurves:\n";
+  std::string t =
+      "name: fuzz\nbox: {x: [0, 100], y: [0, 100], z: [0, 100]}\nmesh: {target_edge_length: 50}\ncurves:\n";
   auto curve = [&](const std::string& name, const std::string& a, const std::string& b) {
     t += "  - {name: " + name + ", degree: 1, control_points: [" + a + ", " + b + "]}\n";
   };
@@ -171,7 +173,8 @@ double point_polyline(const sbrm::Vec3& p, const std::vector<EK::Point_3>& poly)
   for (size_t i = 1; i < poly.size(); ++i) {
     const sbrm::Vec3 a{CGAL::to_double(poly[i - 1].x()), CGAL::to_double(poly[i - 1].y()),
                        CGAL::to_double(poly[i - 1].z())};
-    const sbrm::Vec3 b{CGAL::to_double(poly[i].x()), CGAL::to_double(poly[i].y()), CGAL::to_double(poly[i].z())};
+    const sbrm::Vec3 b{CGAL::to_double(poly[i].x()), CGAL::to_double(poly[i].y()),
+                       CGAL::to_double(poly[i].z())};
     const sbrm::Vec3 d = b - a;
     const double t = std::clamp(sbrm::dot(p - a, d) / sbrm::dot(d, d), 0.0, 1.0);
     best = std::min(best, sbrm::distance(p, a + t * d));
@@ -182,7 +185,9 @@ double point_polyline(const sbrm::Vec3& p, const std::vector<EK::Point_3>& poly)
 // How many inputs resolved (and were checked against the oracles) and how many were refused,
 // printed at exit: a run whose inputs are all refused checks nothing.
 std::size_t resolved = 0, refused = 0;
-void report() { std::printf("intersections: %zu inputs resolved and checked, %zu refused\n", resolved, refused); }
+void report() {
+  std::printf("intersections: %zu inputs resolved and checked, %zu refused\n", resolved, refused);
+}
 
 }  // namespace
 
@@ -207,7 +212,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     ++refused;
     return 0;  // a refusal with its reasons (a tangent point, a branch) is an answer
   }
-  if (m.intersections.size() != 1) fail(fmt::format("{} derived curves, expected 1", m.intersections.size()), text);
+  if (m.intersections.size() != 1)
+    fail(fmt::format("{} derived curves, expected 1", m.intersections.size()), text);
   const Bilinear ha{{{{0, 0, h[0]}, {100, 0, h[1]}, {0, 100, h[2]}, {100, 100, h[3]}}}};
   const Bilinear fa{{{{f[0], 0, 0}, {f[1], 0, 100}, {f[2], 100, 0}, {f[3], 100, 100}}}};
   const auto chains = oracle(ha, fa);
@@ -232,7 +238,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const double xf = fa.at(tf, v)[0];
     const double within = 0.01 * m.mesh.tolerance;
     if (std::abs(p.z - zh) > within || std::abs(p.x - xf) > within)
-      fail(fmt::format("a point of the derived curve is off the surfaces by {} / {} m", p.z - zh, p.x - xf), text);
+      fail(fmt::format("a point of the derived curve is off the surfaces by {} / {} m", p.z - zh, p.x - xf),
+           text);
   }
   const sbrm::SurfaceMesh sm = sbrm::build_surface_mesh(m, s);
   const sbrm::Plc plc = sbrm::build_plc(m, sm);
