@@ -188,6 +188,19 @@ def test_plc_problems_as_objects(data):
     assert ei.value.problems[0]["kind"] == s.problems[0]["kind"]
 
 
+def test_computed_crossings(data):
+    # data/paper/model_auto.yaml: s6 and s7 end where they cross s4 and s5 (issue 24); the derived
+    # curves are on both smooth surfaces within a hundredth of mesh.tolerance.
+    s = sbrm.surfaces(sbrm.load_model(data / "paper/model_auto.yaml"))
+    assert s.check_ok
+    x = s.intersections
+    assert [c["curve"] for c in x] == ["s4|s6", "s5|s7"] and [c["ends"] for c in x] == ["s6", "s7"], x
+    assert all(c["rule"] == "ends_at" and not c["exact"] and c["max_distance_to_surfaces_m"] <= 1e-5 for c in x)
+    # The planar pair is exact, and a cross rule names no patch that ends.
+    p = sbrm.surfaces(sbrm.load_model(data / "examples/crossing_pair_auto.yaml")).intersections
+    assert len(p) == 1 and p[0]["exact"] and p[0]["ends"] is None and p[0]["from"]["point"] == [50, 0, 50]
+
+
 def test_cgal_mesh(data):
     if not sbrm.cgal_mesh3:
         pytest.skip("built without CGAL Mesh_3")
