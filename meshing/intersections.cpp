@@ -332,11 +332,12 @@ class Resolver {
     for (size_t r = 0; r < in_.intersection_rules.size(); ++r)
       if (!used[r] && !in_.intersection_rules[r].implied) {
         const IntersectionRule& rule = in_.intersection_rules[r];
-        problem(rule.where, fmt::format("intersection rule for '{}' and '{}'", rule.surface, rule.other),
-                fmt::format(
-                    "'{}' and '{}' never cross (patches that meet along a curve they share do not cross); "
-                    "expected a rule only for two patches that cross",
-                    rule.surface, rule.other));
+        problem(
+            rule.where, fmt::format("intersection rule for '{}' and '{}'", rule.surface, rule.other),
+            fmt::format(
+                "'{}' and '{}' never cross ({}; patches that meet along a curve they share do not cross); "
+                "expected a rule only for two patches that cross",
+                rule.surface, rule.other, closest_approach(rule.surface, rule.other)));
       }
   }
 
@@ -355,6 +356,30 @@ class Resolver {
   int side_of(Index p, const Vec3& x) const {
     if (auto qd = planar_quad(in_, p)) return static_cast<int>(qd->plane.oriented_side(q(x)));
     return detail::side_of_surface(in_.patches[p].patch, x, in_.mesh.tolerance);
+  }
+
+  // "they come within D m of each other near P": the closest two points of the patches' 33 x 33
+  // parameter grids (a tangent pair that only touches shows as about 0 m).
+  std::string closest_approach(const std::string& a, const std::string& b) const {
+    const auto find = [&](const std::string& n) {
+      for (const PatchDef& p : in_.patches)
+        if (p.name == n) return &p;
+      return static_cast<const PatchDef*>(nullptr);
+    };
+    const PatchDef *pa = find(a), *pb = find(b);
+    if (!pa || !pb) return "one of them is not in the model";
+    const StructuredGrid ga = pa->patch.grid(33, 33), gb = pb->patch.grid(33, 33);
+    double best = 1e300;
+    Vec3 at{};
+    for (const Vec3& p : ga.points)
+      for (const Vec3& q : gb.points)
+        if (const double d = distance(p, q); d < best) {
+          best = d;
+          at = 0.5 * (p + q);
+        }
+    return fmt::format(
+        "they come within {:.3g} m of each other near {}{}", best, fmt_point(at),
+        best <= 0.05 * in_.edge_length() ? ": they touch or are tangent there without crossing" : "");
   }
 
   std::string curve_of(Index patch, int edge) const {

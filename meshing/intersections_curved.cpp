@@ -440,9 +440,9 @@ class Crosser {
                                   (1 - w) * ub[seg][1] + w * ub[seg + 1][1]};
       if (!refine_point(A_, B_, p0, d, pa, pb, tol)) {
         problem(fmt::format(
-            "'{}' and '{}' meet near {} but no point there lies on both (Newton's method does not "
-            "converge): the surfaces touch or are tangent there; move one so that they cross clearly "
-            "or stay apart",
+            "'{}' and '{}' meet near {} but do not cross there (Newton's method finds no point of a "
+            "crossing curve: the surfaces touch or are tangent there); move one so that they cross "
+            "clearly or stay apart",
             m_.patches[a_].name, m_.patches[b_].name, fmt_point(p0)));
         return false;
       }

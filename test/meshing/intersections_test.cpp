@@ -710,3 +710,35 @@ TEST(IntersectionsCurved, TheHalfKeptIsJudgedAtTheCrossingNotAtAFarEdge) {
 
 }  // namespace
 }  // namespace sbrm
+
+namespace sbrm {
+namespace {
+
+TEST(IntersectionsCurved, TangentSurfacesAreRefusedAsTangent) {
+  // h1 bulges up to touch the plane h2 (z = 50) along x = 50 without crossing it: a rule for the
+  // pair is refused, and the message says where they touch.
+  std::string t = two_horizons("  - {cross: [h1, h2]}", "  - {name: r, seed: [50, 50, 10]}\n");
+  const std::string s_old = "{name: h1_s, degree: 1, control_points: [[0, 0, 30], [100, 0, 70]]}";
+  const std::string n_old = "{name: h1_n, degree: 1, control_points: [[0, 100, 30], [100, 100, 70]]}";
+  const std::string e_old = "{name: h1_e, degree: 1, control_points: [[100, 0, 70], [100, 100, 70]]}";
+  for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{
+           {s_old, "{name: h1_s, degree: 2, control_points: [[0, 0, 30], [50, 0, 70], [100, 0, 30]]}"},
+           {n_old, "{name: h1_n, degree: 2, control_points: [[0, 100, 30], [50, 100, 70], [100, 100, 30]]}"},
+           {e_old, "{name: h1_e, degree: 1, control_points: [[100, 0, 30], [100, 100, 30]]}"}}) {
+    ASSERT_NE(t.find(from), std::string::npos) << from;
+    t.replace(t.find(from), from.size(), to);
+  }
+  try {
+    resolve_intersections(parse_model(t, "tangent.yaml"));
+    FAIL() << "a tangent pair was resolved";
+  } catch (const InvalidInput& e) {
+    ASSERT_FALSE(e.diagnostics().empty());
+    const Diagnostic& d = e.diagnostics()[0];
+    EXPECT_THAT(d.message, HasSubstr("tangent"));
+    EXPECT_THAT(d.message, HasSubstr("'h1'"));
+    EXPECT_EQ(d.where.file, "tangent.yaml");
+  }
+}
+
+}  // namespace
+}  // namespace sbrm
