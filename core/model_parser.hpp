@@ -86,6 +86,8 @@ class ModelReader : public YamlReader {
   void read_intersections(const YAML::Node& n, Model& m);
   std::optional<std::string> rule_patch(const YAML::Node& v, const std::string& obj, const char* what,
                                         const Model& m);
+  bool rule_patches(const YAML::Node& list, const std::string& obj, const char* what, const Model& m,
+                    std::vector<std::string>& names);
   bool read_cross_rule(const YAML::Node& e, const std::string& obj, const Model& m, IntersectionRule& r);
   bool read_ends_at_rule(const YAML::Node& e, const std::string& obj, const Model& m, IntersectionRule& r);
   bool read_erosion_rule(const YAML::Node& e, const std::string& obj, const Model& m,

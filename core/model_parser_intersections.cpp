@@ -35,6 +35,24 @@ std::optional<std::string> ModelReader::rule_patch(const YAML::Node& v, const st
   return s;
 }
 
+// A list of patch names, each an existing patch, each once (else a located error, and false).
+bool ModelReader::rule_patches(const YAML::Node& list, const std::string& obj, const char* what,
+                               const Model& m, std::vector<std::string>& names) {
+  bool ok = true;
+  for (const auto& v : list) {
+    auto a = rule_patch(v, obj, what, m);
+    if (!a) {
+      ok = false;
+    } else if (std::find(names.begin(), names.end(), *a) != names.end()) {
+      error(v, obj, fmt::format("{}: '{}' twice; expected each patch once", what, *a));
+      ok = false;
+    } else {
+      names.push_back(*a);
+    }
+  }
+  return ok;
+}
+
 // {cross: [A, B]}: both continue.
 bool ModelReader::read_cross_rule(const YAML::Node& e, const std::string& obj, const Model& m,
                                   IntersectionRule& r) {
@@ -99,21 +117,17 @@ bool ModelReader::read_erosion_rule(const YAML::Node& e, const std::string& obj,
     error(of, obj, fmt::format("of: expected a list of patch names, found {}", yaml_kind(of)));
     return false;
   }
-  bool ok = true;
-  for (const auto& v : of) {
-    auto a = rule_patch(v, obj, "of", m);
-    if (!a) {
-      ok = false;
-      continue;
-    }
-    if (*a == *u) {
-      error(v, obj, fmt::format("'{}' cannot remove a part of itself", *a));
+  std::vector<std::string> names;
+  bool ok = rule_patches(of, obj, "of", m, names);
+  for (const std::string& a : names) {
+    if (a == *u) {
+      error(of, obj, fmt::format("'{}' cannot remove a part of itself", a));
       ok = false;
       continue;
     }
     IntersectionRule r;
     r.kind = IntersectionRuleKind::EndsAt;
-    r.surface = *a;
+    r.surface = a;
     r.other = *u;
     r.keep_side = *side == "above" ? KeepSide::Below : KeepSide::Above;
     r.implied = true;
@@ -140,20 +154,7 @@ bool ModelReader::read_stratigraphic_rule(const YAML::Node& e, const std::string
       return false;
     }
   std::vector<std::string> names;
-  bool ok = true;
-  for (const auto& v : list) {
-    auto a = rule_patch(v, obj, "stratigraphic", m);
-    if (!a) {
-      ok = false;
-      continue;
-    }
-    if (std::find(names.begin(), names.end(), *a) != names.end()) {
-      error(v, obj, fmt::format("stratigraphic: '{}' twice; expected each patch once, oldest first", *a));
-      ok = false;
-      continue;
-    }
-    names.push_back(*a);
-  }
+  const bool ok = rule_patches(list, obj, "stratigraphic", m, names);
   for (size_t i = 0; i < names.size(); ++i)
     for (size_t j = i + 1; j < names.size(); ++j) {
       IntersectionRule r;

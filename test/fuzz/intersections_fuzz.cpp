@@ -30,6 +30,7 @@
 #include <cstdlib>
 #include <map>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "core/model_parser.hpp"
@@ -65,20 +66,18 @@ std::string model_text(const std::array<double, 4>& h, const std::array<double, 
   auto curve = [&](const std::string& name, const std::string& a, const std::string& b) {
     t += "  - {name: " + name + ", degree: 1, control_points: [" + a + ", " + b + "]}\n";
   };
-  curve("bw_s", p3(0, 0, 0), p3(f[0], 0, 0));
-  curve("bw_n", p3(0, 100, 0), p3(f[2], 100, 0));
-  curve("be_s", p3(f[0], 0, 0), p3(100, 0, 0));
-  curve("be_n", p3(f[2], 100, 0), p3(100, 100, 0));
-  curve("b_w", p3(0, 0, 0), p3(0, 100, 0));
-  curve("b_e", p3(100, 0, 0), p3(100, 100, 0));
-  curve("b_mid", p3(f[0], 0, 0), p3(f[2], 100, 0));
-  curve("tw_s", p3(0, 0, 100), p3(f[1], 0, 100));
-  curve("tw_n", p3(0, 100, 100), p3(f[3], 100, 100));
-  curve("te_s", p3(f[1], 0, 100), p3(100, 0, 100));
-  curve("te_n", p3(f[3], 100, 100), p3(100, 100, 100));
-  curve("t_w", p3(0, 0, 100), p3(0, 100, 100));
-  curve("t_e", p3(100, 0, 100), p3(100, 100, 100));
-  curve("t_mid", p3(f[1], 0, 100), p3(f[3], 100, 100));
+  // The bottom (z = 0, b*) and the top (z = 100, t*), each split along the fault's edge there.
+  for (const auto& [tag, z, south, north] :
+       {std::tuple{"b", 0.0, f[0], f[2]}, std::tuple{"t", 100.0, f[1], f[3]}}) {
+    const std::string k = tag;
+    curve(k + "w_s", p3(0, 0, z), p3(south, 0, z));
+    curve(k + "w_n", p3(0, 100, z), p3(north, 100, z));
+    curve(k + "e_s", p3(south, 0, z), p3(100, 0, z));
+    curve(k + "e_n", p3(north, 100, z), p3(100, 100, z));
+    curve(k + "_w", p3(0, 0, z), p3(0, 100, z));
+    curve(k + "_e", p3(100, 0, z), p3(100, 100, z));
+    curve(k + "_mid", p3(south, 0, z), p3(north, 100, z));
+  }
   curve("f_s", p3(f[0], 0, 0), p3(f[1], 0, 100));
   curve("f_n", p3(f[2], 100, 0), p3(f[3], 100, 100));
   curve("h_s", p3(0, 0, h[0]), p3(100, 0, h[1]));
