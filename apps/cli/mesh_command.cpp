@@ -1,6 +1,7 @@
 // sbrm mesh / simulate / run: read -> mesh -> measure -> (simulate) -> write, and sbrm quality.
 
 #include <fmt/format.h>
+#include <sys/resource.h>
 
 #include <charconv>
 #include <cmath>
@@ -462,6 +463,12 @@ int mesh(const std::string& path, const std::string& out_dir, Mesher mesher, Mes
         out, m, st, ms, a, section, final_sw, sim.is_null() ? 0.0 : sim["time_s"].get<double>());
     timings["pictures_s"] = seconds_since(t_pictures);
     timings["total_s"] = seconds_since(t_start);
+    // A memory figure beside the times: the peak resident set of this process and of the mesher's
+    // child (its own process, meshing/child_process.hpp), in MiB (getrusage's ru_maxrss).
+    rusage self{};
+    getrusage(RUSAGE_SELF, &self);
+    timings["peak_rss_mb"] = static_cast<double>(self.ru_maxrss) / 1024.0;
+    timings["mesher_peak_rss_mb"] = ms.run.peak_rss_mb;
     // Our own meshing stages (parse, sampling, PLC, checks, wells, quality, writers) beside the mesher's
     // call; the improvement stage (its operations and its check) is work on the mesh of its own,
     // counted apart (improve_s, improve_check_s).

@@ -201,7 +201,8 @@ std::string run_page(const json& r, const std::string& summary, const std::vecto
   }
   if (r.contains("counts")) s += "<h2>Model</h2>\n" + kv_table(r["counts"]);
   if (r.contains("patches")) s += records_table(r["patches"]);
-  if (r.contains("timings")) s += "<h2>Timings [s]</h2>\n" + kv_table(r["timings"]);
+  if (r.contains("timings"))
+    s += "<h2>Timings [s] and peak memory [MiB] (the keys ending in _mb)</h2>\n" + kv_table(r["timings"]);
   s += file_list(files);
   s += json_details(r, "report.json");
   return s + "</body>\n</html>\n";

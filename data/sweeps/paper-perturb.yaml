@@ -11,9 +11,11 @@
 # Y-junction ends together (c14 and c23, c16 and c19) cross on the sides (a side's constrained
 # Delaunay triangulation cannot take them: invalid_model); from 50 m on, patches cross and regions
 # merge (plc_check_failed); from 200 m on, every variant has curves leaving the box. A healthy
-# pipeline turns every failure into invalid_model or plc_check_failed, caught before TetGen; one
-# variant at 20 m is a mesher_error: region_volumes instead (data/sweeps/regressions/).
-# Run: build/apps/sbrm batch data/sweeps/paper-perturb.yaml -o out/sweep -j 2   (1 to 1.5 minutes)
+# pipeline turns every failure into invalid_model or plc_check_failed, caught before TetGen; the
+# variant at 20 m that TetGen once meshed into the wrong regions (data/sweeps/regressions/) is now a
+# plc_check_failed: thin_wedge. Measured 2026-12-24: 114 ok, 81 invalid_model, 5 plc_check_failed.
+# Run: build/apps/sbrm batch data/sweeps/paper-perturb.yaml -o out/sweep -j 2
+#   (2 min 21 s on a quiet 2-core machine, 5 min 30 s on a busy one)
 # Format: data/README.md, "Batch manifests".
 name: paper-perturb
 stages: [check, mesh]     # no simulate: a paper-model waterflood takes minutes

@@ -65,7 +65,7 @@ add_test(NAME build.paper.meshio_readback
          COMMAND ${SBRM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/build_readback_test.py $<TARGET_FILE:sbrm>
                  ${PROJECT_SOURCE_DIR}/data/paper/model.yaml ${CMAKE_CURRENT_BINARY_DIR}/readback_paper)
 foreach(case json failed_build_leaves_nothing failed_rerun_moves_results_aside rebuild_replaces_outputs check_report
-             quality_roundtrip mesher_failure_is_reported write_model paper_auto)
+             quality_roundtrip mesher_failure_is_reported write_model paper_auto memory)
   add_test(NAME cli.${case}
            COMMAND ${SBRM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.py $<TARGET_FILE:sbrm>
                    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cli_${case} ${case})

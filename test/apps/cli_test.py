@@ -207,6 +207,23 @@ elif case == "paper_auto":
           "above 6", qa["aspect_ratio"]["fraction_above_6"], "vs", qh["aspect_ratio"]["fraction_above_6"],
           "min dihedral", qa["dihedral_deg"]["min"], "vs", qh["dihedral_deg"]["min"], "wrong-sign", wa, "vs", wh,
           "intersections_s", auto["timings"]["intersections_s"], "tetgen_s", auto["timings"]["tetgen_s"])
+elif case == "memory":
+    # Issue 28: report.json timings carry the peak resident memory of sbrm and of the mesher's child.
+    # The truth from outside: a fresh interpreter runs sbrm once and reads the largest ru_maxrss of its
+    # children (Linux counts the waited-for descendants, the mesher's child included).
+    out = os.path.join(work, "out")
+    probe = ("import resource, subprocess, sys; subprocess.run(sys.argv[1:], check=True, capture_output=True); "
+             "print(resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss)")
+    r = subprocess.run([sys.executable, "-c", probe, sbrm, "mesh", os.path.join(src, "data/paper/model.yaml"), "-o", out],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    outside_mb = int(r.stdout.strip()) / 1024
+    t = json.load(open(os.path.join(out, "report.json")))["timings"]
+    assert t["peak_rss_mb"] > 0 and t["mesher_peak_rss_mb"] > 0, t
+    ours = max(t["peak_rss_mb"], t["mesher_peak_rss_mb"])
+    # The report is written after the figure is taken: a few MiB may come after it.
+    assert ours <= outside_mb + 0.5 and ours >= 0.9 * outside_mb - 4, (ours, outside_mb, t)
+    print("memory: sbrm", t["peak_rss_mb"], "MiB, the mesher", t["mesher_peak_rss_mb"], "MiB; from outside", outside_mb, "MiB")
 elif case == "check_report":
     # A failing PLC check still writes a complete report with the problems.
     out = os.path.join(work, "bad")
