@@ -17,6 +17,14 @@ enum PatchEdge : int { kEdgeV0 = 0, kEdgeV1 = 1, kEdgeU0 = 2, kEdgeU1 = 3 };
 /// Patch corners: (u,v) = (0,0), (1,0), (0,1), (1,1).
 enum PatchCorner : int { kCorner00 = 0, kCorner10 = 1, kCorner01 = 2, kCorner11 = 3 };
 const char* corner_name(int corner);  ///< "(u=0,v=0)" ...
+/// The patch parameters (u, v) of the point at patch parameter t along edge e: (t, 0), (t, 1),
+/// (0, t) or (1, t).
+inline std::array<double, 2> edge_uv(int e, double t) {
+  return e == kEdgeV0   ? std::array<double, 2>{t, 0}
+         : e == kEdgeV1 ? std::array<double, 2>{t, 1}
+         : e == kEdgeU0 ? std::array<double, 2>{0, t}
+                        : std::array<double, 2>{1, t};
+}
 
 /// Samples along one patch edge, in the patch's direction: t in [0, 1] (u along the v-edges,
 /// v along the u-edges) and the points there, copied bit for bit into the grid.

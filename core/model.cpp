@@ -21,12 +21,6 @@ std::shared_ptr<const PatchWithin> PatchWithin::by_projection(const CoonsPatch& 
                                                               double tolerance) {
   auto w = std::make_shared<PatchWithin>();
   w->surface = surface;
-  auto on_edge = [](int e, double t) {
-    return e == kEdgeV0   ? std::array<double, 2>{t, 0}
-           : e == kEdgeV1 ? std::array<double, 2>{t, 1}
-           : e == kEdgeU0 ? std::array<double, 2>{0, t}
-                          : std::array<double, 2>{1, t};
-  };
   // A coarse grid of the surface: the start of each projection.
   constexpr int n = 33;
   const StructuredGrid g = surface.grid(n, n);
@@ -52,7 +46,7 @@ std::shared_ptr<const PatchWithin> PatchWithin::by_projection(const CoonsPatch& 
       const auto pm = se.closest_point(c.point(0.5 * (a + b)));
       if (std::max({p0.distance, p1.distance, pm.distance}) > tolerance) continue;
       w->curve_u[k] = {a, b};
-      w->uv[k] = {on_edge(e, surface.patch_param(e, p0.u)), on_edge(e, surface.patch_param(e, p1.u))};
+      w->uv[k] = {edge_uv(e, surface.patch_param(e, p0.u)), edge_uv(e, surface.patch_param(e, p1.u))};
       located = true;
     }
     if (located) continue;

@@ -599,10 +599,7 @@ class Resolver {
       w->curve_u[k] = {curve.u_min(), curve.u_max()};
       for (const Vec3& end : {curve.start(), curve.end()}) {
         const double t = pd.patch.patch_param(pe, whole.closest_point(end).u);
-        w->uv[k].push_back(pe == kEdgeV0   ? std::array<double, 2>{t, 0}
-                           : pe == kEdgeV1 ? std::array<double, 2>{t, 1}
-                           : pe == kEdgeU0 ? std::array<double, 2>{0, t}
-                                           : std::array<double, 2>{1, t});
+        w->uv[k].push_back(edge_uv(pe, t));
       }
     }
     return w;

@@ -174,26 +174,14 @@ bool refine_point(const CoonsPatch& A, const CoonsPatch& B, const Vec3& p0, cons
   return distance(A.point(ua[0], ua[1]), B.point(ub[0], ub[1])) <= tol;
 }
 
-// The patch parameter along edge e at (u, v), and (u, v) at patch parameter t along edge e.
+// The patch parameter along edge e at (u, v) (the inverse of edge_uv, core/coons_patch.hpp).
 double along(int e, const std::array<double, 2>& uv) { return e < 2 ? uv[0] : uv[1]; }
-std::array<double, 2> on_edge(int e, double t) {
-  switch (e) {
-    case kEdgeV0:
-      return {t, 0};
-    case kEdgeV1:
-      return {t, 1};
-    case kEdgeU0:
-      return {0, t};
-    default:
-      return {1, t};
-  }
-}
 
 // Where edge ea of A meets edge eb of B: Gauss-Newton on |A_ea(s) - B_eb(t)|^2 from (s, t).
 double refine_end(const CoonsPatch& A, int ea, const CoonsPatch& B, int eb, double& s, double& t) {
   for (int it = 0; it < 40; ++it) {
-    const auto fa = A.derivatives(on_edge(ea, s)[0], on_edge(ea, s)[1]);
-    const auto fb = B.derivatives(on_edge(eb, t)[0], on_edge(eb, t)[1]);
+    const auto fa = A.derivatives(edge_uv(ea, s)[0], edge_uv(ea, s)[1]);
+    const auto fb = B.derivatives(edge_uv(eb, t)[0], edge_uv(eb, t)[1]);
     const Vec3 da = ea < 2 ? fa[1] : fa[2], db = eb < 2 ? fb[1] : fb[2];
     const Vec3 r = fa[0] - fb[0];
     // Normal equations of [da, -db] x = -r.
@@ -400,8 +388,8 @@ class Crosser {
       c.edge_b[k] = eb;
       c.param_a[k] = A_.curve_param(ea, s);
       c.param_b[k] = B_.curve_param(eb, t);
-      ua[i] = on_edge(ea, s);
-      ub[i] = on_edge(eb, t);
+      ua[i] = edge_uv(ea, s);
+      ub[i] = edge_uv(eb, t);
       poly[i] = on_planes_of(A_.curve(ea), on_planes_of(B_.curve(eb), A_.edge_point(ea, s)));
     }
     // The derived curve: the cubic through points kFitSpacing edge lengths apart, halved until it
